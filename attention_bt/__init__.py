@@ -1,0 +1,1 @@
+"""ROS-free core of the attention controller: geometry, saliency, memory, motion, behaviours."""

@@ -1,0 +1,2 @@
+string state
+int64 value

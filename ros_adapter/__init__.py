@@ -1,0 +1,1 @@
+"""The rospy side: node, service, subscribers, action client, watcher, simulator."""

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The README's test command: install what is missing, then lint, type-check and run
+# the whole suite (core, behaviour and real-roscore tests). Extra arguments go to pytest.
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$repo/scripts/setup.sh"
+cd "$repo"
+.venv/bin/ruff check attention_bt trees ros_adapter tests benchmarks
+.venv/bin/mypy
+exec .venv/bin/python -m pytest "$@"

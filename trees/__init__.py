@@ -1,0 +1,1 @@
+"""Behaviour-tree factories: one subtree per attention mode, and the root."""
