@@ -22,9 +22,7 @@ def test_the_shipped_file_gives_the_documented_defaults() -> None:
     defaults = AttentionConfig()
     for field in defaults.__dataclass_fields__:
         want, got = getattr(defaults, field), getattr(loaded, field)
-        if isinstance(want, float):
-            assert got == pytest.approx(want, abs=1e-4), field
-        elif isinstance(want, tuple):
+        if isinstance(want, (float, tuple)):
             assert got == pytest.approx(want, abs=1e-4), field
         else:
             assert got == want, field
