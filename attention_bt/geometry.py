@@ -1,0 +1,282 @@
+"""Gaze geometry: pixels <-> head-relative angles <-> base-frame angles <-> world yaw.
+
+One concept: where a direction is, expressed in the frame a caller needs. Pure math,
+no middleware; ROS messages enter through one conversion (:meth:`Pose2D.from_wire`).
+
+Conventions, held everywhere in the core:
+
+- Angles are radians. ``wrap_angle`` maps into (-pi, pi].
+- HeadYaw positive turns the head LEFT; HeadPitch positive looks DOWN (as the Pepper
+  URDF and NAOqi define the joints).
+- Pixel x grows to the right, y grows downward; (0, 0) is the top-left corner of the
+  image, (W, H) the bottom-right one, the centre is (W/2, H/2).
+- Hence a pixel LEFT of the image centre needs POSITIVE yaw, a pixel BELOW the centre
+  needs POSITIVE pitch. (The original node had the yaw sign inverted: it turned left
+  for a face on the right.)
+- Head-relative angles (``dyaw``, ``dpitch``) are measured from the camera's optical
+  axis; base-frame ("absolute") angles are those joint angles that would put the
+  optical axis on the same direction: head-relative + joint angles at image time
+  (D5.3 section 4.3).
+- Base and world yaw are counter-clockwise positive seen from above (ROS REP 103); the
+  world frame is the one of ``/robotLocalization/pose`` (x, y in metres). On the
+  wire that topic carries theta in DEGREES; :class:`Pose2D` holds RADIANS.
+
+The pixel <-> angle mapping is D5.3's linear model (equations 1 and 2, with the yaw
+sign corrected)::
+
+    dyaw   = -(x - W/2) / W * hfov + yaw_offset
+    dpitch =  (y - H/2) / H * vfov + pitch_offset
+
+with hfov the horizontal and vfov the vertical field of view: never swap them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from attention_bt.config import CameraSpec
+
+FloatArray = npt.NDArray[np.float64]
+
+_TWO_PI = 2.0 * math.pi
+
+
+def _require_finite(where: str, **values: float) -> None:
+    for name, value in values.items():
+        if not math.isfinite(value):
+            raise ValueError(f"{where}: {name} = {value!r} is not a finite number")
+
+
+def wrap_angle(a: float) -> float:
+    """The angle equal to ``a`` modulo 2*pi, in (-pi, pi]. Non-finite: ValueError."""
+    _require_finite("wrap_angle", a=a)
+    r = math.remainder(a, _TWO_PI)  # in [-pi, pi]
+    if r <= -math.pi:
+        r += _TWO_PI
+    return r
+
+
+def wrap_angle_array(a: npt.ArrayLike) -> FloatArray:
+    """Element-wise :func:`wrap_angle` for arrays, into (-pi, pi] (NaN stays NaN)."""
+    arr = np.asarray(a, dtype=np.float64)
+    r = np.remainder(arr + math.pi, _TWO_PI) - math.pi  # in [-pi, pi)
+    return np.where(r <= -math.pi, r + _TWO_PI, r)
+
+
+@dataclass(frozen=True)
+class HeadAngles:
+    """A head pose or gaze direction: yaw (positive LEFT) and pitch (positive DOWN), rad.
+
+    Used for joint angles and for base-frame ("absolute") gaze directions. It does not
+    refuse non-finite values, so that a reading can be carried to the check that
+    rejects it (:func:`attention_bt.limits.clamp_head`).
+    """
+
+    yaw: float
+    pitch: float
+
+    @property
+    def is_finite(self) -> bool:
+        return math.isfinite(self.yaw) and math.isfinite(self.pitch)
+
+
+@dataclass(frozen=True)
+class Pose2D:
+    """Robot base pose in the world: x, y in metres, theta in RADIANS, CCW positive.
+
+    Refuses non-finite values (ValueError), so a pose that exists can be used.
+    """
+
+    x: float
+    y: float
+    theta: float
+
+    def __post_init__(self) -> None:
+        _require_finite("Pose2D", x=self.x, y=self.y, theta=self.theta)
+
+    @classmethod
+    def from_wire(cls, x: float, y: float, theta_degrees: float) -> Pose2D:
+        """From ``/robotLocalization/pose`` (geometry_msgs/Pose2D, theta in DEGREES)."""
+        _require_finite("Pose2D.from_wire", x=x, y=y, theta_degrees=theta_degrees)
+        return cls(float(x), float(y), wrap_angle(math.radians(theta_degrees)))
+
+    @property
+    def theta_degrees(self) -> float:
+        """Heading in degrees, as the wire carries it."""
+        return math.degrees(self.theta)
+
+
+# ----------------------------------------------------------------------------------
+# Pixels <-> head-relative angles
+# ----------------------------------------------------------------------------------
+
+
+def pixel_to_head(
+    x: float,
+    y: float,
+    camera: CameraSpec,
+    yaw_offset: float = 0.0,
+    pitch_offset: float = 0.0,
+) -> tuple[float, float]:
+    """Head-relative ``(dyaw, dpitch)`` that centres pixel (x, y) (D5.3 eq. 1 and 2).
+
+    Left of centre gives positive dyaw, below centre positive dpitch. The offsets are
+    the calibration constants (``xOffsetToHeadYaw``, ``yOffsetToHeadPitch``) added to
+    every pixel-derived angle. Pixels outside the image are mapped by the same linear
+    law (use :func:`in_image` to refuse them); non-finite input raises ValueError.
+    """
+    _require_finite("pixel_to_head", x=x, y=y, yaw_offset=yaw_offset, pitch_offset=pitch_offset)
+    w, h = camera.width, camera.height
+    dyaw = -(x - w / 2.0) / w * camera.hfov + yaw_offset
+    dpitch = (y - h / 2.0) / h * camera.vfov + pitch_offset
+    return dyaw, dpitch
+
+
+def head_to_pixel(
+    dyaw: float,
+    dpitch: float,
+    camera: CameraSpec,
+    yaw_offset: float = 0.0,
+    pitch_offset: float = 0.0,
+) -> tuple[float, float]:
+    """Pixel ``(x, y)`` seen at head-relative angles: the inverse of :func:`pixel_to_head`.
+
+    The result may lie outside the image; check with :func:`in_image`.
+    """
+    _require_finite(
+        "head_to_pixel", dyaw=dyaw, dpitch=dpitch, yaw_offset=yaw_offset, pitch_offset=pitch_offset
+    )
+    w, h = camera.width, camera.height
+    x = w / 2.0 - (dyaw - yaw_offset) / camera.hfov * w
+    y = h / 2.0 + (dpitch - pitch_offset) / camera.vfov * h
+    return x, y
+
+
+def pixel_to_head_array(
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    camera: CameraSpec,
+    yaw_offset: float = 0.0,
+    pitch_offset: float = 0.0,
+) -> tuple[FloatArray, FloatArray]:
+    """Vectorised :func:`pixel_to_head`: arrays of pixels to ``(dyaw, dpitch)`` arrays."""
+    xs = np.asarray(x, dtype=np.float64)
+    ys = np.asarray(y, dtype=np.float64)
+    w, h = camera.width, camera.height
+    dyaw = -(xs - w / 2.0) / w * camera.hfov + yaw_offset
+    dpitch = (ys - h / 2.0) / h * camera.vfov + pitch_offset
+    return dyaw, dpitch
+
+
+def head_to_pixel_array(
+    dyaw: npt.ArrayLike,
+    dpitch: npt.ArrayLike,
+    camera: CameraSpec,
+    yaw_offset: float = 0.0,
+    pitch_offset: float = 0.0,
+) -> tuple[FloatArray, FloatArray]:
+    """Vectorised :func:`head_to_pixel`: arrays of head-relative angles to pixel arrays.
+
+    Non-finite entries give non-finite pixels, which :func:`in_image_array` rejects.
+    """
+    dy = np.asarray(dyaw, dtype=np.float64)
+    dp = np.asarray(dpitch, dtype=np.float64)
+    w, h = camera.width, camera.height
+    x = w / 2.0 - (dy - yaw_offset) / camera.hfov * w
+    y = h / 2.0 + (dp - pitch_offset) / camera.vfov * h
+    return x, y
+
+
+def base_to_pixel_array(
+    yaw: npt.ArrayLike,
+    pitch: npt.ArrayLike,
+    head: HeadAngles,
+    camera: CameraSpec,
+    yaw_offset: float = 0.0,
+    pitch_offset: float = 0.0,
+) -> tuple[FloatArray, FloatArray]:
+    """Where remembered base-frame directions fall in the image taken at joint angles ``head``.
+
+    ``base_to_head`` (yaw difference wrapped) followed by :func:`head_to_pixel_array`:
+    what habituation and inhibition of return need to project past winners.
+    """
+    dyaw = wrap_angle_array(np.asarray(yaw, dtype=np.float64) - head.yaw)
+    dpitch = np.asarray(pitch, dtype=np.float64) - head.pitch
+    return head_to_pixel_array(dyaw, dpitch, camera, yaw_offset, pitch_offset)
+
+
+def in_image(x: float, y: float, camera: CameraSpec) -> bool:
+    """True if (x, y) lies in the image: 0 <= x < W and 0 <= y < H (finite only).
+
+    Half-open so that ``int(x), int(y)`` is then always a valid index.
+    """
+    return (
+        math.isfinite(x)
+        and math.isfinite(y)
+        and 0.0 <= x < camera.width
+        and 0.0 <= y < camera.height
+    )
+
+
+def in_image_array(x: npt.ArrayLike, y: npt.ArrayLike, camera: CameraSpec) -> npt.NDArray[np.bool_]:
+    """Vectorised :func:`in_image` (NaN compares False, so it is outside)."""
+    xs = np.asarray(x, dtype=np.float64)
+    ys = np.asarray(y, dtype=np.float64)
+    inside: npt.NDArray[np.bool_] = (
+        (xs >= 0.0) & (xs < camera.width) & (ys >= 0.0) & (ys < camera.height)
+    )
+    return inside
+
+
+# ----------------------------------------------------------------------------------
+# Head-relative <-> base-frame angles, base <-> world yaw
+# ----------------------------------------------------------------------------------
+
+
+def head_to_base(dyaw: float, dpitch: float, head: HeadAngles) -> HeadAngles:
+    """Base-frame direction of a head-relative one, given joint angles at image time.
+
+    Adds the joint angles (D5.3 section 4.3); yaw is wrapped into (-pi, pi].
+    """
+    _require_finite("head_to_base", dyaw=dyaw, dpitch=dpitch, yaw=head.yaw, pitch=head.pitch)
+    return HeadAngles(wrap_angle(head.yaw + dyaw), head.pitch + dpitch)
+
+
+def base_to_head(abs: HeadAngles, head: HeadAngles) -> tuple[float, float]:
+    """Head-relative ``(dyaw, dpitch)`` of base-frame direction ``abs`` seen at joints ``head``.
+
+    The inverse of :func:`head_to_base`; dyaw is wrapped into (-pi, pi].
+    """
+    _require_finite(
+        "base_to_head", abs_yaw=abs.yaw, abs_pitch=abs.pitch, yaw=head.yaw, pitch=head.pitch
+    )
+    return wrap_angle(abs.yaw - head.yaw), abs.pitch - head.pitch
+
+
+def base_to_world_yaw(yaw: float, pose: Pose2D) -> float:
+    """World yaw (CCW from world x) of a base-frame yaw, wrapped into (-pi, pi]."""
+    return wrap_angle(yaw + pose.theta)
+
+
+def world_to_base_yaw(yaw: float, pose: Pose2D) -> float:
+    """Base-frame yaw (CCW from the robot's forward axis) of a world yaw, wrapped."""
+    return wrap_angle(yaw - pose.theta)
+
+
+def world_to_base_xy(x: float, y: float, pose: Pose2D) -> tuple[float, float]:
+    """A world point (metres) in the base frame: x forward, y left, origin base centre."""
+    _require_finite("world_to_base_xy", x=x, y=y)
+    dx, dy = x - pose.x, y - pose.y
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    return c * dx + s * dy, -s * dx + c * dy
+
+
+def base_to_world_xy(x: float, y: float, pose: Pose2D) -> tuple[float, float]:
+    """A base-frame point (metres) in the world frame: the inverse of world_to_base_xy."""
+    _require_finite("base_to_world_xy", x=x, y=y)
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    return pose.x + c * x - s * y, pose.y + s * x + c * y

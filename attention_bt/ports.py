@@ -1,0 +1,109 @@
+"""The ports: how the tree reaches the world, as small protocols.
+
+The ROS adapter implements them with actionlib, Twist publishers and subscriber
+caches; tests implement them with recorders and scripted inputs; the tree never knows
+which. Every method is non-blocking: it is called from inside a tick.
+"""
+
+from __future__ import annotations
+
+import enum
+import time
+from dataclasses import dataclass
+from typing import Protocol
+
+from .blackboard import CameraFrame, FaceFrame, ModeRequest, Stamped, VoiceReading
+from .motion import HeadTrajectory
+
+
+class MoveStatus(enum.Enum):
+    IDLE = "idle"  # nothing sent, or the last move was cancelled
+    ACTIVE = "active"  # a move is under way (or waiting for the controller)
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"  # rejected, aborted or lost
+
+
+class Clock(Protocol):
+    def now(self) -> float:
+        """Seconds on a monotonic clock (rospy.get_time on the robot)."""
+        ...
+
+
+class HeadPort(Protocol):
+    def send(self, trajectory: HeadTrajectory) -> None:
+        """Start a head move; a move already under way is preempted."""
+        ...
+
+    def cancel(self) -> None:
+        """Stop the move under way, if any."""
+        ...
+
+    def status(self) -> MoveStatus:
+        """The state of the last move sent."""
+        ...
+
+
+class BasePort(Protocol):
+    def rotate(self, angle: float) -> None:
+        """Turn the base by ``angle`` radians (counter-clockwise positive), relative."""
+        ...
+
+    def stop(self) -> None:
+        """Stop any base motion."""
+        ...
+
+
+@dataclass(frozen=True)
+class SensorSnapshot:
+    """The newest of each input, whatever its age (the tree judges staleness)."""
+
+    faces: FaceFrame | None = None
+    voice: VoiceReading | None = None
+    joints: Stamped | None = None
+    pose: Stamped | None = None
+    image: CameraFrame | None = None
+
+
+class SensorSource(Protocol):
+    def snapshot(self) -> SensorSnapshot:
+        """Copy out the newest inputs (thread-safe; called on the tick thread)."""
+        ...
+
+
+class ModeSource(Protocol):
+    def take(self) -> ModeRequest | None:
+        """The newest validated mode request not yet taken, or None."""
+        ...
+
+
+class MonotonicClock:
+    """Wall time from ``time.monotonic`` (for running without ROS)."""
+
+    def now(self) -> float:
+        return time.monotonic()
+
+
+class ManualClock:
+    """A clock that moves only when told to: tests and simulations inject it."""
+
+    def __init__(self, start: float = 0.0) -> None:
+        self._now = start
+
+    def now(self) -> float:
+        return self._now
+
+    def advance(self, seconds: float) -> None:
+        if seconds < 0:
+            raise ValueError("a clock does not run backwards")
+        self._now += seconds
+
+
+@dataclass
+class Ports:
+    """Everything the tree needs from outside, injected at construction."""
+
+    head: HeadPort
+    base: BasePort
+    sensors: SensorSource
+    clock: Clock
+    modes: ModeSource | None = None  # None: a behaviour controller owns the mode key
