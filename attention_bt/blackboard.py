@@ -122,6 +122,7 @@ KEYS: tuple[Key, ...] = (
     Key("joints", "HeadAngles | None", "rad", "Inputs2BB", "fresh head joint angles"),
     Key("pose", "Pose2D | None", "m, rad", "Inputs2BB", "fresh robot pose in the world"),
     Key("image", "CameraFrame | None", "px", "Inputs2BB", "fresh camera frame"),
+    Key("input_ages", "dict[str, float | None]", "s", "Inputs2BB", "age of each input's newest"),
     Key("mode", "ModeRequest", "-", "ModeRequests2BB (exclusive)", "the active mode request"),
     Key("status", "Status", "-", "mode subtrees", "what /overtAttention/mode publishes"),
     Key("goal", "GazeGoal | None", "rad", "target selectors", "where the head should look"),

@@ -23,6 +23,7 @@ CAMERA_NAMES = ("FrontCamera", "StereoCamera", "RealSenseCamera")
 SOCIAL_STRATEGIES = ("saliency", "random")
 PLATFORMS = ("robot", "simulator")
 BASE_SEMANTICS = ("moveto", "velocity")
+MODES = ("social", "scanning", "seeking", "location", "disabled")
 
 
 class ConfigError(ValueError):
@@ -62,6 +63,7 @@ class AttentionConfig:
     verbose_mode: bool = False
     platform: str = "robot"
     # --- new keys ------------------------------------------------------------------
+    initial_mode: str = "disabled"
     tick_rate_hz: float = 20.0
     staleness_s: float = 0.5
     engagement_distance_m: float = 2.0
@@ -94,6 +96,8 @@ class AttentionConfig:
     random_voice_every: int = 20
     unknown_depth_m: float = 2.0  # depth assumed for a face whose depth is 0 (unknown)
     social_engaged_distance_m: float = 3.0  # a face this close counts as engagement
+    social_fixation_s: float = 2.0  # how long social mode stays on a person at least
+    voice_face_match: float = math.radians(15.0)  # a face this close to a voice is the speaker
     # seeking
     seek_head_angles: tuple[float, ...] = tuple(math.radians(a) for a in (-40.0, 0.0, 40.0, 0.0))
     seek_pitch: float = 0.0
@@ -222,6 +226,7 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
     "socialAttentionMode": ("social_attention_mode", _one_of(SOCIAL_STRATEGIES)),
     "verboseMode": ("verbose_mode", _parse_bool),
     "platform": ("platform", _one_of(PLATFORMS)),
+    "initialMode": ("initial_mode", _one_of(MODES)),
     "tickRate": ("tick_rate_hz", _positive_float),
     "stalenessBudget": ("staleness_s", _positive_float),
     "engagementDistance": ("engagement_distance_m", _positive_float),
@@ -252,6 +257,8 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
     "randomVoiceEvery": ("random_voice_every", _positive_int),
     "unknownFaceDepth": ("unknown_depth_m", _positive_float),
     "socialEngagedDistance": ("social_engaged_distance_m", _positive_float),
+    "socialFixationTime": ("social_fixation_s", _positive_float),
+    "voiceFaceMatch": ("voice_face_match", _degrees(_positive_float)),
     "seekingHeadAngles": ("seek_head_angles", _degree_list),
     "seekingHeadPitch": ("seek_pitch", _degrees(_finite_float)),
     "seekingDwellTime": ("seek_dwell_s", _positive_float),

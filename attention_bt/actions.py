@@ -1,0 +1,311 @@
+"""Actions: behaviours that take time. RUNNING while under way, and they clean up in
+``terminate()`` when preempted (a cancelled head goal, a stopped base).
+
+Nothing here sleeps: each ``update()`` looks at the clock and the ports and returns.
+"""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from .behaviour import AttentionBehaviour
+from .blackboard import DEFAULT_NAMESPACE, GazeGoal
+from .blackboard import Status as AttentionStatus
+from .config import AttentionConfig
+from .geometry import HeadAngles, Pose2D, wrap_angle
+from .limits import PEPPER_HEAD, clamp_head
+from .motion import minimum_jerk
+from .ports import MoveStatus
+from .realignment import plan_realignment
+
+
+def _deg(angle: float) -> str:
+    return f"{math.degrees(angle):+.0f}"
+
+
+def describe(angles: HeadAngles) -> str:
+    return f"yaw {_deg(angles.yaw)} pitch {_deg(angles.pitch)} deg"
+
+
+def _apart(a: HeadAngles, b: HeadAngles) -> float:
+    return max(abs(wrap_angle(a.yaw - b.yaw)), abs(a.pitch - b.pitch))
+
+
+class LookAt(AttentionBehaviour):
+    """Moves the head to a target with a minimum-jerk (biological) trajectory.
+
+    The target is fixed (``target``) or read from the ``goal`` key each tick; when it
+    moves by more than the arrival tolerance a new trajectory preempts the old one
+    (no goal flood). RUNNING while the head moves, SUCCESS on arrival (joints within
+    tolerance, or the controller reports success), FAILURE if the move fails or times
+    out. With ``realign``, an arrival beyond the realignment threshold turns the base
+    while the head counter-rotates, and SUCCESS comes when that is done too. Cancels
+    the move in ``terminate()`` when preempted. Reads ``goal``, ``joints``; writes
+    ``head_busy``.
+    """
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Look at goal",
+        namespace: str = DEFAULT_NAMESPACE,
+        target: HeadAngles | None = None,
+        realign: bool = True,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.fixed = target
+        self.realign = realign
+        self.reads("goal", "joints")
+        self.writes("head_busy")
+        self._sent: HeadAngles | None = None
+        self._sent_at = 0.0
+        self._deadline = 0.0
+        self._realign_until: float | None = None
+        self._realign_text = ""
+
+    def initialise(self) -> None:
+        self._sent = None
+        self._realign_until = None
+
+    def _goal(self) -> GazeGoal | None:
+        if self.fixed is not None:
+            return GazeGoal(self.fixed, self.name)
+        goal: GazeGoal | None = self.get("goal")
+        return goal
+
+    def update(self) -> Status:
+        if self._realign_until is not None:
+            return self._realigning()
+        goal = self._goal()
+        joints: HeadAngles | None = self.get("joints")
+        head = self.ports.head
+        if goal is None:
+            if self._sent is not None and head.status() is MoveStatus.ACTIVE:
+                return self.says(Status.RUNNING, "no target now: finishing the last move")
+            self._finish()
+            return self.says(Status.SUCCESS, "no target: head holds still")
+        try:
+            target = clamp_head(goal.angles)
+        except ValueError:
+            return self.says(Status.FAILURE, f"refused a non-finite target from {goal.reason}")
+        tolerance = self.config.arrival_tolerance
+        if self._sent is None or _apart(target, self._sent) > tolerance:
+            if joints is None:
+                return self.says(Status.FAILURE, "no fresh /joint_states: cannot plan a move")
+            if _apart(joints, target) <= tolerance:
+                self._sent = None
+                return self._arrived(joints, f"already at {describe(target)} ({goal.reason})")
+            trajectory = minimum_jerk(joints, target, self.config.peak_head_velocity)
+            head.send(trajectory)
+            self._sent = target
+            self._sent_at = self.now()
+            self._deadline = self._sent_at + trajectory.duration + self.config.head_move_timeout_s
+            self.set("head_busy", True)
+            return self.says(
+                Status.RUNNING,
+                f"moving to {describe(target)} in {trajectory.duration:.2f} s: {goal.reason}",
+            )
+        state = head.status()
+        if state is MoveStatus.FAILED:
+            self._finish()
+            return self.says(Status.FAILURE, f"head move to {describe(target)} failed")
+        if state is MoveStatus.SUCCEEDED or (
+            joints is not None and _apart(joints, target) <= tolerance
+        ):
+            reached = joints if joints is not None else target
+            return self._arrived(reached, f"arrived at {describe(target)}: {goal.reason}")
+        if self.now() > self._deadline:
+            head.cancel()
+            self._finish()
+            return self.says(Status.FAILURE, f"head did not reach {describe(target)} in time")
+        return self.says(Status.RUNNING, f"moving to {describe(target)}: {goal.reason}")
+
+    def _arrived(self, joints: HeadAngles, message: str) -> Status:
+        if self.realign:
+            plan = plan_realignment(
+                joints,
+                self.config.realignment_threshold,
+                self.config.base_angular_velocity,
+                limits=PEPPER_HEAD,
+            )
+            if plan is not None:
+                self.ports.base.rotate(plan.base_rotation)
+                self.ports.head.send(plan.head_trajectory)
+                self._realign_until = self.now() + plan.duration
+                self._realign_text = (
+                    f"realigning: base turns {_deg(plan.base_rotation)} deg, head counter-rotates"
+                )
+                self.set("head_busy", True)
+                return self.says(Status.RUNNING, self._realign_text)
+        self._finish()
+        return self.says(Status.SUCCESS, message)
+
+    def _realigning(self) -> Status:
+        assert self._realign_until is not None
+        if self.now() < self._realign_until or self.ports.head.status() is MoveStatus.ACTIVE:
+            return self.says(Status.RUNNING, self._realign_text)
+        self._realign_until = None
+        self._finish()
+        return self.says(Status.SUCCESS, "realigned head and base")
+
+    def _finish(self) -> None:
+        self._sent = None
+        self.set("head_busy", False)
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and (self._sent is not None or self._realign_until):
+            self.ports.head.cancel()
+            if self._realign_until is not None:
+                self.ports.base.stop()
+            self._sent = None
+            self._realign_until = None
+            self.set("head_busy", False)
+            self.feedback_message = "preempted: head move cancelled"
+
+
+class RotateBase(AttentionBehaviour):
+    """Turns the base by a relative angle (radians, counter-clockwise positive).
+
+    SUCCESS when the pose shows the turn done (or, without a pose, after the time the
+    turn takes at the configured rate); FAILURE if the pose does not follow in time.
+    ``angle`` may be a number or a callable returning one at ``initialise()``. Stops
+    the base in ``terminate()`` when preempted. Reads ``pose``.
+    """
+
+    TOLERANCE = math.radians(3.0)
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        angle: float | None = None,
+        name: str = "Rotate base",
+        namespace: str = DEFAULT_NAMESPACE,
+        angle_from: object = None,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.angle = angle
+        self.angle_from = angle_from  # callable () -> float, read at initialise()
+        self.reads("pose")
+        self._target = 0.0
+        self._start: Pose2D | None = None
+        self._started = 0.0
+        self._expected = 0.0
+        self._active = False
+
+    def initialise(self) -> None:
+        angle = self.angle
+        if callable(self.angle_from):
+            angle = float(self.angle_from())
+        self._target = float(angle or 0.0)
+        self._start = self.get("pose")
+        self._started = self.now()
+        self._expected = abs(self._target) / self.config.base_angular_velocity
+        self._active = False
+        if abs(self._target) > 1e-6:
+            self.ports.base.rotate(self._target)
+            self._active = True
+
+    def update(self) -> Status:
+        want = f"{math.degrees(self._target):+.0f} deg"
+        if not self._active:
+            return self.says(Status.SUCCESS, "no base turn needed")
+        elapsed = self.now() - self._started
+        pose: Pose2D | None = self.get("pose")
+        if self._start is not None and pose is not None:
+            turned = wrap_angle(pose.theta - self._start.theta)
+            if abs(wrap_angle(self._target - turned)) <= self.TOLERANCE:
+                self._active = False
+                return self.says(Status.SUCCESS, f"base turned {want}")
+            if elapsed > 2.0 * self._expected + 2.0:
+                self.ports.base.stop()
+                self._active = False
+                return self.says(
+                    Status.FAILURE, f"base turned {math.degrees(turned):+.0f} of {want} in time"
+                )
+            return self.says(
+                Status.RUNNING, f"turning base {want} ({math.degrees(turned):+.0f} so far)"
+            )
+        if elapsed >= self._expected + 0.5:
+            self._active = False
+            return self.says(Status.SUCCESS, f"base turn {want} assumed done (no pose)")
+        return self.says(Status.RUNNING, f"turning base {want} (no pose: timing it)")
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and self._active:
+            self.ports.base.stop()
+            self._active = False
+            self.feedback_message = "preempted: base stopped"
+
+
+class Dwell(AttentionBehaviour):
+    """Holds for ``seconds`` (RUNNING), then SUCCESS: a fixation, a pause."""
+
+    def __init__(
+        self, seconds: float, name: str = "Dwell", namespace: str = DEFAULT_NAMESPACE
+    ) -> None:
+        super().__init__(name, namespace)
+        self.seconds = seconds
+        self._until = 0.0
+
+    def initialise(self) -> None:
+        self._until = self.now() + self.seconds
+
+    def update(self) -> Status:
+        left = self._until - self.now()
+        if left <= 0.0:
+            return self.says(Status.SUCCESS, f"held {self.seconds:.1f} s")
+        return self.says(Status.RUNNING, f"holding, {left:.1f} s left")
+
+
+class HoldStill(AttentionBehaviour):
+    """Issues no command. RUNNING forever (or SUCCESS with ``succeed``), saying why."""
+
+    def __init__(
+        self,
+        why: str,
+        name: str = "Hold still",
+        namespace: str = DEFAULT_NAMESPACE,
+        succeed: bool = False,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.why = why
+        self.result = Status.SUCCESS if succeed else Status.RUNNING
+
+    def update(self) -> Status:
+        return self.says(self.result, self.why)
+
+
+class SetStatus(AttentionBehaviour):
+    """Writes the status ``/overtAttention/mode`` will publish. Always SUCCESS."""
+
+    def __init__(
+        self, state: str, value: int, name: str | None = None, namespace: str = DEFAULT_NAMESPACE
+    ) -> None:
+        super().__init__(name or f"Status {state}/{value}", namespace)
+        self.writes("status")
+        self.status_value = AttentionStatus(state, value)
+
+    def update(self) -> Status:
+        self.set("status", self.status_value)
+        return self.says(
+            Status.SUCCESS, f"status {self.status_value.state}/{self.status_value.value}"
+        )
+
+
+class ClearGoal(AttentionBehaviour):
+    """Removes the gaze goal so the head stays where it is. Always SUCCESS."""
+
+    def __init__(
+        self, why: str, name: str = "Clear goal", namespace: str = DEFAULT_NAMESPACE
+    ) -> None:
+        super().__init__(name, namespace)
+        self.writes("goal")
+        self.why = why
+
+    def update(self) -> Status:
+        self.set("goal", None)
+        return self.says(Status.SUCCESS, self.why)

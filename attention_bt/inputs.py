@@ -1,0 +1,142 @@
+"""Topics2BB: copy fresh inputs and mode requests to the blackboard, once a tick.
+
+Only the tick thread writes the blackboard. Faces, voice, image and joints older than
+the staleness budget count as absent (``None``); the robot pose is kept whatever its
+age, because localisation may publish only when the robot moves.
+"""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from .behaviour import AttentionBehaviour
+from .blackboard import DEFAULT_NAMESPACE, ModeRequest
+from .config import AttentionConfig
+
+
+def _age(now: float, stamp: float) -> float:
+    return max(0.0, now - stamp)
+
+
+class Inputs2BB(AttentionBehaviour):
+    """Copies the newest sensor readings to the blackboard, fresh ones only.
+
+    Writes ``tick``, ``now``, ``faces``, ``voice``, ``joints``, ``pose``, ``image``.
+    Always SUCCESS; the feedback lists what is missing or stale.
+    """
+
+    def __init__(
+        self, config: AttentionConfig, name: str = "Inputs2BB", namespace: str = DEFAULT_NAMESPACE
+    ) -> None:
+        super().__init__(name, namespace)
+        self.budget = config.staleness_s
+        self.writes(
+            "tick", "now", "faces", "voice", "joints", "pose", "image", "input_ages", exclusive=True
+        )
+        self._tick = 0
+
+    def update(self) -> Status:
+        now = self.now()
+        snap = self.ports.sensors.snapshot()
+        self._tick += 1
+        self.set("tick", self._tick)
+        self.set("now", now)
+        missing: list[str] = []
+        stamps = {
+            "faces": _stamp(snap.faces),
+            "voice": _stamp(snap.voice),
+            "image": _stamp(snap.image),
+            "joints": snap.joints.stamp if snap.joints else None,
+            "pose": snap.pose.stamp if snap.pose else None,
+        }
+        self.set("input_ages", {k: None if v is None else _age(now, v) for k, v in stamps.items()})
+
+        def fresh(name: str, stamp: float | None) -> bool:
+            if stamp is None:
+                missing.append(f"no {name}")
+                return False
+            if _age(now, stamp) > self.budget:
+                missing.append(f"{name} {_age(now, stamp):.1f} s old")
+                return False
+            return True
+
+        self.set("faces", snap.faces if fresh("faces", _stamp(snap.faces)) else None)
+        self.set("voice", snap.voice if fresh("voice", _stamp(snap.voice)) else None)
+        self.set("image", snap.image if fresh("image", _stamp(snap.image)) else None)
+        joints = snap.joints.value if snap.joints and fresh("joints", snap.joints.stamp) else None
+        if snap.joints is None and "no joints" not in missing:
+            missing.append("no joints")
+        self.set("joints", joints)
+        self.set("pose", snap.pose.value if snap.pose else None)
+        if snap.pose is None:
+            missing.append("no pose")
+        if not missing:
+            return self.says(Status.SUCCESS, "all inputs fresh")
+        return self.says(Status.SUCCESS, "; ".join(missing))
+
+
+def _stamp(reading: object) -> float | None:
+    stamp = getattr(reading, "stamp", None)
+    return float(stamp) if stamp is not None else None
+
+
+class ModeRequests2BB(AttentionBehaviour):
+    """Takes the newest validated mode request from the ports and owns the ``mode`` key.
+
+    Writes ``mode`` (exclusive: the single owner). The first mode is ``initial_mode``.
+    Always SUCCESS.
+    """
+
+    def __init__(
+        self,
+        initial_mode: str = "disabled",
+        name: str = "ModeRequests2BB",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.writes("mode", exclusive=True)
+        self._mode = ModeRequest(initial_mode, 0)
+
+    def update(self) -> Status:
+        source = self.ports.modes
+        request = source.take() if source is not None else None
+        if request is not None:
+            self._mode = request
+            self.set("mode", request)
+            return self.says(Status.SUCCESS, f"new request #{request.seq}: {request.state}")
+        self.set("mode", self._mode)
+        return self.says(Status.SUCCESS, f"mode {self._mode.state} (request #{self._mode.seq})")
+
+
+class SetMode(AttentionBehaviour):
+    """For a behaviour controller that embeds the tree: asks for an attention mode.
+
+    Writes ``mode`` (the controller owns it when the tree has no mode source). Each
+    time it runs it makes a new request, so asking again restarts the mode. SUCCESS,
+    or FAILURE with the reason for an unknown state or a non-finite location.
+    """
+
+    def __init__(
+        self,
+        state: str,
+        location: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        name: str | None = None,
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name or f"Set mode {state}", namespace)
+        self.state = state
+        self.location = location
+        self.reads("mode")
+        self.writes("mode")
+
+    def update(self) -> Status:
+        from .modes import ModeRejected, validate
+
+        try:
+            mode, location = validate(self.state, *self.location)
+        except ModeRejected as err:
+            return self.says(Status.FAILURE, str(err))
+        current: ModeRequest | None = self.get("mode")
+        seq = (current.seq if current is not None else 0) + 1
+        self.set("mode", ModeRequest(mode, seq, location))
+        return self.says(Status.SUCCESS, f"asked for {mode} (request #{seq})")

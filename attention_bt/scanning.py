@@ -1,0 +1,259 @@
+"""Scanning (D5.3 sections 3.8 and 4.3): look around at what is salient, faces first.
+
+Each new camera frame becomes a spectral-residual saliency map, with faces raised.
+When a fixation ends, habituation and inhibition of return (stored in base-frame
+angles, projected into the current image) are applied, everything outside the
+scanning range is masked out, and winner-take-all picks the next place to look. The
+memory's frame counter counts camera frames processed, as in the specification.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import numpy.typing as npt
+from py_trees.common import Status
+
+from .behaviour import AttentionBehaviour
+from .blackboard import DEFAULT_NAMESPACE, CameraFrame, FaceFrame, GazeGoal
+from .blackboard import Status as AttentionStatus
+from .checks import engaged_face
+from .config import AttentionConfig, CameraSpec
+from .geometry import HeadAngles, head_to_base, pixel_to_head_array
+from .memory import AttentionMemory
+from .saliency import SpectralResidual, raise_faces, scale_to_image, winner_take_all
+
+DISCOVERY_HOLD_S = 1.0  # scanning/2 stays up this long after the person is last seen
+
+
+@dataclasses.dataclass
+class ScanMap:
+    """The newest saliency map and the frame it came from."""
+
+    saliency: npt.NDArray[np.float32]
+    camera: CameraSpec  # the configured camera at this frame's image size
+    head: HeadAngles  # joint angles when the image was taken
+    frame: int  # frames processed so far (the memory's clock)
+    seq: int  # the camera frame's sequence number
+
+
+class ScanState:
+    """What the scanning behaviours share: the saliency computer, memory, newest map."""
+
+    def __init__(self, config: AttentionConfig) -> None:
+        self.saliency = SpectralResidual()
+        self.memory = AttentionMemory.for_scanning(config)
+        self.latest: ScanMap | None = None
+        self.frames = 0
+        self.last_winner: tuple[float, float] | None = None  # image pixels, diagnostics
+
+    def reset(self) -> None:
+        self.memory.forget_all()
+        self.latest = None
+
+
+class UpdateSaliency(AttentionBehaviour):
+    """Turns each new camera frame into a saliency map with faces raised.
+
+    Reads ``image``, ``faces``, ``joints``. Always SUCCESS (scanning goes on with the
+    last map, or waits for the first image in :class:`SelectScanTarget`).
+    """
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        state: ScanState,
+        name: str = "Update saliency",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.camera = config.camera_spec()
+        self.state = state
+        self.reads("image", "faces", "joints")
+
+    def update(self) -> Status:
+        image: CameraFrame | None = self.get("image")
+        if image is None:
+            return self.says(Status.SUCCESS, "no fresh camera frame")
+        latest = self.state.latest
+        if latest is not None and latest.seq == image.seq:
+            return self.says(Status.SUCCESS, f"frame {image.seq} already mapped")
+        head = image.head or self.get("joints")
+        if head is None:
+            return self.says(Status.SUCCESS, "no joint angles for this frame: skipped")
+        try:
+            small = self.state.saliency.small(image.pixels)
+        except ValueError as err:
+            return self.says(Status.SUCCESS, f"frame {image.seq} refused: {err}")
+        h, w = image.pixels.shape[:2]
+        camera = dataclasses.replace(self.camera, width=w, height=h)
+        faces: FaceFrame | None = self.get("faces")
+        n_faces = 0
+        if faces is not None and faces.faces:
+            xy = np.array([(f.x, f.y) for f in faces.faces], dtype=np.float64)
+            small = raise_faces(small, xy, (h, w), self.config.face_saliency_boost)
+            n_faces = len(faces.faces)
+        self.state.frames += 1
+        self.state.latest = ScanMap(small, camera, head, self.state.frames, image.seq)
+        return self.says(Status.SUCCESS, f"frame {image.seq} mapped, {n_faces} faces raised")
+
+
+class SelectScanTarget(AttentionBehaviour):
+    """Picks the most salient place within the scanning range that memory allows.
+
+    Writes ``goal`` and remembers the winner. FAILURE before the first camera frame
+    (the original aborted there) or when everything in range is inhibited.
+    """
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        state: ScanState,
+        name: str = "Select scan target",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.state = state
+        self.writes("goal")
+        self._range_cache: dict[tuple[int, int, float, float, int, int], npt.NDArray[np.bool_]] = {}
+
+    def _out_of_range(self, scan: ScanMap) -> npt.NDArray[np.bool_]:
+        """Cells whose absolute direction is outside the scanning range (True = masked)."""
+        h, w = scan.saliency.shape
+        key = (
+            h,
+            w,
+            round(scan.head.yaw, 3),
+            round(scan.head.pitch, 3),
+            scan.camera.width,
+            scan.camera.height,
+        )
+        cached = self._range_cache.get(key)
+        if cached is not None:
+            return cached
+        cols = (np.arange(w) + 0.5) * (scan.camera.width / w)
+        rows = (np.arange(h) + 0.5) * (scan.camera.height / h)
+        dyaw, _ = pixel_to_head_array(
+            cols,
+            np.full_like(cols, scan.camera.height / 2),
+            scan.camera,
+            self.config.x_offset_to_head_yaw,
+        )
+        _, dpitch = pixel_to_head_array(
+            np.full_like(rows, scan.camera.width / 2),
+            rows,
+            scan.camera,
+            0.0,
+            self.config.y_offset_to_head_pitch,
+        )
+        yaw = scan.head.yaw + dyaw
+        pitch = scan.head.pitch + dpitch
+        yaw_bad = np.abs(yaw) > self.config.scan_yaw_limit
+        pitch_bad = (pitch < self.config.scan_pitch_min) | (pitch > self.config.scan_pitch_max)
+        mask = pitch_bad[:, None] | yaw_bad[None, :]
+        if len(self._range_cache) > 64:
+            self._range_cache.clear()
+        self._range_cache[key] = mask
+        return mask
+
+    def update(self) -> Status:
+        scan = self.state.latest
+        if scan is None:
+            return self.says(Status.FAILURE, "waiting for the first camera frame")
+        habituated = self.state.memory.apply_to_map(
+            scan.saliency,
+            scan.camera,
+            scan.head,
+            scan.frame,
+            yaw_offset=self.config.x_offset_to_head_yaw,
+            pitch_offset=self.config.y_offset_to_head_pitch,
+        )
+        mask = self._out_of_range(scan)
+        winner = winner_take_all(habituated, mask)
+        if winner is None:
+            return self._fallback(scan)
+        h, w = scan.saliency.shape
+        px = scale_to_image(winner, (h, w), (scan.camera.height, scan.camera.width))
+        dyaw, dpitch = pixel_to_head_array(
+            np.array([px.x]),
+            np.array([px.y]),
+            scan.camera,
+            self.config.x_offset_to_head_yaw,
+            self.config.y_offset_to_head_pitch,
+        )
+        target = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
+        self.state.memory.remember(target, scan.frame)
+        self.state.last_winner = (px.x, px.y)
+        why = (
+            f"salience {winner.value:.2f} at pixel ({px.x:.0f}, {px.y:.0f}); "
+            f"{len(self.state.memory)} places remembered"
+        )
+        self.set("goal", GazeGoal(target, why))
+        return self.says(Status.SUCCESS, why)
+
+    def _in_range(self, angles: HeadAngles) -> HeadAngles:
+        c = self.config
+        yaw = min(max(angles.yaw, -c.scan_yaw_limit), c.scan_yaw_limit)
+        pitch = min(max(angles.pitch, c.scan_pitch_min), c.scan_pitch_max)
+        return HeadAngles(yaw, pitch)
+
+    def _fallback(self, scan: ScanMap) -> Status:
+        """Nothing selectable in view: look at the least-remembered edge of the range."""
+        c = self.config
+        options = [
+            HeadAngles(y, (c.scan_pitch_min + c.scan_pitch_max) / 2)
+            for y in (-c.scan_yaw_limit, 0.0, c.scan_yaw_limit)
+        ]
+        scores = [self.state.memory.factor_at(o, scan.frame) for o in options]
+        best = max(
+            range(len(options)), key=lambda i: (scores[i], abs(options[i].yaw - scan.head.yaw))
+        )
+        if scores[best] <= 0.0:
+            return self.says(Status.FAILURE, "everything in range is inhibited: waiting")
+        target = options[best]
+        self.state.memory.remember(target, scan.frame)
+        why = f"nothing salient in view: turning to yaw {math.degrees(target.yaw):+.0f} deg"
+        self.set("goal", GazeGoal(target, why))
+        return self.says(Status.SUCCESS, why)
+
+
+class ReportDiscovery(AttentionBehaviour):
+    """Status scanning/2 while a person with mutual gaze is seen (and a moment after).
+
+    behaviorController's ``IsVisitorDiscovered`` waits for ``scanning/2``. Reads
+    ``faces``; writes ``status``. Always SUCCESS.
+    """
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Report discovery",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.within = config.engagement_distance_m
+        self.unknown = config.unknown_depth_m
+        self.reads("faces")
+        self.writes("status")
+        self._seen_at: float | None = None
+
+    def update(self) -> Status:
+        now = self.now()
+        found = engaged_face(self.get("faces"), self.within, self.unknown, mutual_gaze=True)
+        if found is not None:
+            self._seen_at = now
+            face, distance = found
+            self.set("status", AttentionStatus("scanning", 2))
+            return self.says(
+                Status.SUCCESS,
+                f"scanning/2: mutual gaze with face {face.index} at {distance:.1f} m",
+            )
+        if self._seen_at is not None and now - self._seen_at <= DISCOVERY_HOLD_S:
+            self.set("status", AttentionStatus("scanning", 2))
+            return self.says(Status.SUCCESS, "scanning/2: a person was just seen")
+        self.set("status", AttentionStatus("scanning", 1))
+        return self.says(Status.SUCCESS, "scanning/1: nobody with mutual gaze in view")

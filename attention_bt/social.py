@@ -1,0 +1,301 @@
+"""Social attention (D5.3 sections 3.6 and 4.5): choose whom to look at.
+
+Four cases, one behaviour each (the social subtree is a selector over them): faces
+and voice, faces only, voice only, nothing. Two strategies (``socialAttentionMode``):
+
+- ``saliency``: faces weighted by distance (closer is more salient; unknown depth is
+  assumed ``unknownFaceDepth``), a voice inside the camera's horizontal view at the
+  maximum weight, habituation of recent winners, winner-take-all.
+- ``random``: a random face; in case 1 the voice on every ``randomVoiceEvery``-th tick.
+
+Like a person, the robot stays with whom it looks at for ``socialFixationTime``
+seconds before choosing again, unless a voice calls from somewhere else. A voice that
+comes from the direction of a visible face makes the robot look at that face: the
+speaker. Targets are absolute (base-frame) head angles, computed with the joint
+angles at the time the image was taken.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass
+
+from py_trees.common import Status
+
+from .behaviour import AttentionBehaviour
+from .blackboard import DEFAULT_NAMESPACE, FaceFrame, GazeGoal, VoiceReading
+from .blackboard import Status as AttentionStatus
+from .checks import engaged_face
+from .config import AttentionConfig
+from .geometry import HeadAngles, head_to_base, wrap_angle
+from .memory import AttentionMemory
+from .saliency import Candidate, select_candidate, social_candidates
+
+CASES = ("faces and voice", "faces only", "voice only")
+
+
+@dataclass(frozen=True)
+class Target:
+    """A candidate in absolute angles: what the head would look at, and why."""
+
+    kind: str  # "face" or "voice"
+    index: int
+    label: str
+    angles: HeadAngles
+    why: str
+    weight: float = 1.0
+
+
+@dataclass
+class Fixation:
+    target: Target
+    until: float
+
+
+class SocialState:
+    """What the social behaviours share between ticks: fixation, memory, randomness."""
+
+    def __init__(self, config: AttentionConfig, rng: random.Random | None = None) -> None:
+        self.memory = AttentionMemory.for_social(config)
+        self.selections = 0  # the social memory's frame counter: one per choice
+        self.fixation: Fixation | None = None
+        self.rng = rng or random.Random(0)
+
+    def reset(self) -> None:
+        self.memory.forget_all()
+        self.fixation = None
+
+
+def _same_place(a: HeadAngles, b: HeadAngles, within: float) -> bool:
+    return abs(wrap_angle(a.yaw - b.yaw)) <= within and abs(a.pitch - b.pitch) <= within
+
+
+class ChooseSocialTarget(AttentionBehaviour):
+    """Chooses the person (or voice) to look at for one of the social cases.
+
+    ``case`` is one of :data:`CASES`. Writes ``goal``; reads ``faces``, ``voice``,
+    ``joints``, ``tick``. SUCCESS with the choice and its reason in the feedback
+    ("3 faces; face 2 at 1.4 m wins"); FAILURE only if the inputs it needs are gone.
+    """
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        state: SocialState,
+        case: str,
+        name: str | None = None,
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        if case not in CASES:
+            raise ValueError(f"ChooseSocialTarget: case '{case}' is not one of {CASES}")
+        super().__init__(name or f"Choose: {case}", namespace)
+        self.config = config
+        self.camera = config.camera_spec()
+        self.state = state
+        self.case = case
+        self.strategy = config.social_attention_mode
+        self.reads("faces", "voice", "joints", "tick")
+        self.writes("goal")
+
+    # -- candidates -----------------------------------------------------------------
+
+    def _targets(self) -> tuple[list[Target], Target | None]:
+        """Face targets (and in case 1 an in-view voice among them); the voice target."""
+        frame: FaceFrame | None = self.get("faces")
+        voice: VoiceReading | None = self.get("voice")
+        joints: HeadAngles | None = self.get("joints")
+        current = joints or HeadAngles(self.config.neutral_yaw, self.config.neutral_pitch)
+        faces: list[Target] = []
+        use_faces = self.case != "voice only" and frame is not None
+        voice_in_map = voice.yaw if (voice is not None and self.case == "faces and voice") else None
+        if use_faces and frame is not None:
+            head = frame.head or current
+            labels = {f.index: f.label for f in frame.faces}
+            for cand in social_candidates(
+                frame.faces,
+                voice_in_map,
+                self.camera,
+                self.config.unknown_depth_m,
+                self.config.x_offset_to_head_yaw,
+                self.config.y_offset_to_head_pitch,
+            ):
+                faces.append(self._absolute(cand, head, current, labels.get(cand.index, "")))
+        voice_target = None
+        if voice is not None and self.case != "faces only":
+            head = voice.head or current
+            yaw = wrap_angle(head.yaw + voice.yaw)
+            deg = math.degrees(voice.yaw)
+            why = f"voice at {deg:+.0f} deg"
+            voice_target = Target("voice", 0, "", HeadAngles(yaw, current.pitch), why)
+        return faces, voice_target
+
+    def _absolute(
+        self, cand: Candidate, head: HeadAngles, current: HeadAngles, label: str
+    ) -> Target:
+        if cand.kind == "voice":
+            angles = HeadAngles(wrap_angle(head.yaw + cand.yaw), current.pitch)
+            return Target("voice", 0, "", angles, cand.why, cand.weight)
+        angles = head_to_base(cand.yaw, cand.pitch, head)
+        return Target("face", cand.index, label, angles, cand.why, cand.weight)
+
+    # -- the decision ---------------------------------------------------------------
+
+    def update(self) -> Status:
+        now = self.now()
+        tick = int(self.get("tick", 0))
+        targets, voice = self._targets()
+        faces = [t for t in targets if t.kind == "face"]
+        if self.case != "voice only" and not faces:
+            return self.says(Status.FAILURE, "no usable face (outside the image or not finite)")
+        if self.case != "faces only" and voice is None:
+            return self.says(Status.FAILURE, "the voice is gone")
+
+        if self.case == "voice only":
+            assert voice is not None
+            chosen, why = voice, f"no face in view; turning to the {voice.why}"
+            return self._commit(chosen, why, now, keep=False)
+
+        kept = self._still_fixated(targets, voice, now)
+        if kept is not None:
+            left = self.state.fixation.until - now if self.state.fixation else 0.0
+            return self._commit(
+                kept, f"staying with {kept.why} ({left:.1f} s more)", now, keep=True
+            )
+
+        if self.strategy == "random":
+            chosen, why = self._random_choice(faces, voice, tick)
+        else:
+            chosen, why = self._salient_choice(targets, len(faces))
+        if chosen.kind == "voice":
+            speaker = self._speaker(faces, chosen)
+            if speaker is not None:
+                chosen, why = speaker, f"{why}; face {speaker.index} is speaking"
+        return self._commit(chosen, why, now, keep=False)
+
+    def _still_fixated(
+        self, targets: list[Target], voice: Target | None, now: float
+    ) -> Target | None:
+        fixation = self.state.fixation
+        if fixation is None or now >= fixation.until:
+            return None
+        if self.strategy == "random" and voice is not None:
+            tick = int(self.get("tick", 0))
+            if tick % self.config.random_voice_every == 0:
+                return None
+        off = abs(wrap_angle(fixation.target.angles.yaw - voice.angles.yaw)) if voice else 0.0
+        if off > self.config.voice_face_match:
+            return None  # a voice calls from elsewhere: choose again now
+        match = self.config.habituation_radius * 2.0
+        for target in targets:
+            if target.kind != fixation.target.kind:
+                continue
+            if target.kind == "face" and fixation.target.label and target.label:
+                if target.label == fixation.target.label:
+                    return target
+                continue
+            if _same_place(target.angles, fixation.target.angles, match):
+                return target
+        return None
+
+    def _random_choice(
+        self, faces: list[Target], voice: Target | None, tick: int
+    ) -> tuple[Target, str]:
+        if voice is not None and tick % self.config.random_voice_every == 0:
+            return voice, f"tick {tick} is a voice tick: {voice.why}"
+        face = self.state.rng.choice(faces)
+        return face, f"{len(faces)} faces; face {face.index} picked at random"
+
+    def _salient_choice(self, targets: list[Target], n_faces: int) -> tuple[Target, str]:
+        frame = self.state.selections
+        memory = self.state.memory
+        factors = [memory.factor_at(t.angles, frame) for t in targets]
+        cands = [
+            Candidate(
+                "face" if t.kind == "face" else "voice",
+                i,
+                t.angles.yaw,
+                t.angles.pitch,
+                t.weight,
+                t.why,
+            )
+            for i, t in enumerate(targets)
+        ]
+        winner = select_candidate(cands, factors)
+        if winner is None:  # everything habituated to zero: take the strongest anyway
+            best = max(targets, key=lambda t: t.weight)
+            return best, f"all habituated; {best.why}"
+        chosen = targets[winner.index]
+        habituated = " (others habituated)" if any(f < 1.0 for f in factors) else ""
+        plural = "s" if n_faces != 1 else ""
+        return chosen, f"{n_faces} face{plural}; {chosen.why} wins{habituated}"
+
+    def _speaker(self, faces: list[Target], voice: Target) -> Target | None:
+        close = [
+            f
+            for f in faces
+            if abs(wrap_angle(f.angles.yaw - voice.angles.yaw)) <= self.config.voice_face_match
+        ]
+        if not close:
+            return None
+        return min(close, key=lambda f: abs(wrap_angle(f.angles.yaw - voice.angles.yaw)))
+
+    def _commit(self, target: Target, why: str, now: float, keep: bool) -> Status:
+        if not keep:
+            self.state.memory.remember(target.angles, self.state.selections)
+            self.state.selections += 1
+            self.state.fixation = Fixation(target, now + self.config.social_fixation_s)
+        elif self.state.fixation is not None:
+            self.state.fixation.target = target
+        self.set("goal", GazeGoal(target.angles, why))
+        return self.says(Status.SUCCESS, why)
+
+
+class NothingToAttend(AttentionBehaviour):
+    """Case 4: no face, no voice. The head stays where it is. Writes ``goal`` (None)."""
+
+    def __init__(
+        self,
+        state: SocialState,
+        name: str = "Nothing: stay still",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.state = state
+        self.writes("goal")
+
+    def update(self) -> Status:
+        self.state.fixation = None
+        self.set("goal", None)
+        return self.says(Status.SUCCESS, "no faces and no voice: the head stays still")
+
+
+class ReportEngagement(AttentionBehaviour):
+    """Status social/2 while a person's face is within the engaged distance, else 1.
+
+    behaviorController's ``IsVisitorPresent`` waits for ``social/2``. Reads ``faces``;
+    writes ``status``. Always SUCCESS.
+    """
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Report engagement",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.within = config.social_engaged_distance_m
+        self.unknown = config.unknown_depth_m
+        self.reads("faces")
+        self.writes("status")
+
+    def update(self) -> Status:
+        found = engaged_face(self.get("faces"), self.within, self.unknown, mutual_gaze=False)
+        if found is None:
+            self.set("status", AttentionStatus("social", 1))
+            return self.says(Status.SUCCESS, f"social/1: nobody within {self.within:.1f} m")
+        face, distance = found
+        self.set("status", AttentionStatus("social", 2))
+        return self.says(
+            Status.SUCCESS, f"social/2: engaged with face {face.index} at {distance:.1f} m"
+        )

@@ -1,0 +1,45 @@
+"""The scanning subtree: saliency, habituation, inhibition of return, winner-take-all."""
+
+from __future__ import annotations
+
+import py_trees
+
+from attention_bt.actions import Dwell, LookAt
+from attention_bt.blackboard import DEFAULT_NAMESPACE
+from attention_bt.config import AttentionConfig
+from attention_bt.scanning import ReportDiscovery, ScanState, SelectScanTarget, UpdateSaliency
+
+
+def create_scanning(
+    config: AttentionConfig, namespace: str = DEFAULT_NAMESPACE
+) -> py_trees.behaviour.Behaviour:
+    """Scanning mode (D5.3 4.3)::
+
+    Scanning (sequence)
+      Report discovery      scanning/2 while someone with mutual gaze is seen
+      Update saliency       each new frame -> spectral residual map, faces raised
+      Fixation (sequence with memory)
+        Select scan target  habituation + IOR + range mask -> winner-take-all
+        Look at goal
+        Dwell               scanningFixationTime
+    """
+    ns = namespace
+    state = ScanState(config)
+    fixation = py_trees.composites.Sequence(
+        "Fixation",
+        memory=True,
+        children=[
+            SelectScanTarget(config, state, namespace=ns),
+            LookAt(config, namespace=ns, realign=False),
+            Dwell(config.scan_fixation_s, name="Fixate", namespace=ns),
+        ],
+    )
+    return py_trees.composites.Sequence(
+        "Scanning",
+        memory=False,
+        children=[
+            ReportDiscovery(config, namespace=ns),
+            UpdateSaliency(config, state, namespace=ns),
+            fixation,
+        ],
+    )
