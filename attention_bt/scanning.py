@@ -17,7 +17,7 @@ import numpy.typing as npt
 from py_trees.common import Status
 
 from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, CameraFrame, FaceFrame, GazeGoal
+from .blackboard import DEFAULT_NAMESPACE, CameraFrame, Diagnostics, FaceFrame, GazeGoal
 from .blackboard import Status as AttentionStatus
 from .checks import engaged_face
 from .config import AttentionConfig, CameraSpec
@@ -118,7 +118,7 @@ class SelectScanTarget(AttentionBehaviour):
         super().__init__(name, namespace)
         self.config = config
         self.state = state
-        self.writes("goal")
+        self.writes("goal", "diagnostics")
         self._range_cache: dict[tuple[int, int, float, float, int, int], npt.NDArray[np.bool_]] = {}
 
     def _out_of_range(self, scan: ScanMap) -> npt.NDArray[np.bool_]:
@@ -188,6 +188,17 @@ class SelectScanTarget(AttentionBehaviour):
         target = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
         self.state.memory.remember(target, scan.frame)
         self.state.last_winner = (px.x, px.y)
+        remembered = self.state.memory.mask_for_map(
+            (h, w),
+            scan.camera,
+            scan.head,
+            scan.frame,
+            yaw_offset=self.config.x_offset_to_head_yaw,
+            pitch_offset=self.config.y_offset_to_head_pitch,
+        )
+        # diagnostic mask: 1 where memory acts, 0.5 outside the scanning range
+        shown = np.where(remembered, 1.0, np.where(mask, 0.5, 0.0)).astype(np.float32)
+        self.set("diagnostics", Diagnostics(habituated, shown, (px.x, px.y)))
         why = (
             f"salience {winner.value:.2f} at pixel ({px.x:.0f}, {px.y:.0f}); "
             f"{len(self.state.memory)} places remembered"

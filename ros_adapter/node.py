@@ -1,11 +1,226 @@
-"""Placeholder entry point: reserved in pyproject until its issue lands."""
+"""The overtAttention node: the attention tree on a Pepper, wire-compatible with the
+original C++ node of cssr_system (names and md5sums in ``docs/interfaces.md``).
 
+Threading contract: subscriber callbacks only convert and cache the newest message
+under a lock (:mod:`ros_adapter.sensors`); the service only validates and queues a
+request (:mod:`ros_adapter.mode_service`); everything else, the blackboard included,
+happens on this module's tick thread at the configured rate.
+
+Run ``attention-node [--config FILE] [--platform robot|simulator]``; private
+parameters named like the configuration keys override the file
+(``attention-node _tickRate:=10 _verboseMode:=true``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
 import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from attention_bt.config import (
+    KEYS,
+    AttentionConfig,
+    ConfigError,
+    TopicMap,
+    load_config,
+    load_topics,
+)
+from attention_bt.geometry import HeadAngles
+from attention_bt.motion import minimum_jerk
+from attention_bt.ports import Ports
+
+REPO = Path(__file__).resolve().parent.parent
+DEFAULT_CONFIG = REPO / "config" / "overtAttentionConfiguration.ini"
+NODE_NAME = "overtAttention"
+TREE_TOPIC = "/overtAttention/tree"
+HEARTBEAT_S = 10.0
+SNAPSHOT_PERIOD_S = 0.2
 
 
-def main() -> int:
-    print("attention: this command is not built yet (see the open issues)", file=sys.stderr)
-    return 2
+class RosClock:
+    """The node's clock: ``rospy.get_time`` (simulated time if /use_sim_time is set)."""
+
+    def now(self) -> float:
+        import rospy
+
+        return float(rospy.get_time())
+
+
+def load_settings(
+    config_path: Path, overrides: dict[str, Any], platform: str | None
+) -> tuple[AttentionConfig, TopicMap]:
+    """The configuration (file, then ROS parameters) and the platform's topic file."""
+    known = {k: v for k, v in overrides.items() if k in KEYS}
+    if platform is not None:
+        known["platform"] = platform
+    config = load_config(config_path, known)
+    name = config.robot_topics if config.platform == "robot" else config.simulator_topics
+    topics_path = Path(name) if Path(name).is_absolute() else config_path.parent / name
+    return config, load_topics(topics_path)
+
+
+def unknown_parameters(overrides: dict[str, Any]) -> list[str]:
+    return sorted(k for k in overrides if k not in KEYS and k not in ("config", "platform"))
+
+
+class AttentionNode:
+    """Builds the ports and the tree, ticks it, publishes status and snapshots."""
+
+    def __init__(self, config: AttentionConfig, topics: TopicMap) -> None:
+        self.config = config
+        self.topics = topics
+
+    def start(self) -> None:
+        import py_trees
+        import rospy
+        from std_msgs.msg import String
+
+        from attention_bt.modes import ModeInbox
+        from trees import create_attention_tree
+
+        from .base import TwistBasePort
+        from .diagnostics import DiagnosticPublisher
+        from .head import ActionHeadPort
+        from .mode_service import ModeService, StatusPublisher
+        from .sensors import RosSensorSource
+
+        self.clock = RosClock()
+        self.inbox = ModeInbox()
+        self.sensors = RosSensorSource(self.topics, self.config, self.clock.now).start()
+        self.head = ActionHeadPort(self.topics.get("Head")).start()
+        self.base = TwistBasePort(
+            self.topics.get("Wheels"),
+            self.config.base_topic_semantics,
+            self.config.base_angular_velocity,
+        ).start()
+        self.service = ModeService(self.inbox).start()
+        self.status_pub = StatusPublisher().start()
+        self.tree_pub = rospy.Publisher(TREE_TOPIC, String, queue_size=1, latch=True)
+        self.diagnostics = DiagnosticPublisher(self.config) if self.config.verbose_mode else None
+        ports = Ports(self.head, self.base, self.sensors, self.clock, self.inbox)
+        self.root = create_attention_tree(self.config, ports)
+        self.tree = py_trees.trees.BehaviourTree(self.root)
+        self.tree.setup(timeout=5.0)
+        rospy.loginfo(
+            "%s: camera %s, %s strategy, %.0f Hz, head %s, wheels %s (%s)",
+            NODE_NAME,
+            self.config.camera,
+            self.config.social_attention_mode,
+            self.config.tick_rate_hz,
+            self.topics.get("Head"),
+            self.topics.get("Wheels"),
+            self.config.base_topic_semantics,
+        )
+
+    def run(self, stop: threading.Event) -> None:
+        import rospy
+        from std_msgs.msg import String
+
+        from trees.render import snapshot
+
+        rate = rospy.Rate(self.config.tick_rate_hz)
+        started = time.monotonic()
+        next_beat = started + HEARTBEAT_S
+        next_snapshot = 0.0
+        next_waiting = started
+        ticks = 0
+        while not rospy.is_shutdown() and not stop.is_set():
+            self.tree.tick()
+            ticks += 1
+            status = self.root_status()
+            if status is not None:
+                self.status_pub.publish(status)
+            wall = time.monotonic()
+            if wall >= next_snapshot:
+                next_snapshot = wall + SNAPSHOT_PERIOD_S
+                self.tree_pub.publish(String(data=json.dumps(snapshot(self.root))))
+                if self.diagnostics is not None:
+                    self.diagnostics.publish()
+            next_waiting = self._report_waiting(wall, next_waiting)
+            if wall >= next_beat:
+                next_beat = wall + HEARTBEAT_S
+                state = f"{status.state}/{status.value}" if status else "no status"
+                rospy.loginfo("%s: running (%d ticks, %s)", NODE_NAME, ticks, state)
+            try:
+                rate.sleep()
+            except rospy.ROSInterruptException:
+                break
+
+    def root_status(self) -> Any:
+        import py_trees
+
+        from attention_bt.blackboard import DEFAULT_NAMESPACE, key
+
+        try:
+            return py_trees.blackboard.Blackboard.get(key(DEFAULT_NAMESPACE, "status"))
+        except KeyError:
+            return None
+
+    def _report_waiting(self, wall: float, next_waiting: float) -> float:
+        """Every 2 s, say which inputs are still awaited (the sensors log each arrival)."""
+        if wall < next_waiting:
+            return next_waiting
+        return wall + 2.0 if self.sensors.log_waiting() else float("inf")
+
+    def shutdown(self) -> None:
+        """Centre the head (neutral pose), stop the base, withdraw the service."""
+        import rospy
+
+        joints = self.sensors.snapshot().joints
+        start = joints.value if joints is not None else HeadAngles(0.0, 0.0)
+        neutral = HeadAngles(self.config.neutral_yaw, self.config.neutral_pitch)
+        assert isinstance(start, HeadAngles)
+        try:
+            self.base.stop()
+            outcome = self.head.neutral(
+                minimum_jerk(start, neutral, self.config.peak_head_velocity)
+            )
+            rospy.loginfo("%s: head back to neutral (%s)", NODE_NAME, outcome.value)
+        except Exception as err:  # shutting down: report, never raise
+            rospy.logwarn("%s: could not centre the head on shutdown: %s", NODE_NAME, err)
+        self.service.shutdown()
+        self.head.shutdown()
+
+
+def main(argv: list[str] | None = None) -> int:
+    import rospy
+
+    args_in = rospy.myargv(sys.argv if argv is None else argv)[1:]
+    parser = argparse.ArgumentParser(prog="attention-node", description=__doc__.splitlines()[0])
+    parser.add_argument("--config", type=Path, default=None, help="configuration .ini file")
+    parser.add_argument("--platform", choices=("robot", "simulator"), default=None)
+    args = parser.parse_args(args_in)
+    # Our own signal handling: Ctrl-C ends the tick loop, then the head is centred
+    # while rospy can still talk, then rospy shuts down.
+    rospy.init_node(NODE_NAME, disable_signals=True)
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    params = rospy.get_param("~", {})
+    params = params if isinstance(params, dict) else {}
+    config_path = args.config or Path(params.get("config", DEFAULT_CONFIG))
+    platform = args.platform or params.get("platform")
+    try:
+        config, topics = load_settings(config_path, params, platform)
+    except ConfigError as err:
+        rospy.logfatal("%s: bad configuration: %s", NODE_NAME, err)
+        print(f"attention-node: bad configuration: {err}", file=sys.stderr)
+        return 2
+    for name in unknown_parameters(params):
+        rospy.logwarn("%s: ignoring unknown private parameter ~%s", NODE_NAME, name)
+    node = AttentionNode(config, topics)
+    node.start()
+    try:
+        node.run(stop)
+    finally:
+        node.shutdown()
+        rospy.signal_shutdown("attention node stopped")
+    return 0
 
 
 if __name__ == "__main__":

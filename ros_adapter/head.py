@@ -1,0 +1,251 @@
+"""The head as a FollowJointTrajectory action client: the ROS side of :class:`HeadPort`.
+
+One ``actionlib.SimpleActionClient`` for the node's lifetime (the original built one
+per move: 243 ms from face to goal). Nothing here blocks the tick:
+
+- :meth:`ActionHeadPort.send` publishes the goal and returns; if the action server
+  is not (yet, or no longer) there, the move is recorded as FAILED with a reason, and
+  the tree tries again later. A missing server is never a reason to exit.
+- A daemon thread watches the server's connection without blocking anyone, and logs
+  ``head action server ... available`` / ``... lost`` when that changes.
+- :meth:`status` maps actionlib's ``GoalStatus`` onto :class:`MoveStatus`;
+  :attr:`last_reason` says why, for a behaviour's ``feedback_message``.
+
+Only :meth:`neutral` blocks (up to its timeout): it is for shutdown, when the node
+sends the head to its neutral pose and waits for it to get there.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from control_msgs.msg import FollowJointTrajectoryAction
+
+from attention_bt.motion import HeadTrajectory
+from attention_bt.ports import MoveStatus
+
+from .conversions import trajectory_limit_problems, trajectory_to_goal
+
+_STATUS_NAMES = {
+    value: name
+    for name, value in vars(GoalStatus).items()
+    if name.isupper() and isinstance(value, int)
+}
+
+_TERMINAL = {
+    GoalStatus.SUCCEEDED,
+    GoalStatus.PREEMPTED,
+    GoalStatus.RECALLED,
+    GoalStatus.ABORTED,
+    GoalStatus.REJECTED,
+    GoalStatus.LOST,
+}
+
+
+def move_status(goal_status: int, cancelled: bool) -> MoveStatus:
+    """actionlib ``GoalStatus`` (as SimpleActionClient.get_state reports it) -> MoveStatus.
+
+    PENDING/ACTIVE (and PREEMPTING/RECALLING) are ACTIVE; SUCCEEDED is SUCCEEDED;
+    PREEMPTED/RECALLED are IDLE when we cancelled, else FAILED (someone else's goal
+    took the head); ABORTED, REJECTED and LOST are FAILED.
+    """
+    if goal_status == GoalStatus.SUCCEEDED:
+        return MoveStatus.SUCCEEDED
+    if goal_status in (GoalStatus.PREEMPTED, GoalStatus.RECALLED):
+        return MoveStatus.IDLE if cancelled else MoveStatus.FAILED
+    if goal_status in (GoalStatus.ABORTED, GoalStatus.REJECTED, GoalStatus.LOST):
+        return MoveStatus.FAILED
+    if cancelled:
+        return MoveStatus.IDLE
+    return MoveStatus.ACTIVE
+
+
+def server_connected(client: Any) -> bool:
+    """Whether the action server is connected, without waiting (actionlib's own test).
+
+    It is the body of ``ActionClient.wait_for_server`` without its loop: a status
+    message has arrived from a server that the goal and cancel publishers and the
+    result and feedback subscribers are all connected to. (``wait_for_server`` itself
+    cannot be used with a short timeout: its timeout runs on ROS time, which stands
+    still under ``use_sim_time`` until ``/clock`` ticks.)
+    """
+    ac = client.action_client
+    status = ac.last_status_msg
+    if not status:
+        return False
+    server_id = status._connection_header["callerid"]
+    if not (
+        ac.pub_goal.impl.has_connection(server_id) and ac.pub_cancel.impl.has_connection(server_id)
+    ):
+        return False
+    results = any(c.callerid_pub == server_id for c in ac.result_sub.impl.connections)
+    feedback = any(c.callerid_pub == server_id for c in ac.feedback_sub.impl.connections)
+    return bool(results and feedback)
+
+
+class ActionHeadPort:
+    """Implements :class:`attention_bt.ports.HeadPort` with one SimpleActionClient.
+
+    ``__init__`` takes configuration only; :meth:`start` (after ``rospy.init_node``)
+    makes the client and the watcher thread; :meth:`shutdown` stops the watcher.
+    """
+
+    def __init__(self, action: str, *, watch_period_s: float = 0.1) -> None:
+        self.action = action
+        self._watch_period = watch_period_s
+        self._lock = threading.Lock()
+        self._client: Any = None
+        self._available = False
+        self._ever_available = False
+        self._sent = False  # a goal is tracked by the client
+        self._cancelled = False
+        self._failed = False  # the last send failed before reaching the server
+        self._stop = threading.Event()
+        self._watcher: threading.Thread | None = None
+        self.last_reason = "no move sent yet"
+        self.goals_sent = 0
+
+    # --- lifecycle -----------------------------------------------------------------
+
+    def start(self) -> ActionHeadPort:
+        """Create the action client and start watching for its server; returns self."""
+        if self._client is not None:
+            return self
+        self._client = actionlib.SimpleActionClient(self.action, FollowJointTrajectoryAction)
+        self._watcher = threading.Thread(
+            target=self._watch, name=f"head-server-watch {self.action}", daemon=True
+        )
+        self._watcher.start()
+        rospy.loginfo("waiting for head action server %s (not blocking)", self.action)
+        return self
+
+    def shutdown(self) -> None:
+        """Stop the watcher thread (the client itself lives as long as the node)."""
+        self._stop.set()
+        if self._watcher is not None:
+            self._watcher.join(timeout=2.0)
+
+    @property
+    def server_available(self) -> bool:
+        with self._lock:
+            return self._available
+
+    def _watch(self) -> None:
+        while not self._stop.is_set() and not rospy.is_shutdown():
+            try:
+                up = server_connected(self._client)
+            except (AttributeError, KeyError):  # an actionlib without these internals
+                up = bool(self._client.wait_for_server(rospy.Duration(self._watch_period)))
+            with self._lock:
+                changed = up != self._available
+                self._available = up
+                again = self._ever_available
+                self._ever_available |= up
+            if changed and up:
+                rospy.loginfo(
+                    "head action server %s %savailable", self.action, "again " if again else ""
+                )
+            elif changed:
+                rospy.logwarn("head action server %s lost", self.action)
+            self._stop.wait(self._watch_period)
+
+    # --- HeadPort --------------------------------------------------------------------
+
+    def send(self, trajectory: HeadTrajectory) -> None:
+        """Send ``trajectory`` as a goal, preempting one under way. Never blocks."""
+        problems = trajectory_limit_problems(trajectory)
+        if problems:
+            rospy.logwarn(
+                "head trajectory outside the limits (clamped): %s", "; ".join(problems[:3])
+            )
+        with self._lock:
+            if self._client is None:
+                self._fail("head port not started")
+                return
+            if not self._available:
+                self._fail(f"head action server {self.action} not available")
+                return
+        goal = trajectory_to_goal(trajectory)
+        try:
+            self._client.send_goal(goal)
+        except (rospy.ROSException, OSError) as err:
+            with self._lock:
+                self._fail(f"sending the head goal failed: {err}")
+            return
+        target = trajectory.target
+        with self._lock:
+            self._sent, self._cancelled, self._failed = True, False, False
+            self.goals_sent += 1
+            self.last_reason = (
+                f"goal sent: yaw {target.yaw:+.3f}, pitch {target.pitch:+.3f} rad "
+                f"in {trajectory.duration:.2f} s ({len(trajectory.times)} points)"
+            )
+
+    def _fail(self, reason: str) -> None:
+        """Record a move that never reached the server; call with the lock held."""
+        self._failed = True
+        self.last_reason = reason
+        if self._sent and self._client is not None:
+            self._client.stop_tracking_goal()  # the old goal is not ours to track any more
+        self._sent = False
+
+    def cancel(self) -> None:
+        """Cancel the goal under way, if any (publishes the cancel; never blocks)."""
+        with self._lock:
+            if not self._sent or self._client is None:
+                self._failed = False
+                return
+            state = self._client.get_state()
+            if state in _TERMINAL:
+                return
+            try:
+                self._client.cancel_goal()
+            except (rospy.ROSException, OSError) as err:
+                self.last_reason = f"cancelling the head goal failed: {err}"
+                return
+            self._cancelled = True
+            self.last_reason = "move cancelled"
+
+    def status(self) -> MoveStatus:
+        """The state of the last move sent (non-blocking)."""
+        with self._lock:
+            if self._failed:
+                return MoveStatus.FAILED
+            if not self._sent or self._client is None:
+                return MoveStatus.IDLE
+            state = int(self._client.get_state())
+            result = move_status(state, self._cancelled)
+            if result is MoveStatus.ACTIVE and not self._available:
+                self.last_reason = f"head action server {self.action} lost during the move"
+                return MoveStatus.FAILED
+            if result is MoveStatus.FAILED or (
+                state in _TERMINAL and result is not MoveStatus.IDLE
+            ):
+                text = self._client.get_goal_status_text() or ""
+                name = _STATUS_NAMES.get(state, str(state))
+                self.last_reason = f"head goal {name}" + (f": {text}" if text else "")
+            return result
+
+    # --- shutdown --------------------------------------------------------------------
+
+    def neutral(self, trajectory: HeadTrajectory, timeout_s: float = 3.0) -> MoveStatus:
+        """Send the head to neutral and wait (wall time) up to ``timeout_s`` for it.
+
+        Blocking, for shutdown only (e.g. from ``rospy.on_shutdown``, whose hooks run
+        before rospy stops publishing). Waits for the server as long as the timeout
+        allows; returns the final (or last seen) status.
+        """
+        deadline = time.monotonic() + timeout_s
+        while not self.server_available and time.monotonic() < deadline:
+            time.sleep(0.02)
+        self.send(trajectory)
+        status = self.status()
+        while status is MoveStatus.ACTIVE and time.monotonic() < deadline:
+            time.sleep(0.02)
+            status = self.status()
+        return status

@@ -1,0 +1,297 @@
+"""Subscribers that cache the newest input: the ROS side of :class:`SensorSource`.
+
+Threading contract (as py_trees_ros): each subscriber callback only converts its
+message (:mod:`ros_adapter.conversions`) and stores the newest value under one lock;
+:meth:`RosSensorSource.snapshot` copies them out on the tick thread, which alone
+writes the blackboard. No domain logic runs in a callback.
+
+Faces and sound are subscribed as ``rospy.AnyMsg`` and decoded by the type in the
+connection header, so one subscriber accepts both the current and the older test
+driver's types (``cssr_system/face_detection_msg_file`` or
+``unit_tests/faceDetection``; ``std_msgs/Float32`` or ``Float64``), and a publisher of
+a wrong type is reported instead of being dropped silently by an md5 mismatch.
+
+Every stamp is the injected clock's time at arrival (``rospy.get_time`` on the robot).
+The head pose attached to faces, voice and images is the newest joint reading at
+their arrival, if it is within the staleness budget, else None (unknown).
+
+Problems with incoming data are logged per topic at most once per ``problem_period_s``
+(with a count of what was suppressed), never once per message.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import genpy
+import rospy
+from cssr_system.msg import face_detection_msg_file
+from geometry_msgs.msg import Pose2D as Pose2DMsg
+from sensor_msgs.msg import Image, JointState
+from std_msgs.msg import Float32, Float64
+
+from attention_bt.blackboard import CameraFrame, FaceFrame, Stamped, VoiceReading
+from attention_bt.config import AttentionConfig, CameraSpec, TopicMap
+from attention_bt.geometry import HeadAngles
+from attention_bt.ports import SensorSnapshot
+
+from . import conversions
+
+REFERENCE_FRAME_BYTES = 640 * 480 * 3
+"""One 640x480 rgb8 frame: the image subscriber's buffer holds at least two."""
+
+INPUT_KEYS = ("JointStates", "FaceDetection", "SoundLocalization", "RobotPose")
+"""Topic-file keys of the inputs besides the camera (whose key is the configured camera)."""
+
+_SOUND_TYPES: dict[str, type[Any]] = {Float32._type: Float32, Float64._type: Float64}
+
+
+class _ProblemLog:
+    """At most one warning per topic per period, saying how many were suppressed."""
+
+    def __init__(self, period_s: float, warn: Callable[[str], None]) -> None:
+        self._period = period_s
+        self._warn = warn
+        self._last: dict[str, float] = {}
+        self._suppressed: dict[str, int] = {}
+        self._once: set[str] = set()
+        self._lock = threading.Lock()
+        self.latest: dict[str, list[str]] = {}
+
+    def report(self, topic: str, problems: list[str]) -> None:
+        if not problems:
+            return
+        now = time.monotonic()
+        with self._lock:
+            self.latest[topic] = list(problems)
+            last = self._last.get(topic)
+            if last is not None and now - last < self._period:
+                self._suppressed[topic] = self._suppressed.get(topic, 0) + 1
+                return
+            self._last[topic] = now
+            suppressed = self._suppressed.pop(topic, 0)
+        more = f" (and {suppressed} more such messages)" if suppressed else ""
+        self._warn(f"{topic}: rejected or repaired input{more}: {'; '.join(problems)}")
+
+    def once(self, key: str, text: str) -> None:
+        with self._lock:
+            if key in self._once:
+                return
+            self._once.add(key)
+        self._warn(text)
+
+
+class RosSensorSource:
+    """Implements :class:`attention_bt.ports.SensorSource` with rospy subscribers.
+
+    ``__init__`` resolves the topic names (ConfigError naming the key if the topic
+    file lacks one) and touches no middleware; :meth:`start` subscribes (after
+    ``rospy.init_node``); :meth:`stop` unsubscribes.
+    """
+
+    def __init__(
+        self,
+        topics: TopicMap,
+        config: AttentionConfig,
+        clock: Callable[[], float] | None = None,
+        *,
+        problem_period_s: float = 5.0,
+    ) -> None:
+        self._camera: CameraSpec = config.camera_spec()
+        self._staleness = config.staleness_s
+        self.topic_of: dict[str, str] = {key: topics.get(key) for key in INPUT_KEYS}
+        self.topic_of[config.camera] = topics.get(config.camera)
+        self._camera_key = config.camera
+        self._clock = clock
+        self._lock = threading.Lock()
+        self._faces: FaceFrame | None = None
+        self._voice: VoiceReading | None = None
+        self._joints: Stamped | None = None
+        self._pose: Stamped | None = None
+        self._image: CameraFrame | None = None
+        self._image_seq = 0
+        self._first: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
+        self._last: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
+        self._subscribers: list[Any] = []
+        self._problems = _ProblemLog(problem_period_s, lambda text: rospy.logwarn(text))
+        self.started_at: float | None = None
+
+    # --- lifecycle -----------------------------------------------------------------
+
+    def start(self) -> RosSensorSource:
+        """Subscribe to every input; returns self. Call once, after ``rospy.init_node``."""
+        if self._subscribers:
+            return self
+        self.started_at = self._now()
+        t = self.topic_of
+        width, height = self._camera.width, self._camera.height
+        image_buffer = 2 * max(REFERENCE_FRAME_BYTES, width * height * 4) + 65536
+        self._subscribers = [
+            rospy.Subscriber(t["JointStates"], JointState, self._on_joints, queue_size=10),
+            rospy.Subscriber(t["FaceDetection"], rospy.AnyMsg, self._on_faces, queue_size=10),
+            rospy.Subscriber(t["SoundLocalization"], rospy.AnyMsg, self._on_sound, queue_size=10),
+            rospy.Subscriber(t["RobotPose"], Pose2DMsg, self._on_pose, queue_size=10),
+            rospy.Subscriber(
+                t[self._camera_key],
+                Image,
+                self._on_image,
+                queue_size=1,
+                buff_size=image_buffer,
+            ),
+        ]
+        return self
+
+    def stop(self) -> None:
+        """Unsubscribe (the cached values stay readable)."""
+        subscribers, self._subscribers = self._subscribers, []
+        for sub in subscribers:
+            sub.unregister()
+
+    # --- SensorSource ----------------------------------------------------------------
+
+    def snapshot(self) -> SensorSnapshot:
+        with self._lock:
+            return SensorSnapshot(
+                faces=self._faces,
+                voice=self._voice,
+                joints=self._joints,
+                pose=self._pose,
+                image=self._image,
+            )
+
+    # --- start-up reporting ----------------------------------------------------------
+
+    def arrivals(self) -> dict[str, float | None]:
+        """Topic -> clock time of its latest message (None: nothing yet)."""
+        with self._lock:
+            return dict(self._last)
+
+    def first_arrivals(self) -> dict[str, float | None]:
+        """Topic -> clock time of its first message (None: nothing yet)."""
+        with self._lock:
+            return dict(self._first)
+
+    def waiting_for(self) -> list[str]:
+        """Topics that have sent nothing yet, in a stable order."""
+        with self._lock:
+            return [topic for topic, t in self._first.items() if t is None]
+
+    def log_waiting(self) -> list[str]:
+        """Log ``waiting for /a, /b ...`` if anything is still silent; return those topics."""
+        missing = self.waiting_for()
+        if missing:
+            since = self._now() - (self.started_at or self._now())
+            rospy.loginfo("waiting for %s (%.1f s so far)", ", ".join(missing), since)
+        return missing
+
+    def problems(self) -> dict[str, list[str]]:
+        """Topic -> the problems of its latest rejected or repaired message."""
+        return {topic: list(p) for topic, p in self._problems.latest.items()}
+
+    # --- callbacks: convert and cache only ------------------------------------------
+
+    def _now(self) -> float:
+        clock = self._clock or rospy.get_time
+        return float(clock())
+
+    def _head_at(self, now: float) -> HeadAngles | None:
+        joints = self._joints
+        if joints is None or now - joints.stamp > self._staleness:
+            return None
+        value = joints.value
+        return value if isinstance(value, HeadAngles) else None
+
+    def _arrived(self, topic: str, now: float) -> None:
+        """Record an arrival; call with the lock held. Logs a first arrival."""
+        self._last[topic] = now
+        if self._first.get(topic) is None:
+            self._first[topic] = now
+            since = now - self.started_at if self.started_at is not None else 0.0
+            rospy.loginfo("got %s after %.1f s", topic, since)
+
+    def _decode(self, topic: str, raw: Any, classes: Iterable[type[Any]]) -> Any | None:
+        header = getattr(raw, "_connection_header", None) or {}
+        wire_type, md5 = header.get("type", "?"), header.get("md5sum", "?")
+        for cls in classes:
+            if cls._type == wire_type:
+                if cls._md5sum != md5:
+                    self._problems.report(
+                        topic, [f"type {wire_type} with md5sum {md5}, expected {cls._md5sum}"]
+                    )
+                    return None
+                try:
+                    return cls().deserialize(raw._buff)
+                except (genpy.DeserializationError, ValueError, TypeError) as err:
+                    self._problems.report(topic, [f"cannot decode {wire_type}: {err}"])
+                    return None
+        names = ", ".join(cls._type for cls in classes)
+        self._problems.report(topic, [f"unexpected type {wire_type} (expected {names})"])
+        return None
+
+    def _on_faces(self, raw: Any) -> None:
+        topic = self.topic_of["FaceDetection"]
+        msg = self._decode(topic, raw, (face_detection_msg_file, conversions.legacy_face_class()))
+        now = self._now()
+        with self._lock:
+            self._arrived(topic, now)
+            if msg is None:
+                return
+            frame, problems = conversions.faces_from_msg(msg, self._camera, now, self._head_at(now))
+            self._faces = frame
+        self._problems.report(topic, problems)
+
+    def _on_sound(self, raw: Any) -> None:
+        topic = self.topic_of["SoundLocalization"]
+        msg = self._decode(topic, raw, _SOUND_TYPES.values())
+        now = self._now()
+        with self._lock:
+            self._arrived(topic, now)
+            if msg is None:
+                return
+            voice, problems = conversions.voice_from_msg(msg.data, now, self._head_at(now))
+            if voice is not None:
+                self._voice = voice
+        self._problems.report(topic, problems)
+
+    def _on_joints(self, msg: Any) -> None:
+        topic = self.topic_of["JointStates"]
+        head = conversions.head_from_joint_state(msg)
+        now = self._now()
+        with self._lock:
+            self._arrived(topic, now)
+            if head is not None:
+                self._joints = Stamped(head, now)
+        if head is None:
+            self._problems.report(topic, [conversions.joint_state_problem(msg)])
+
+    def _on_pose(self, msg: Any) -> None:
+        topic = self.topic_of["RobotPose"]
+        pose = conversions.pose_from_msg(msg)
+        now = self._now()
+        with self._lock:
+            self._arrived(topic, now)
+            if pose is not None:
+                self._pose = Stamped(pose, now)
+        if pose is None:
+            self._problems.report(
+                topic, [f"pose ({msg.x}, {msg.y}, {msg.theta} deg) is not finite"]
+            )
+
+    def _on_image(self, msg: Any) -> None:
+        topic = self.topic_of[self._camera_key]
+        pixels, problems = conversions.image_from_msg(msg, self._camera)
+        now = self._now()
+        with self._lock:
+            self._arrived(topic, now)
+            if pixels is not None:
+                self._image_seq += 1
+                self._image = CameraFrame(pixels, now, self._image_seq, self._head_at(now))
+        size = conversions.image_size_problem(int(msg.width), int(msg.height), self._camera)
+        if pixels is not None and size is not None:
+            # A usable frame of another size: said once per size (the caller decides).
+            self._problems.once(f"{topic} {msg.width}x{msg.height}", f"{topic}: {size}")
+            problems = [p for p in problems if p != size]
+        self._problems.report(topic, problems)
