@@ -12,6 +12,6 @@ case ":${PYTHONPATH:-}:" in
 esac
 case ":${ROS_PACKAGE_PATH:-}:" in
   *":$_attention_repo/.venv/ros/share:"*) ;;
-  *) export ROS_PACKAGE_PATH="${ROS_PACKAGE_PATH:+$ROS_PACKAGE_PATH:}$_attention_repo/.venv/ros/share:/usr/share" ;;
+  *) export ROS_PACKAGE_PATH="${ROS_PACKAGE_PATH:+$ROS_PACKAGE_PATH:}$_attention_repo/.venv/ros/share:$_attention_repo:/usr/share" ;;
 esac
 unset _attention_repo
