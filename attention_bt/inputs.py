@@ -7,6 +7,8 @@ age, because localisation may publish only when the robot moves.
 
 from __future__ import annotations
 
+from typing import Any
+
 from py_trees.common import Status
 
 from .behaviour import AttentionBehaviour
@@ -128,6 +130,10 @@ class SetMode(AttentionBehaviour):
         self.location = location
         self.reads("mode")
         self.writes("mode")
+
+    def setup(self, **kwargs: Any) -> None:
+        """Nothing to get: SetMode only writes the blackboard, so a controller's tree
+        can call ``setup()`` without handing over the attention ports."""
 
     def update(self) -> Status:
         from .modes import ModeRejected, validate

@@ -94,7 +94,9 @@ class HoldLocation(AttentionBehaviour):
         if held is None or isinstance(solution, str):
             return self.says(Status.SUCCESS, "aim lost: planning again")
         moved = max(abs(solution.yaw - held.yaw), abs(solution.pitch - held.pitch))
-        if not solution.reachable or moved > self.tolerance:
+        # a clamped pitch is the best the head can do (no base turn fixes it): hold it;
+        # re-plan only if the robot moved or the point went out of the head's yaw reach
+        if solution.base_rotation != 0.0 or moved > self.tolerance:
             return self.says(
                 Status.SUCCESS, f"robot moved: aim off by {math.degrees(moved):.1f} deg"
             )

@@ -37,8 +37,10 @@ DEFAULT_WIDTH = 64  # Hou & Zhang work at 64 px width: the point of the method
 DEFAULT_BLUR_SIGMA = 2.5  # small-map pixels; Hou & Zhang's Gaussian (sigma 2.5 at 64 px)
 DEFAULT_FACE_SPREAD = 1.5  # small-map pixels: standard deviation of a face's bump
 
-_SUPPORTED_DTYPES = (np.uint8, np.uint16, np.float32)
-_TINY_POWER = np.float32(1e-30)  # keeps log() finite where the spectrum is exactly zero
+_SUPPORTED_DTYPES = "BHf"  # dtype.char of uint8, uint16, float32: what cv2 resizes as is
+_POWER_FLOOR = 1e-6  # relative to the mean non-DC power (an amplitude floor of 0.1 % rms)
+_TINY_POWER = 1e-30  # keeps log() finite for an all-zero spectrum
+_FLAT = 1e-6  # a map whose range is below this fraction of its peak is uniform
 
 
 # ----------------------------------------------------------------------------------
@@ -79,14 +81,16 @@ def to_small_grey(image: np.ndarray, width: int = DEFAULT_WIDTH, bgr: bool = Fal
     sampled at the centres of a grid twice the target size (``INTER_NEAREST_EXACT``),
     converted to grey there, and halved with ``INTER_LINEAR``, which at exactly half
     size is the mean of each 2x2 block. Every step keeps pixel centres where they
-    belong (``pyrDown`` would shift the map by a quarter of a small pixel). About
-    30 us for a VGA rgb8 frame; the small map is what the method wants anyway.
+    belong (``pyrDown`` would shift the map by a quarter of a small pixel). On
+    photographs its winners are closer to those of ``INTER_AREA`` input than a plain
+    ``INTER_LINEAR`` reduction's (see ``benchmarks/saliency.py``). About 20-60 us for a
+    VGA rgb8 frame, depending on whether the frame is in the cache.
     """
     _check_image(image)
     rows, cols = image.shape[:2]
     h, w = small_shape_for((rows, cols), width)
     img = image
-    if img.dtype not in _SUPPORTED_DTYPES:
+    if img.dtype.char not in _SUPPORTED_DTYPES:
         img = img.astype(np.float32)
     if img.ndim == 3 and img.shape[2] == 1:
         img = img[:, :, 0]
@@ -116,9 +120,14 @@ class SpectralResidual:
     ``L = log A``: ``S = G * |IDFT(exp(L - mean3x3(L)) e^{i phi})|^2``, normalised to
     [0, 1]. Because ``exp(L) e^{i phi} = F``, the recombined spectrum is simply
     ``F * exp(-mean3x3(L))``: no phase angle and no polar round trip are computed,
-    which is exact and saves most of the time. ``L`` is taken as half the log power.
+    which is exact and saves most of the time. ``L`` is taken as half the log power,
+    with the power floored at 1e-6 of its mean (non-DC) value so that exact zeros of
+    synthetic spectra stay harmless. Borders: OpenCV's default (reflect-101) for both
+    the 3x3 mean and the Gaussian; the Gaussian has ``blur_sigma`` (small-map pixels,
+    Hou & Zhang's 2.5 at 64 px) and a +-2 sigma support.
 
-    Not thread-safe (the buffers are shared); make one per thread.
+    About 45-70 us per 64x48 map on the development machine (two DFTs are 30 of
+    them). Not thread-safe (the buffers are shared); make one per thread.
     """
 
     def __init__(self, width: int = DEFAULT_WIDTH, blur_sigma: float = DEFAULT_BLUR_SIGMA) -> None:
@@ -130,6 +139,8 @@ class SpectralResidual:
         self.blur_sigma = blur_sigma
         ksize = 2 * math.ceil(2.0 * blur_sigma) + 1  # +-2 sigma: ample at this size
         self._kernel = cv2.getGaussianKernel(ksize, blur_sigma, ktype=cv2.CV_32F)
+        self._third = np.full((3, 1), 1.0 / 3.0, np.float32)  # 3x3 mean, separable,
+        self._minus_sixth = np.full((3, 1), -0.5 / 3.0, np.float32)  # times -1/2
         self._shape: tuple[int, int] | None = None
 
     def _buffers(self, shape: tuple[int, int]) -> None:
@@ -138,11 +149,10 @@ class SpectralResidual:
         h, w = shape
         self._shape = shape
         self._spec = np.empty((h, w, 2), np.float32)
+        self._squares = np.empty((h, w, 2), np.float32)
         self._power = np.empty((h, w), np.float32)
         self._scale = np.empty((h, w), np.float32)
         self._scale2 = np.empty((h, w, 2), np.float32)
-        self._back = np.empty((h, w, 2), np.float32)
-        self._sal = np.empty((h, w), np.float32)
 
     def small(self, image: np.ndarray, bgr: bool = False) -> FloatMap:
         """Saliency of a full camera frame, at the small size (see :func:`to_small_grey`)."""
@@ -159,34 +169,33 @@ class SpectralResidual:
             grey = grey.astype(np.float32)
         h, w = grey.shape
         self._buffers((h, w))
-        spec, power, scale, scale2 = self._spec, self._power, self._scale, self._scale2
-        back, sal = self._back, self._sal
+        spec, squares, power, scale, scale2 = (
+            self._spec, self._squares, self._power, self._scale, self._scale2
+        )  # fmt: skip
         cv2.dft(grey, spec, flags=cv2.DFT_COMPLEX_OUTPUT)
-        re, im = spec[:, :, 0], spec[:, :, 1]
-        np.multiply(re, re, out=power)
-        np.multiply(im, im, out=scale)
-        power += scale
-        power += _TINY_POWER
+        np.square(spec, out=squares)
+        np.add(squares[:, :, 0], squares[:, :, 1], out=power)  # |F|^2
+        # floor the power at 1e-6 of its mean over the non-DC frequencies: exact zeros
+        # of the spectrum (synthetic images) would otherwise get log = -inf and their
+        # neighbours an absurd gain; on photographs the floor changes nothing
+        ac_mean = (cv2.sumElems(power)[0] - float(power[0, 0])) / max(power.size - 1, 1)
+        power += np.float32(_POWER_FLOOR * ac_mean + _TINY_POWER)
         cv2.log(power, power)  # 2 log A
-        cv2.blur(power, (3, 3), scale)  # 2 mean3x3(log A)
-        scale *= np.float32(-0.5)
-        cv2.exp(scale, scale)  # exp(-mean3x3(log A))
+        cv2.sepFilter2D(power, cv2.CV_32F, self._third, self._minus_sixth, scale)
+        cv2.exp(scale, scale)  # exp(-mean3x3(log A)), the 3x3 mean of 2 log A times -1/2
         scale2[:, :, 0] = scale
         scale2[:, :, 1] = scale
         spec *= scale2  # = exp(log A - mean3x3(log A)) e^{i phi}
-        cv2.idft(spec, back, flags=cv2.DFT_COMPLEX_OUTPUT)
-        bre, bim = back[:, :, 0], back[:, :, 1]
-        np.multiply(bre, bre, out=sal)
-        np.multiply(bim, bim, out=scale)
-        sal += scale
+        cv2.idft(spec, squares, flags=cv2.DFT_COMPLEX_OUTPUT)
+        np.square(squares, out=squares)
+        np.add(squares[:, :, 0], squares[:, :, 1], out=power)  # |IDFT|^2
         out: FloatMap = np.asarray(
-            cv2.sepFilter2D(sal, cv2.CV_32F, self._kernel, self._kernel), dtype=np.float32
+            cv2.sepFilter2D(power, cv2.CV_32F, self._kernel, self._kernel), dtype=np.float32
         )
         lo, hi, _, _ = cv2.minMaxLoc(out)
-        if not hi > lo:
+        if not hi - lo > _FLAT * abs(hi):  # a uniform image: nothing stands out
             return np.zeros((h, w), np.float32)
-        out -= np.float32(lo)
-        out *= np.float32(1.0 / (hi - lo))
+        cv2.normalize(out, out, 0.0, 1.0, cv2.NORM_MINMAX)
         return out
 
 

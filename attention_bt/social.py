@@ -179,13 +179,16 @@ class ChooseSocialTarget(AttentionBehaviour):
         fixation = self.state.fixation
         if fixation is None or now >= fixation.until:
             return None
-        if self.strategy == "random" and voice is not None:
+        if self.strategy == "random":
+            # random turns to the voice on voice ticks only, so only they end a fixation
             tick = int(self.get("tick", 0))
-            if tick % self.config.random_voice_every == 0:
+            if voice is not None and tick % self.config.random_voice_every == 0:
                 return None
-        off = abs(wrap_angle(fixation.target.angles.yaw - voice.angles.yaw)) if voice else 0.0
-        if off > self.config.voice_face_match:
-            return None  # a voice calls from elsewhere: choose again now
+        elif voice is not None and any(t.kind == "voice" for t in targets):
+            # saliency: only a voice on the map (in view) competes; one outside is ignored
+            off = abs(wrap_angle(fixation.target.angles.yaw - voice.angles.yaw))
+            if off > self.config.voice_face_match:
+                return None  # a voice calls from elsewhere: choose again now
         match = self.config.habituation_radius * 2.0
         for target in targets:
             if target.kind != fixation.target.kind:

@@ -1,11 +1,421 @@
-"""Placeholder entry point: reserved in pyproject until its issue lands."""
+"""attention-demo: the whole attention controller against the simulated Pepper and world.
 
+It starts a ROS master if none answers at ``ROS_MASTER_URI``, the attention node, and
+for each phase the simulator with that phase's scenario; it sets the mode through the
+real ``/overtAttention/set_mode`` service and narrates what the robot does, checked
+against the simulator's ground truth:
+
+1. social: visitors arrive and talk in turn (scenarios/demo.yaml);
+2. scanning: an empty room (scenarios/nobody.yaml);
+3. seeking: someone silent behind the robot (scenarios/behind.yaml);
+4. location: a point on the left, at table height;
+5. disabled: the head centres and stays still.
+
+Live, the terminal shows the node's tree (as ``attention-watch`` does) under the
+narration. ``--headless`` prints only the narration and a summary; ``--duration S``
+fits all phases into about S seconds. Ctrl-C stops everything the demo started.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import signal
+import subprocess
 import sys
+import threading
+import time
+import xmlrpc.client
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+REPO = Path(__file__).resolve().parent.parent
+BIN = Path(sys.executable).parent
+SCENARIOS = REPO / "scenarios"
 
 
-def main() -> int:
-    print("attention: this command is not built yet (see the open issues)", file=sys.stderr)
-    return 2
+@dataclass(frozen=True)
+class Phase:
+    mode: str
+    scenario: str
+    seconds: float
+    story: str
+    location: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+PHASES = (
+    Phase(
+        "social",
+        "demo.yaml",
+        30.0,
+        "Visitors arrive and talk in turn: the robot looks at whoever speaks, and at the "
+        "others now and then.",
+    ),
+    Phase(
+        "scanning",
+        "nobody.yaml",
+        15.0,
+        "Nobody is there: the robot scans the room's salient spots, never straight back "
+        "to where it just looked.",
+    ),
+    Phase(
+        "seeking",
+        "behind.yaml",
+        40.0,
+        "Someone stands silently behind the robot: seeking sweeps the head and turns the "
+        "base until it meets their eyes.",
+    ),
+    Phase(
+        "location",
+        "nobody.yaml",
+        8.0,
+        "Look at a point 1.5 m ahead and 1 m to the left, at table height (0.8 m).",
+        (1.5, 1.0, 0.8),
+    ),
+    Phase("disabled", "nobody.yaml", 5.0, "Disabled: the head centres and stays still."),
+)
+
+
+def master_answers(uri: str) -> bool:
+    try:
+        reply: Any = xmlrpc.client.ServerProxy(uri).getPid("/attention_demo")
+    except OSError:
+        return False
+    return bool(reply[0] == 1)
+
+
+class Processes:
+    """Every process the demo started, each in its own group, stopped in reverse."""
+
+    def __init__(self, log_dir: Path) -> None:
+        self.log_dir = log_dir
+        self.procs: list[tuple[str, subprocess.Popen[bytes]]] = []
+
+    def start(self, name: str, cmd: Sequence[str]) -> subprocess.Popen[bytes]:
+        log = open(self.log_dir / f"{name}.log", "ab")  # noqa: SIM115 (kept open with the proc)
+        proc = subprocess.Popen(
+            list(cmd),
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+        self.procs.append((name, proc))
+        return proc
+
+    def stop(self, proc: subprocess.Popen[bytes], sig: int = signal.SIGINT) -> None:
+        for signum, wait in ((sig, 8.0), (signal.SIGKILL, 3.0)):
+            if proc.poll() is not None:
+                break
+            try:
+                os.killpg(proc.pid, signum)
+            except ProcessLookupError:
+                break
+            try:
+                proc.wait(wait)
+            except subprocess.TimeoutExpired:
+                continue
+        self.procs = [(n, p) for n, p in self.procs if p is not proc]
+
+    def stop_all(self) -> None:
+        for name, proc in reversed(list(self.procs)):
+            self.stop(proc, signal.SIGTERM if name == "master" else signal.SIGINT)
+
+
+@dataclass
+class Observations:
+    """What the demo hears from the node and the simulator (filled by callbacks)."""
+
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    status: tuple[str, int] | None = None
+    truth: dict[str, Any] | None = None
+    snapshot: dict[str, Any] | None = None
+
+
+def _on_looking(truth: dict[str, Any]) -> str | None:
+    """The person the camera points at (within 8 degrees), from the ground truth."""
+    best = None
+    for person in truth.get("people", []):
+        off = math.hypot(person.get("camera_yaw_deg", 180.0), person.get("camera_pitch_deg", 0.0))
+        if person.get("visible") and off <= 8.0 and (best is None or off < best[1]):
+            best = (person["id"], off)
+    return best[0] if best else None
+
+
+class Demo:
+    def __init__(self, args: argparse.Namespace) -> None:
+        self.args = args
+        self.started = time.monotonic()
+        self.lines: list[str] = []
+        self.obs = Observations()
+        self.summary: list[str] = []
+
+    # -- output --------------------------------------------------------------------
+
+    def say(self, text: str) -> None:
+        line = f"[{time.monotonic() - self.started:6.1f} s] {text}"
+        self.lines.append(line)
+        if self.args.headless:
+            print(line, flush=True)
+
+    def draw(self) -> None:
+        if self.args.headless:
+            return
+        from trees.render import render
+
+        with self.obs.lock:
+            snap = self.obs.snapshot
+        screen = ["\033[H\033[2J" + "attention-demo (Ctrl-C to stop)", *self.lines[-8:], ""]
+        if snap is not None:
+            screen.append(render(snap, colour=True))
+        print("\n".join(screen), flush=True)
+
+    # -- ROS -----------------------------------------------------------------------
+
+    def connect(self) -> None:
+        import rospy
+        from cssr_system.msg import Status
+        from std_msgs.msg import String
+
+        rospy.init_node("attention_demo", anonymous=True, disable_signals=True)
+        obs = self.obs
+
+        def on_status(msg: Any) -> None:
+            with obs.lock:
+                obs.status = (msg.state, int(msg.value))
+
+        def on_truth(msg: Any) -> None:
+            with obs.lock:
+                obs.truth = json.loads(msg.data)
+
+        def on_tree(msg: Any) -> None:
+            with obs.lock:
+                obs.snapshot = json.loads(msg.data)
+
+        rospy.Subscriber("/overtAttention/mode", Status, on_status, queue_size=10)
+        rospy.Subscriber("/attention_sim/ground_truth", String, on_truth, queue_size=1)
+        rospy.Subscriber("/overtAttention/tree", String, on_tree, queue_size=1)
+
+    def set_mode(self, phase: Phase) -> bool:
+        import rospy
+        from cssr_system.srv import setMode
+
+        rospy.wait_for_service("/overtAttention/set_mode", timeout=30)
+        reply = rospy.ServiceProxy("/overtAttention/set_mode", setMode)(phase.mode, *phase.location)
+        return int(reply.mode_set_success) == 1
+
+    # -- phases --------------------------------------------------------------------
+
+    def run_phase(self, phase: Phase, seconds: float, procs: Processes) -> None:
+        sim = procs.start(
+            f"sim-{phase.mode}",
+            [
+                str(BIN / "attention-sim"),
+                "--scenario",
+                str(SCENARIOS / phase.scenario),
+                "--seed",
+                str(self.args.seed),
+            ],
+        )
+        self._wait_truth(phase.scenario)
+        self.say(f"--- {phase.mode}: {phase.story}")
+        if not self.set_mode(phase):
+            self.say(f"the node refused {phase.mode}")
+            procs.stop(sim)
+            return
+        stats = PhaseStats(phase)
+        end = time.monotonic() + seconds
+        next_draw = 0.0
+        while time.monotonic() < end:
+            with self.obs.lock:
+                status, truth = self.obs.status, self.obs.truth
+            for event in stats.observe(status, truth):
+                self.say(event)
+            if stats.finished:
+                break
+            if time.monotonic() >= next_draw:
+                self.draw()
+                next_draw = time.monotonic() + 0.2
+            time.sleep(0.05)
+        self.summary.append(stats.summary())
+        self.say(f"{phase.mode}: {stats.summary()}")
+        procs.stop(sim)
+
+    def _wait_truth(self, scenario: str, timeout: float = 20.0) -> None:
+        with self.obs.lock:
+            self.obs.truth = None
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.obs.lock:
+                if self.obs.truth is not None:
+                    return
+            time.sleep(0.05)
+        raise RuntimeError(f"the simulator did not start with {scenario} (see its log)")
+
+
+class PhaseStats:
+    """Turns status and ground truth into narration and a one-line summary."""
+
+    def __init__(self, phase: Phase) -> None:
+        self.phase = phase
+        self.t0 = time.monotonic()
+        self.last_status: tuple[str, int] | None = None
+        self.looking: str | None = None
+        self.samples = 0
+        self.on_person = 0
+        self.directions: list[float] = []
+        self.errors: list[float] = []
+        self.goals_at_start: int | None = None
+        self.goals = 0
+        self.finished = False
+        self.outcome = ""
+
+    def observe(self, status: tuple[str, int] | None, truth: dict[str, Any] | None) -> list[str]:
+        events = []
+        if status is not None and status != self.last_status and status[0] == self.phase.mode:
+            self.last_status = status
+            events.append(f"status {status[0]}/{status[1]}")
+            if self.phase.mode == "seeking" and status[1] in (2, 3):
+                self.outcome = "found mutual gaze" if status[1] == 2 else "nobody found"
+                self.outcome += f" after {time.monotonic() - self.t0:.1f} s"
+                self.finished = True
+        if truth is None:
+            return events
+        self.samples += 1
+        who = _on_looking(truth)
+        if who is not None:
+            self.on_person += 1
+        if who != self.looking and self.phase.mode in ("social", "seeking"):
+            speaking = ", ".join(truth.get("speaking", [])) or "nobody"
+            events.append(
+                f"looking at {'person ' + who if who else 'nobody'} (speaking: {speaking})"
+            )
+        self.looking = who
+        yaw = float(truth["camera"]["world_yaw_deg"])
+        if not self.directions or min(abs(yaw - d) for d in self.directions) > 10.0:
+            self.directions.append(yaw)
+            if self.phase.mode == "scanning":
+                events.append(f"looking toward {yaw:+.0f} deg")
+        goals = int(truth.get("head_goals", {}).get("goals", 0))
+        centred = self.last_status == ("disabled", 2)
+        if centred and self.goals_at_start is None:
+            self.goals_at_start = goals
+        if self.goals_at_start is not None:
+            self.goals = goals - self.goals_at_start
+        if self.phase.mode == "location":
+            self.errors.append(self._aim_error(truth))
+        return events
+
+    def _aim_error(self, truth: dict[str, Any]) -> float:
+        import numpy as np
+
+        from attention_bt.geometry import HeadAngles, Pose2D
+        from attention_bt.kinematics import aim_error
+
+        base, head = truth["base"], truth["head"]
+        pose = Pose2D.from_wire(base["x"], base["y"], base["theta_deg"])
+        angles = HeadAngles(math.radians(head["yaw_deg"]), math.radians(head["pitch_deg"]))
+        return math.degrees(aim_error(angles, pose, np.array(self.phase.location)))
+
+    def summary(self) -> str:
+        share = self.on_person / self.samples if self.samples else 0.0
+        mode = self.phase.mode
+        if mode == "social":
+            return f"camera on a person {share:.0%} of the time"
+        if mode == "scanning":
+            return f"looked in {len(self.directions)} distinct directions"
+        if mode == "seeking":
+            return self.outcome or "search still going when the phase ended"
+        if mode == "location":
+            last = self.errors[-1] if self.errors else float("nan")
+            return f"camera ray {last:.2f} deg from the point at the end"
+        return f"{self.goals} head goals after centring"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="attention-demo", description=__doc__.splitlines()[0])
+    parser.add_argument("--headless", action="store_true", help="narration only, no live tree")
+    parser.add_argument(
+        "--duration", type=float, default=None, help="fit all phases into about this many seconds"
+    )
+    parser.add_argument(
+        "--mode",
+        choices=[p.mode for p in PHASES],
+        action="append",
+        help="run only this phase (repeatable)",
+    )
+    parser.add_argument(
+        "--scenario",
+        default=None,
+        help="scenario file for the chosen phases (default: each phase's own)",
+    )
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args(argv)
+    phases = [p for p in PHASES if not args.mode or p.mode in args.mode]
+    if args.scenario:
+        scenario = str(Path(args.scenario).resolve())
+        phases = [Phase(p.mode, scenario, p.seconds, p.story, p.location) for p in phases]
+    total = sum(p.seconds for p in phases)
+    scale = (args.duration / total) if args.duration else 1.0
+
+    os.environ.setdefault("ROS_MASTER_URI", "http://127.0.0.1:11311/")
+    os.environ.setdefault("ROS_IP", "127.0.0.1")
+    log_dir = Path(os.environ.get("ROS_LOG_DIR", Path.home() / ".ros" / "log")) / "attention-demo"
+    log_dir.mkdir(parents=True, exist_ok=True)
+    procs = Processes(log_dir)
+    demo = Demo(args)
+    stop = threading.Event()
+
+    def interrupt(*_: object) -> None:
+        stop.set()
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, interrupt)
+    signal.signal(signal.SIGTERM, interrupt)
+    code = 0
+    try:
+        uri = os.environ["ROS_MASTER_URI"]
+        if not master_answers(uri):
+            port = uri.rstrip("/").rsplit(":", 1)[-1]
+            procs.start("master", ["rosmaster", "--core", "-p", port])
+            deadline = time.monotonic() + 15
+            while not master_answers(uri):
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"could not start a ROS master at {uri}")
+                time.sleep(0.1)
+            demo.say(f"started a ROS master at {uri}")
+        else:
+            demo.say(f"using the ROS master at {uri}")
+        procs.start(
+            "node", [str(BIN / "attention-node"), "_platform:=simulator", "_seekingDwellTime:=0.8"]
+        )
+        demo.connect()
+        demo.say(f"logs in {log_dir}")
+        for phase in phases:
+            demo.run_phase(phase, max(3.0, phase.seconds * scale), procs)
+        demo.say("summary: " + "; ".join(demo.summary))
+    except KeyboardInterrupt:
+        demo.say("interrupted: stopping everything the demo started")
+        code = 130
+    except Exception as err:  # report, clean up, and exit non-zero
+        demo.say(f"demo failed: {err}")
+        code = 1
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        procs.stop_all()
+        try:
+            import rospy
+
+            rospy.signal_shutdown("demo over")
+        except Exception:
+            pass
+    if not args.headless:
+        print("\n".join(demo.lines[-20:]))
+    return code
 
 
 if __name__ == "__main__":

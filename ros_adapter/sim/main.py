@@ -1,11 +1,166 @@
-"""Placeholder entry point: reserved in pyproject until its issue lands."""
+"""``attention-sim``: the simulated Pepper and world as a ROS node.
 
+    attention-sim --scenario scenarios/one_person.yaml [--camera RealSenseCamera]
+        [--topics config/simulatorTopics.dat] [--base-semantics moveto|velocity]
+        [--camera-rate 10] [--sound-noise 10] [--log FILE] [--seed N]
+        [--truth-topic /attention_sim/ground_truth]
+
+Runs until Ctrl-C (SIGINT) or SIGTERM and then exits 0. A missing or malformed
+scenario or topics file exits 2 with a message naming the file and the field. Relative
+paths are tried from the working directory first, then from the repository root.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import signal
 import sys
+from collections.abc import Sequence
+from pathlib import Path
+from types import FrameType
+
+from attention_bt.config import CAMERA_NAMES, ConfigError, TopicMap, load_topics
+from ros_adapter.sim import GROUND_TRUTH_TOPIC
+from ros_adapter.sim.base import SEMANTICS
+from ros_adapter.sim.world import Scenario, ScenarioError, load_scenario
+
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_TOPICS = "config/simulatorTopics.dat"
 
 
-def main() -> int:
-    print("attention: this command is not built yet (see the open issues)", file=sys.stderr)
-    return 2
+def _resolve(path: str) -> Path:
+    candidate = Path(path)
+    if candidate.is_absolute() or candidate.exists():
+        return candidate
+    in_repo = REPO / candidate
+    return in_repo if in_repo.exists() else candidate
+
+
+def _rate(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and 0.0 < value <= 60.0):
+        raise argparse.ArgumentTypeError(f"expected a rate in Hz between 0 and 60, got {text}")
+    return value
+
+
+def _noise(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and value >= 0.0):
+        raise argparse.ArgumentTypeError(f"expected degrees >= 0, got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="attention-sim",
+        description="Simulated Pepper (head, base, camera, face and sound detection) "
+        "in a scripted world, for the attention controller.",
+    )
+    parser.add_argument("--scenario", required=True, help="scenario YAML file")
+    parser.add_argument(
+        "--camera",
+        default="RealSenseCamera",
+        choices=CAMERA_NAMES,
+        help="camera whose topic, size and field of view are simulated (default %(default)s)",
+    )
+    parser.add_argument(
+        "--topics", default=DEFAULT_TOPICS, help="topics file (default %(default)s)"
+    )
+    parser.add_argument(
+        "--base-semantics",
+        default="moveto",
+        choices=SEMANTICS,
+        help="meaning of the Wheels Twist's angular.z: relative angle (moveto) or rad/s "
+        "(velocity) (default %(default)s)",
+    )
+    parser.add_argument(
+        "--camera-rate",
+        type=_rate,
+        default=10.0,
+        help="frames and face detections per second (default %(default)s)",
+    )
+    parser.add_argument(
+        "--sound-noise",
+        type=_noise,
+        default=10.0,
+        help="standard deviation of the sound direction noise, degrees (default %(default)s)",
+    )
+    parser.add_argument("--log", default=None, help="append the ground truth as JSON lines")
+    parser.add_argument(
+        "--truth-topic",
+        default=GROUND_TRUTH_TOPIC,
+        help="topic of the ground truth JSON (default %(default)s)",
+    )
+    parser.add_argument(
+        "--seed", type=int, default=None, help="random seed (default: the scenario's)"
+    )
+    return parser
+
+
+def load_inputs(scenario_path: str, topics_path: str) -> tuple[Scenario, TopicMap]:
+    """Scenario and topics, or ScenarioError / ConfigError naming the file and field."""
+    scenario = load_scenario(_resolve(scenario_path))
+    topics = load_topics(_resolve(topics_path))
+    return scenario, topics
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    raw = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args([a for a in raw if ":=" not in a])  # ROS remaps pass
+    try:
+        scenario, topics = load_inputs(args.scenario, args.topics)
+        needed = (
+            "Head",
+            "Wheels",
+            "RobotPose",
+            "JointStates",
+            "FaceDetection",
+            "SoundLocalization",
+            args.camera,
+        )
+        for key in needed:
+            topics.get(key)
+        if not args.truth_topic.startswith("/"):
+            raise ConfigError("--truth-topic", "truth-topic", args.truth_topic, "not absolute")
+    except (ScenarioError, ConfigError) as err:
+        print(f"attention-sim: error: {err}", file=sys.stderr)
+        return 2
+
+    import rospy
+
+    from ros_adapter.sim.node import SimNode, SimOptions
+
+    options = SimOptions(
+        camera=args.camera,
+        base_semantics=args.base_semantics,
+        camera_rate=args.camera_rate,
+        sound_noise_deg=args.sound_noise,
+        seed=args.seed,
+        log_path=args.log,
+        truth_topic=args.truth_topic,
+    )
+    rospy.init_node("attention_sim", disable_signals=True)
+    node = SimNode(scenario, topics, options)
+
+    def _shutdown(signum: int, frame: FrameType | None) -> None:
+        node.stop()
+
+    signal.signal(signal.SIGINT, _shutdown)
+    signal.signal(signal.SIGTERM, _shutdown)
+    node.start()
+    print(
+        f"attention-sim ready: scenario '{scenario.name}' ({len(scenario.people)} people), "
+        f"camera {args.camera} on {topics.get(args.camera)} at {args.camera_rate:g} Hz, "
+        f"base {args.base_semantics} on {topics.get('Wheels')}",
+        flush=True,
+    )
+    try:
+        node.run()
+    finally:
+        rospy.signal_shutdown("attention-sim stopped")
+    print("attention-sim stopped", flush=True)
+    return 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,290 @@
+"""Kinematic model of Pepper's head executing joint trajectories (ROS-free).
+
+What a FollowJointTrajectory action server does with a goal, without the middleware:
+validate it (joint names, finite values, increasing times, position limits), then
+follow it over its ``time_from_start`` — linear interpolation between points, starting
+from where the head is when the goal starts — with each joint rate-limited to its
+velocity limit (:data:`attention_bt.limits.PEPPER_HEAD`: HeadYaw 7.34, HeadPitch 9.23
+rad/s). The model never leaves the joint ranges.
+
+Ground truth the model keeps, for the simulator's log:
+
+- ``limit_violations``: goals refused because a position lies outside the range.
+- ``velocity_violations``: accepted goals that ask for more than a joint's velocity
+  limit (a segment's ``|dq|/dt``, the jump from the current position to the first
+  point included, or a declared point velocity). Such a goal still runs, rate-limited.
+- ``rate_limited_steps``: steps in which the rate limit held a joint back.
+- ``invalid_goals``: every refused goal (limits, joint names, shapes, times, NaN).
+
+Angles in radians, time in seconds; HeadYaw positive LEFT, HeadPitch positive DOWN.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from attention_bt.geometry import HeadAngles
+from attention_bt.limits import PEPPER_HEAD, JointLimits
+
+JOINTS: tuple[str, str] = ("HeadYaw", "HeadPitch")
+"""The joints the model has, in the order it reports them."""
+
+POSITION_TOLERANCE = 1e-6
+"""Radians a goal position may lie beyond a limit (float round-off) and still count."""
+
+VELOCITY_TOLERANCE = 1e-3
+"""Relative excess over a velocity limit tolerated before it counts as a violation."""
+
+
+@dataclass(frozen=True)
+class TrajectoryPoint:
+    """One point of a goal: seconds from the goal's start, positions in goal joint order."""
+
+    time_from_start: float
+    positions: tuple[float, ...]
+    velocities: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class TrajectoryGoal:
+    """A FollowJointTrajectory goal without the middleware."""
+
+    joint_names: tuple[str, ...]
+    points: tuple[TrajectoryPoint, ...]
+
+
+@dataclass(frozen=True)
+class GoalCheck:
+    """Result of :meth:`HeadModel.check`: ``ok`` or why not.
+
+    ``limit_violation``: a position outside the joint range; ``velocity_violation``: the
+    goal asks for more speed than a joint has (the goal is still valid).
+    """
+
+    ok: bool
+    reason: str = ""
+    limit_violation: bool = False
+    velocity_violation: bool = False
+
+
+@dataclass
+class _Plan:
+    """An accepted goal in model form: knots per joint, times from its start."""
+
+    times: list[float]
+    yaw: list[float]
+    pitch: list[float]
+    elapsed: float = 0.0
+
+
+@dataclass
+class HeadCounters:
+    """Counts since start (see the module docstring)."""
+
+    goals: int = 0
+    succeeded: int = 0
+    preempted: int = 0
+    invalid_goals: int = 0
+    limit_violations: int = 0
+    velocity_violations: int = 0
+    rate_limited_steps: int = 0
+    last_violation: str = ""
+
+    def as_dict(self) -> dict[str, object]:
+        return dict(self.__dict__)
+
+
+@dataclass
+class HeadModel:
+    """The head's joints, one goal at a time. Not thread-safe: the caller locks."""
+
+    limits: JointLimits = PEPPER_HEAD
+    yaw: float = 0.0
+    pitch: float = -0.2
+    yaw_velocity: float = 0.0
+    pitch_velocity: float = 0.0
+    counters: HeadCounters = field(default_factory=HeadCounters)
+    _plan: _Plan | None = None
+
+    def __post_init__(self) -> None:
+        self.yaw = min(max(self.yaw, self.limits.yaw_min), self.limits.yaw_max)
+        self.pitch = min(max(self.pitch, self.limits.pitch_min), self.limits.pitch_max)
+
+    @property
+    def angles(self) -> HeadAngles:
+        return HeadAngles(self.yaw, self.pitch)
+
+    @property
+    def busy(self) -> bool:
+        """True while a goal is being executed."""
+        return self._plan is not None
+
+    # --- goals ---------------------------------------------------------------------
+
+    def check(self, goal: TrajectoryGoal) -> GoalCheck:
+        """Validate ``goal`` against the joints, the ranges and the velocity limits."""
+        names = goal.joint_names
+        unknown = [n for n in names if n not in JOINTS]
+        if unknown or not names:
+            return GoalCheck(False, f"unknown joints {unknown} (expected a subset of {JOINTS})")
+        if len(set(names)) != len(names):
+            return GoalCheck(False, f"joint names repeated: {list(names)}")
+        lim = self.limits
+        ranges = {
+            "HeadYaw": (lim.yaw_min, lim.yaw_max),
+            "HeadPitch": (lim.pitch_min, lim.pitch_max),
+        }
+        vmax = {"HeadYaw": lim.yaw_velocity, "HeadPitch": lim.pitch_velocity}
+        current = {"HeadYaw": self.yaw, "HeadPitch": self.pitch}
+        previous_t = 0.0
+        previous = [current[n] for n in names]
+        too_fast: list[str] = []
+        for k, point in enumerate(goal.points):
+            t = point.time_from_start
+            if len(point.positions) != len(names):
+                return GoalCheck(
+                    False, f"point {k} has {len(point.positions)} positions for {len(names)} joints"
+                )
+            if point.velocities and len(point.velocities) != len(names):
+                return GoalCheck(
+                    False,
+                    f"point {k} has {len(point.velocities)} velocities for {len(names)} joints",
+                )
+            values = (t, *point.positions, *point.velocities)
+            if not all(math.isfinite(v) for v in values):
+                return GoalCheck(False, f"point {k} holds a non-finite value")
+            if t < previous_t or (k > 0 and t <= previous_t):
+                return GoalCheck(False, f"point {k}: time_from_start {t:g} s does not increase")
+            for j, name in enumerate(names):
+                q = point.positions[j]
+                low, high = ranges[name]
+                if not low - POSITION_TOLERANCE <= q <= high + POSITION_TOLERANCE:
+                    return GoalCheck(
+                        False,
+                        f"point {k}: {name} = {q:.4f} rad outside [{low:.4f}, {high:.4f}]",
+                        limit_violation=True,
+                    )
+                limit = vmax[name] * (1.0 + VELOCITY_TOLERANCE)
+                dt = t - previous_t
+                dq = abs(q - previous[j])
+                asked = dq / dt if dt > 0.0 else (math.inf if dq > POSITION_TOLERANCE else 0.0)
+                if asked > limit:
+                    too_fast.append(f"point {k}: {name} needs {asked:.2f} rad/s > {vmax[name]}")
+                if point.velocities and abs(point.velocities[j]) > limit:
+                    too_fast.append(
+                        f"point {k}: {name} velocity {point.velocities[j]:.2f} rad/s > {vmax[name]}"
+                    )
+            previous_t = t
+            previous = list(point.positions)
+        if too_fast:
+            return GoalCheck(True, "; ".join(too_fast[:3]), velocity_violation=True)
+        return GoalCheck(True)
+
+    def start(self, goal: TrajectoryGoal) -> GoalCheck:
+        """Check ``goal`` and, if valid, replace any running goal with it (preemption).
+
+        Counts the goal, and any limit or velocity violation, in :attr:`counters`.
+        """
+        check = self.check(goal)
+        c = self.counters
+        c.goals += 1
+        if not check.ok:
+            c.invalid_goals += 1
+            if check.limit_violation:
+                c.limit_violations += 1
+                c.last_violation = check.reason
+            return check
+        if self._plan is not None:
+            c.preempted += 1
+        if check.velocity_violation:
+            c.velocity_violations += 1
+            c.last_violation = check.reason
+        times = [0.0]
+        yaw = [self.yaw]
+        pitch = [self.pitch]
+        names = goal.joint_names
+        for point in goal.points:
+            pos = dict(zip(names, point.positions, strict=True))
+            times.append(point.time_from_start)
+            yaw.append(pos.get("HeadYaw", yaw[-1]))
+            pitch.append(pos.get("HeadPitch", pitch[-1]))
+        self._plan = _Plan(times, yaw, pitch)
+        return check
+
+    def stop(self) -> None:
+        """Abandon the running goal (cancel or preemption): the head holds where it is."""
+        if self._plan is not None:
+            self.counters.preempted += 1
+        self._plan = None
+        self.yaw_velocity = self.pitch_velocity = 0.0
+
+    # --- time ------------------------------------------------------------------------
+
+    def desired(self) -> HeadAngles:
+        """Where the running goal wants the joints now (the current angles if idle)."""
+        plan = self._plan
+        if plan is None:
+            return self.angles
+        return HeadAngles(
+            _interp(plan.elapsed, plan.times, plan.yaw),
+            _interp(plan.elapsed, plan.times, plan.pitch),
+        )
+
+    def step(self, dt: float) -> bool:
+        """Advance ``dt`` seconds; True if the running goal finished during this step.
+
+        A goal finishes when its time is over and both joints are at its last point.
+        """
+        if not (math.isfinite(dt) and dt >= 0.0):
+            raise ValueError(f"HeadModel.step: dt {dt!r} must be finite and >= 0")
+        plan = self._plan
+        if plan is None:
+            self.yaw_velocity = self.pitch_velocity = 0.0
+            return False
+        plan.elapsed += dt
+        want = self.desired()
+        lim = self.limits
+        new_yaw, held_yaw = _approach(self.yaw, want.yaw, lim.yaw_velocity * dt)
+        new_pitch, held_pitch = _approach(self.pitch, want.pitch, lim.pitch_velocity * dt)
+        new_yaw = min(max(new_yaw, lim.yaw_min), lim.yaw_max)
+        new_pitch = min(max(new_pitch, lim.pitch_min), lim.pitch_max)
+        if held_yaw or held_pitch:
+            self.counters.rate_limited_steps += 1
+        if dt > 0.0:
+            self.yaw_velocity = (new_yaw - self.yaw) / dt
+            self.pitch_velocity = (new_pitch - self.pitch) / dt
+        self.yaw, self.pitch = new_yaw, new_pitch
+        end_yaw, end_pitch = plan.yaw[-1], plan.pitch[-1]
+        if (
+            plan.elapsed >= plan.times[-1]
+            and abs(self.yaw - end_yaw) <= POSITION_TOLERANCE
+            and abs(self.pitch - end_pitch) <= POSITION_TOLERANCE
+        ):
+            self._plan = None
+            self.counters.succeeded += 1
+            self.yaw_velocity = self.pitch_velocity = 0.0
+            return True
+        return False
+
+
+def _interp(t: float, times: Sequence[float], values: Sequence[float]) -> float:
+    if t <= times[0]:
+        return values[0]
+    for k in range(1, len(times)):
+        if t <= times[k]:
+            t0, t1 = times[k - 1], times[k]
+            if t1 <= t0:
+                return values[k]
+            f = (t - t0) / (t1 - t0)
+            return values[k - 1] + f * (values[k] - values[k - 1])
+    return values[-1]
+
+
+def _approach(current: float, target: float, max_step: float) -> tuple[float, bool]:
+    """Move toward ``target`` by at most ``max_step``; True if the limit held it back."""
+    delta = target - current
+    if abs(delta) <= max_step + 1e-12:
+        return target, False
+    return current + math.copysign(max_step, delta), True

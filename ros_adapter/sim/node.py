@@ -1,0 +1,371 @@
+"""The simulator's ROS node: the ROS-free models wired to topics and an action server.
+
+One loop thread at 50 Hz steps the head and base models and publishes, each at its
+own rate: ``/joint_states`` (50 Hz), the pose (20 Hz), face detections and camera
+frames (camera rate, 10 Hz by default; frames only while someone subscribes), the
+sound direction (5 Hz while someone speaks) and the ground truth (10 Hz, also as JSON
+lines to ``log_path``). Subscriber and action callbacks only hand their message to the
+models under one lock.
+
+Threading contract: ``self._lock`` guards the head and base models. The action
+server's callbacks run holding actionlib's own locks and then take ``self._lock``;
+the loop takes actionlib's locks before ``self._lock`` when it finishes a goal, so the
+order is always actionlib first.
+
+Topics (keys of the topics file): Head (action server), Wheels (Twist in), RobotPose,
+JointStates, FaceDetection, SoundLocalization, and the camera's key for frames; plus
+the ground truth, ``/attention_sim/ground_truth`` by default (std_msgs/String, JSON).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+import actionlib
+import numpy as np
+import numpy.typing as npt
+import rospy
+from control_msgs.msg import (
+    FollowJointTrajectoryAction,
+    FollowJointTrajectoryFeedback,
+    FollowJointTrajectoryResult,
+)
+from cssr_system.msg import face_detection_msg_file
+from geometry_msgs.msg import Point, Pose2D, Twist
+from sensor_msgs.msg import Image, JointState
+from std_msgs.msg import Float32, String
+from trajectory_msgs.msg import JointTrajectoryPoint
+
+from attention_bt.config import AttentionConfig, TopicMap
+from ros_adapter.sim import GROUND_TRUTH_TOPIC
+from ros_adapter.sim.base import BaseModel
+from ros_adapter.sim.camera import Panorama, SimCamera
+from ros_adapter.sim.head import JOINTS, HeadModel, TrajectoryGoal, TrajectoryPoint
+from ros_adapter.sim.world import PersonView, Scenario, World, ground_truth, visible_faces
+
+TICK_HZ = 50.0
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    """What ``attention-sim`` is asked for on its command line."""
+
+    camera: str = "RealSenseCamera"
+    base_semantics: str = "moveto"
+    camera_rate: float = 10.0
+    sound_rate: float = 5.0
+    sound_noise_deg: float = 10.0
+    joint_state_rate: float = 50.0
+    pose_rate: float = 20.0
+    truth_rate: float = 10.0
+    seed: int | None = None
+    log_path: str | None = None
+    truth_topic: str = GROUND_TRUTH_TOPIC
+
+
+def image_msg(frame: npt.NDArray[np.uint8], stamp: Any, frame_id: str) -> Any:
+    """An H x W x 3 uint8 RGB array as sensor_msgs/Image (``tobytes``, not numpy_msg)."""
+    msg = Image()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.height, msg.width = int(frame.shape[0]), int(frame.shape[1])
+    msg.encoding = "rgb8"
+    msg.is_bigendian = 0
+    msg.step = msg.width * 3
+    msg.data = np.ascontiguousarray(frame).tobytes()
+    return msg
+
+
+def faces_msg(faces: list[PersonView]) -> Any:
+    """The face detector's message for the visible faces (empty arrays when none)."""
+    msg = face_detection_msg_file()
+    msg.face_label_id = [v.person.id for v in faces]
+    msg.centroids = [Point(x=v.x_px, y=v.y_px, z=v.distance) for v in faces]
+    msg.width = [v.width_px for v in faces]
+    msg.height = [v.height_px for v in faces]
+    msg.mutualGaze = [v.mutual_gaze for v in faces]
+    return msg
+
+
+def goal_from_msg(goal: Any) -> TrajectoryGoal:
+    """A FollowJointTrajectoryGoal in model form (times in seconds)."""
+    traj = goal.trajectory
+    points = tuple(
+        TrajectoryPoint(
+            time_from_start=float(p.time_from_start.to_sec()),
+            positions=tuple(float(v) for v in p.positions),
+            velocities=tuple(float(v) for v in p.velocities),
+        )
+        for p in traj.points
+    )
+    return TrajectoryGoal(tuple(str(n) for n in traj.joint_names), points)
+
+
+class _Every:
+    """Due once per ``period`` seconds of the loop clock; skips rather than bursts."""
+
+    def __init__(self, rate_hz: float, now: float) -> None:
+        self.period = 1.0 / rate_hz
+        self.next = now
+
+    def due(self, now: float) -> bool:
+        if now + 1e-4 < self.next:
+            return False
+        self.next += self.period
+        if self.next < now:
+            self.next = now + self.period
+        return True
+
+
+class SimNode:
+    """The simulated Pepper and world on a ROS graph. ``run()`` blocks until stopped."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        topics: TopicMap,
+        options: SimOptions,
+        *,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.scenario = scenario
+        self.topics = topics
+        self.options = options
+        self._clock = clock
+        self.camera_spec = AttentionConfig().camera_spec(options.camera)
+        self.world = World(
+            scenario, self.camera_spec, seed=options.seed, sound_noise_deg=options.sound_noise_deg
+        )
+        head0 = scenario.initial_head
+        self.head = HeadModel(yaw=head0.yaw, pitch=head0.pitch)
+        self.base = BaseModel.at(scenario.initial_pose, options.base_semantics)
+        self.camera = SimCamera(self.camera_spec, Panorama())
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._goal_generation = 0
+        self._goal_active = False
+        self._log: IO[str] | None = None
+        self._last_warned = (0, 0)
+        self._frames = 0
+
+    # --- wiring ------------------------------------------------------------------------
+
+    def start(self) -> None:
+        """Publishers, subscribers and the action server (after ``rospy.init_node``)."""
+        t = self.topics
+        self.pub_joints = rospy.Publisher(t.get("JointStates"), JointState, queue_size=10)
+        self.pub_pose = rospy.Publisher(t.get("RobotPose"), Pose2D, queue_size=10)
+        self.pub_faces = rospy.Publisher(
+            t.get("FaceDetection"), face_detection_msg_file, queue_size=10
+        )
+        self.pub_sound = rospy.Publisher(t.get("SoundLocalization"), Float32, queue_size=10)
+        self.pub_image = rospy.Publisher(t.get(self.options.camera), Image, queue_size=1)
+        self.pub_truth = rospy.Publisher(self.options.truth_topic, String, queue_size=10)
+        self.sub_wheels = rospy.Subscriber(t.get("Wheels"), Twist, self._on_twist, queue_size=10)
+        self.server = actionlib.SimpleActionServer(
+            t.get("Head"), FollowJointTrajectoryAction, auto_start=False
+        )
+        self.server.register_goal_callback(self._on_goal)
+        self.server.register_preempt_callback(self._on_preempt)
+        self.server.start()
+        if self.options.log_path:
+            path = Path(self.options.log_path)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self._log = path.open("a", encoding="utf-8")
+
+    def stop(self) -> None:
+        self._stop.set()
+
+    # --- callbacks ---------------------------------------------------------------------
+
+    def _on_twist(self, msg: Any) -> None:
+        with self._lock:
+            ok = self.base.command(float(msg.angular.z))
+        if not ok:
+            rospy.logwarn_throttle(5.0, f"attention-sim: ignored Twist angular.z={msg.angular.z}")
+
+    def _on_goal(self) -> None:
+        """A new goal (actionlib's locks held): accept it, preempting the running one."""
+        goal_msg = self.server.accept_new_goal()
+        if goal_msg is None:
+            return
+        goal = goal_from_msg(goal_msg)
+        with self._lock:
+            check = self.head.start(goal)
+            if not check.ok:
+                self.head.stop()
+                self._goal_active = False
+            else:
+                self._goal_generation += 1
+                self._goal_active = True
+        if not check.ok:
+            rospy.logwarn(f"attention-sim: head goal refused: {check.reason}")
+            result = FollowJointTrajectoryResult(
+                error_code=FollowJointTrajectoryResult.INVALID_GOAL, error_string=check.reason
+            )
+            self.server.set_aborted(result, check.reason)
+            return
+        if check.velocity_violation:
+            rospy.logwarn(f"attention-sim: head goal too fast, rate-limited: {check.reason}")
+        if self.server.is_preempt_requested():  # cancelled before we got to it
+            self._on_preempt()
+
+    def _on_preempt(self) -> None:
+        """Cancel of the running goal, or a new goal on its way (then _on_goal follows)."""
+        if self.server.is_new_goal_available():
+            return
+        with self._lock:
+            self.head.stop()
+            self._goal_active = False
+        result = FollowJointTrajectoryResult(error_code=0, error_string="cancelled")
+        self.server.set_preempted(result, "cancelled")
+
+    def _finish_goal(self, generation: int) -> None:
+        # Lock order: actionlib's locks, then ours (as in the callbacks).
+        with self.server.action_server.lock, self.server.lock, self._lock:
+            if not self._goal_active or generation != self._goal_generation:
+                return
+            self._goal_active = False
+            if self.server.is_active():
+                self.server.set_succeeded(
+                    FollowJointTrajectoryResult(error_code=0, error_string="reached")
+                )
+
+    # --- the loop ----------------------------------------------------------------------
+
+    def run(self) -> None:
+        """Step and publish until :meth:`stop` or ROS shutdown."""
+        o = self.options
+        t0 = self._clock()
+        last = t0
+        every = {
+            "joints": _Every(o.joint_state_rate, t0),
+            "pose": _Every(o.pose_rate, t0),
+            "camera": _Every(o.camera_rate, t0),
+            "sound": _Every(o.sound_rate, t0),
+            "truth": _Every(o.truth_rate, t0),
+            "feedback": _Every(10.0, t0),
+        }
+        period = 1.0 / max(TICK_HZ, o.camera_rate)
+        next_tick = t0
+        try:
+            while not self._stop.is_set() and not rospy.is_shutdown():
+                now = self._clock()
+                self._tick(now - t0, now - last, now, every)
+                last = now
+                next_tick += period
+                if next_tick < now:
+                    next_tick = now + period
+                self._stop.wait(max(0.0, next_tick - self._clock()))
+        finally:
+            if self._log is not None:
+                self._log.close()
+                self._log = None
+
+    def _tick(self, t: float, dt: float, now: float, every: dict[str, _Every]) -> None:
+        with self._lock:
+            finished = self.head.step(dt)
+            generation = self._goal_generation
+            self.base.step(dt)
+            head = self.head.angles
+            velocities = (self.head.yaw_velocity, self.head.pitch_velocity)
+            pose = self.base.pose
+            desired = self.head.desired()
+            goal_active = self._goal_active
+        if finished:
+            self._finish_goal(generation)
+        stamp = rospy.Time.now()
+        if every["joints"].due(now):
+            self.pub_joints.publish(
+                JointState(
+                    name=list(JOINTS),
+                    position=[head.yaw, head.pitch],
+                    velocity=list(velocities),
+                    header=_header(stamp, "base_link"),
+                )
+            )
+        if every["pose"].due(now):
+            theta = math.degrees(pose.theta)
+            self.pub_pose.publish(Pose2D(x=pose.x, y=pose.y, theta=theta))
+        if goal_active and not finished and every["feedback"].due(now):
+            self._feedback(stamp, head, desired)
+        camera_due = every["camera"].due(now)
+        sound_due = every["sound"].due(now)
+        truth_due = every["truth"].due(now)
+        if not (camera_due or sound_due or truth_due):
+            return
+        views = self.world.observe(t, head, pose)
+        if camera_due:
+            self.pub_faces.publish(faces_msg(visible_faces(views)))
+            if self.pub_image.get_num_connections() > 0:
+                world_yaw = pose.theta + head.yaw
+                frame = self.camera.render(world_yaw, head.pitch, views)
+                self.pub_image.publish(image_msg(frame, stamp, "camera"))
+                self._frames += 1
+        if sound_due:
+            direction = self.world.sound(views, head)
+            if direction is not None:
+                self.pub_sound.publish(Float32(data=direction))
+        if truth_due:
+            self._publish_truth(t, head, pose, views)
+
+    def _feedback(self, stamp: Any, head: Any, desired: Any) -> None:
+        fb = FollowJointTrajectoryFeedback()
+        fb.header = _header(stamp, "")
+        fb.joint_names = list(JOINTS)
+        fb.desired = JointTrajectoryPoint(positions=[desired.yaw, desired.pitch])
+        fb.actual = JointTrajectoryPoint(positions=[head.yaw, head.pitch])
+        fb.error = JointTrajectoryPoint(
+            positions=[desired.yaw - head.yaw, desired.pitch - head.pitch]
+        )
+        try:
+            if self.server.is_active():
+                self.server.publish_feedback(fb)
+        except Exception as err:  # a goal that ended between the check and the publish
+            rospy.logdebug(f"attention-sim: feedback dropped: {err}")
+
+    def _publish_truth(self, t: float, head: Any, pose: Any, views: list[PersonView]) -> None:
+        with self._lock:
+            head_counts = self.head.counters.as_dict()
+            base_counts = self.base.counters.as_dict()
+            base_velocity = self.base.angular_velocity
+        extra: dict[str, object] = {
+            "scenario": self.scenario.name,
+            "camera_name": self.options.camera,
+            "base_semantics": self.options.base_semantics,
+            "base_angular_velocity_deg": round(math.degrees(base_velocity), 3),
+            "head_goals": head_counts,
+            "base_commands": base_counts,
+            "velocity_violations": head_counts["velocity_violations"],
+            "limit_violations": head_counts["limit_violations"],
+            "frames": self._frames,
+        }
+        record = ground_truth(t, self.scenario.scenario_time(t), head, pose, views, extra)
+        text = json.dumps(record, separators=(",", ":"))
+        self.pub_truth.publish(String(data=text))
+        if self._log is not None:
+            self._log.write(text + "\n")
+            self._log.flush()
+        counts = (
+            int(str(head_counts["velocity_violations"])),
+            int(str(head_counts["limit_violations"])),
+        )
+        if counts != self._last_warned:
+            self._last_warned = counts
+            rospy.logwarn(
+                f"attention-sim: head violations so far: velocity {counts[0]}, "
+                f"limit {counts[1]} ({head_counts['last_violation']})"
+            )
+
+
+def _header(stamp: Any, frame_id: str) -> Any:
+    from std_msgs.msg import Header
+
+    return Header(stamp=stamp, frame_id=frame_id)

@@ -1,0 +1,580 @@
+"""The simulated world: people, scenarios, what the sensors would see, ground truth.
+
+Pure and ROS-free: every function takes the time, the head angles and the base pose it
+needs, so tests can ask "what does the robot see at t = 3 s with the head at yaw 0?"
+without a master. The ROS node (:mod:`ros_adapter.sim.node`) turns the answers into
+messages.
+
+Conventions are the core's (:mod:`attention_bt.geometry`): world x, y in metres as on
+``/robotLocalization/pose``, z up from the floor; angles in radians inside the program,
+degrees in scenario files, in sound messages and in the ground truth (fields end in
+``_deg``). Yaw is positive to the LEFT (counter-clockwise), pitch positive DOWN.
+
+Scenario file (YAML), every key with its unit and default::
+
+    name: one_person            # text, default: the file's stem
+    description: ...            # text, default ""
+    seed: 1                     # int, seeds the sound noise; default 0
+    repeat: 20                  # s; the whole script repeats with this period; default: never
+    robot:                      # initial state; every key optional
+      x: 0.0                    # m, default 0
+      y: 0.0                    # m, default 0
+      theta_deg: 0.0            # degrees CCW, default 0
+      head_yaw_deg: 0.0         # degrees, positive left, default 0
+      head_pitch_deg: -11.5     # degrees, positive down, default -11.46 (-0.2 rad)
+    people:                     # list, may be empty
+      - id: "1"                 # face_label_id; default: the person's 1-based index
+        position: [1.5, 0.0]    # m, world x, y; required unless path is given
+        path:                   # optional: waypoints, linear in between, held outside
+          - {t: 0, x: 1.5, y: 0.0}
+          - {t: 10, x: 1.5, y: 1.0}
+        face_height: 1.6        # m above the floor, default 1.6
+        looking: true           # looks at the robot: true, false or [[start, end], ...]
+        speaks: [[2, 5]]        # s, intervals of speech, default none
+        appear: 0               # s, default 0
+        leave: 30               # s, default: never
+
+A bad file raises :class:`ScenarioError` naming the file, the field and the reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import yaml
+
+from attention_bt.config import CameraSpec
+from attention_bt.geometry import (
+    HeadAngles,
+    Pose2D,
+    head_to_pixel_array,
+    in_image_array,
+    wrap_angle,
+)
+from attention_bt.kinematics import PEPPER_TOP_CAMERA, HeadKinematics, camera_transform
+
+Interval = tuple[float, float]
+
+FACE_SIZE_M = 0.16
+"""Width and height of a face (metres): gives the pixel size of a detection."""
+
+MAX_FACE_DISTANCE_M = 6.0
+"""Faces farther than this from the camera are not detected."""
+
+MUTUAL_GAZE_CONE = math.radians(10.0)
+"""Mutual gaze needs the face within this angle of the optical axis..."""
+
+MUTUAL_GAZE_DISTANCE_M = 3.0
+"""...and within this distance of the camera (and the person looking at the robot)."""
+
+DEFAULT_FACE_HEIGHT_M = 1.6
+DEFAULT_HEAD_PITCH = -0.2  # rad, the original node's neutral pose
+
+_TOP_KEYS = ("name", "description", "seed", "repeat", "robot", "people")
+_ROBOT_KEYS = ("x", "y", "theta_deg", "head_yaw_deg", "head_pitch_deg")
+_PERSON_KEYS = ("id", "position", "path", "face_height", "looking", "speaks", "appear", "leave")
+
+
+class ScenarioError(ValueError):
+    """A scenario file, field or value the simulator cannot run with."""
+
+    def __init__(self, source: str, field_name: str, reason: str) -> None:
+        self.source = source
+        self.field = field_name
+        self.reason = reason
+        super().__init__(f"{source}: field '{field_name}': {reason}")
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """Where a person is at time ``t`` (s): world ``x``, ``y`` (m)."""
+
+    t: float
+    x: float
+    y: float
+
+
+def _in_intervals(t: float, intervals: Sequence[Interval]) -> bool:
+    return any(start <= t < end for start, end in intervals)
+
+
+@dataclass(frozen=True)
+class Person:
+    """One scripted person. Times in seconds of scenario time, positions in metres.
+
+    ``path`` holds at least one waypoint (a standing person has exactly one).
+    """
+
+    id: str
+    path: tuple[Waypoint, ...]
+    face_height: float = DEFAULT_FACE_HEIGHT_M
+    looking: tuple[Interval, ...] = ((0.0, math.inf),)
+    speaks: tuple[Interval, ...] = ()
+    appear: float = 0.0
+    leave: float = math.inf
+
+    def position(self, t: float) -> tuple[float, float]:
+        """World (x, y) at time ``t``: linear between waypoints, held before and after."""
+        pts = self.path
+        if t <= pts[0].t or len(pts) == 1:
+            return pts[0].x, pts[0].y
+        if t >= pts[-1].t:
+            return pts[-1].x, pts[-1].y
+        for a, b in zip(pts, pts[1:], strict=False):
+            if a.t <= t <= b.t:
+                f = (t - a.t) / (b.t - a.t)
+                return a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)
+        return pts[-1].x, pts[-1].y  # pragma: no cover - unreachable
+
+    def present(self, t: float) -> bool:
+        """In the room at time ``t`` (appear <= t < leave)."""
+        return self.appear <= t < self.leave
+
+    def speaking(self, t: float) -> bool:
+        """Present and inside one of the speech intervals."""
+        return self.present(t) and _in_intervals(t, self.speaks)
+
+    def looking_at_robot(self, t: float) -> bool:
+        """Present and looking at the robot at time ``t``."""
+        return self.present(t) and _in_intervals(t, self.looking)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A scripted world: people, the robot's initial state, a seed, an optional period."""
+
+    name: str
+    people: tuple[Person, ...] = ()
+    description: str = ""
+    seed: int = 0
+    repeat: float | None = None
+    initial_pose: Pose2D = field(default_factory=lambda: Pose2D(0.0, 0.0, 0.0))
+    initial_head: HeadAngles = HeadAngles(0.0, DEFAULT_HEAD_PITCH)
+    source: str = "(built in)"
+
+    def scenario_time(self, t: float) -> float:
+        """Seconds since the start folded into the period when the script repeats."""
+        if self.repeat is None:
+            return t
+        return math.fmod(max(t, 0.0), self.repeat)
+
+
+# ----------------------------------------------------------------------------------
+# Loading and validation
+# ----------------------------------------------------------------------------------
+
+
+def _number(source: str, where: str, value: object, *, minimum: float | None = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(source, where, f"expected a number, got {value!r}")
+    number = float(value)
+    if not math.isfinite(number):
+        raise ScenarioError(source, where, f"expected a finite number, got {value!r}")
+    if minimum is not None and number < minimum:
+        raise ScenarioError(source, where, f"expected a number >= {minimum:g}, got {value!r}")
+    return number
+
+
+def _mapping(source: str, where: str, value: object, keys: Sequence[str]) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise ScenarioError(source, where, f"expected a mapping, got {type(value).__name__}")
+    for key in value:
+        if key not in keys:
+            prefix = f"{where}." if where else ""
+            raise ScenarioError(
+                source, f"{prefix}{key}", f"unknown field (known: {', '.join(keys)})"
+            )
+    return value
+
+
+def _intervals(source: str, where: str, value: object) -> tuple[Interval, ...]:
+    if not isinstance(value, list):
+        raise ScenarioError(source, where, "expected a list of [start, end] intervals in seconds")
+    out: list[Interval] = []
+    for i, item in enumerate(value):
+        here = f"{where}[{i}]"
+        if not isinstance(item, list) or len(item) != 2:
+            raise ScenarioError(source, here, f"expected [start, end], got {item!r}")
+        start = _number(source, f"{here}[0]", item[0], minimum=0.0)
+        end = _number(source, f"{here}[1]", item[1])
+        if end <= start:
+            raise ScenarioError(source, here, f"end {end:g} must be after start {start:g}")
+        out.append((start, end))
+    return tuple(out)
+
+
+def _path(source: str, where: str, value: object) -> tuple[Waypoint, ...]:
+    if not isinstance(value, list) or not value:
+        raise ScenarioError(source, where, "expected a non-empty list of {t, x, y} waypoints")
+    points: list[Waypoint] = []
+    for i, item in enumerate(value):
+        here = f"{where}[{i}]"
+        m = _mapping(source, here, item, ("t", "x", "y"))
+        for key in ("t", "x", "y"):
+            if key not in m:
+                raise ScenarioError(source, f"{here}.{key}", "missing")
+        wp = Waypoint(
+            _number(source, f"{here}.t", m["t"], minimum=0.0),
+            _number(source, f"{here}.x", m["x"]),
+            _number(source, f"{here}.y", m["y"]),
+        )
+        if points and wp.t <= points[-1].t:
+            raise ScenarioError(source, f"{here}.t", "waypoint times must strictly increase")
+        points.append(wp)
+    return tuple(points)
+
+
+def _person(source: str, index: int, value: object) -> Person:
+    where = f"people[{index}]"
+    m = _mapping(source, where, value, _PERSON_KEYS)
+    pid = str(m.get("id", index + 1))
+    if not pid.strip():
+        raise ScenarioError(source, f"{where}.id", "must not be empty")
+    if "path" in m and "position" in m:
+        raise ScenarioError(source, where, "give either position or path, not both")
+    if "path" in m:
+        path = _path(source, f"{where}.path", m["path"])
+    elif "position" in m:
+        pos = m["position"]
+        if not isinstance(pos, list) or len(pos) != 2:
+            raise ScenarioError(source, f"{where}.position", f"expected [x, y], got {pos!r}")
+        path = (
+            Waypoint(
+                0.0,
+                _number(source, f"{where}.position[0]", pos[0]),
+                _number(source, f"{where}.position[1]", pos[1]),
+            ),
+        )
+    else:
+        raise ScenarioError(source, f"{where}.position", "missing (or give a path)")
+    height = _number(source, f"{where}.face_height", m.get("face_height", DEFAULT_FACE_HEIGHT_M))
+    if not 0.3 <= height <= 2.5:
+        raise ScenarioError(
+            source, f"{where}.face_height", f"expected 0.3 to 2.5 m, got {height:g}"
+        )
+    looking_raw = m.get("looking", True)
+    if isinstance(looking_raw, bool):
+        looking: tuple[Interval, ...] = ((0.0, math.inf),) if looking_raw else ()
+    else:
+        looking = _intervals(source, f"{where}.looking", looking_raw)
+    speaks = _intervals(source, f"{where}.speaks", m.get("speaks", []))
+    appear = _number(source, f"{where}.appear", m.get("appear", 0.0), minimum=0.0)
+    leave_raw = m.get("leave")
+    leave = math.inf if leave_raw is None else _number(source, f"{where}.leave", leave_raw)
+    if leave <= appear:
+        raise ScenarioError(source, f"{where}.leave", f"{leave:g} must be after appear {appear:g}")
+    return Person(pid, path, height, looking, speaks, appear, leave)
+
+
+def scenario_from_dict(data: object, source: str, default_name: str = "scenario") -> Scenario:
+    """Build and validate a :class:`Scenario` from parsed YAML (see the module docstring)."""
+    if data is None:
+        data = {}
+    top = _mapping(source, "", data, _TOP_KEYS)
+    name = str(top.get("name", default_name))
+    description = str(top.get("description", ""))
+    seed_raw = top.get("seed", 0)
+    if isinstance(seed_raw, bool) or not isinstance(seed_raw, int) or seed_raw < 0:
+        raise ScenarioError(source, "seed", f"expected a whole number >= 0, got {seed_raw!r}")
+    repeat_raw = top.get("repeat")
+    repeat = None if repeat_raw is None else _number(source, "repeat", repeat_raw)
+    if repeat is not None and repeat <= 0.0:
+        raise ScenarioError(source, "repeat", f"expected a period > 0 s, got {repeat_raw!r}")
+    robot = _mapping(source, "robot", top.get("robot", {}) or {}, _ROBOT_KEYS)
+    pose = Pose2D(
+        _number(source, "robot.x", robot.get("x", 0.0)),
+        _number(source, "robot.y", robot.get("y", 0.0)),
+        wrap_angle(math.radians(_number(source, "robot.theta_deg", robot.get("theta_deg", 0.0)))),
+    )
+    head = HeadAngles(
+        math.radians(_number(source, "robot.head_yaw_deg", robot.get("head_yaw_deg", 0.0))),
+        math.radians(
+            _number(
+                source,
+                "robot.head_pitch_deg",
+                robot.get("head_pitch_deg", math.degrees(DEFAULT_HEAD_PITCH)),
+            )
+        ),
+    )
+    people_raw = top.get("people", []) or []
+    if not isinstance(people_raw, list):
+        raise ScenarioError(source, "people", "expected a list of people")
+    people = tuple(_person(source, i, p) for i, p in enumerate(people_raw))
+    ids = [p.id for p in people]
+    for i, pid in enumerate(ids):
+        if pid in ids[:i]:
+            raise ScenarioError(source, f"people[{i}].id", f"id {pid!r} used twice")
+    return Scenario(
+        name=name,
+        people=people,
+        description=description,
+        seed=seed_raw,
+        repeat=repeat,
+        initial_pose=pose,
+        initial_head=head,
+        source=source,
+    )
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario YAML file; :class:`ScenarioError` names file and field."""
+    file = Path(path)
+    try:
+        text = file.read_text(encoding="utf-8")
+    except OSError as err:
+        raise ScenarioError(str(file), "(file)", f"cannot read: {err.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise ScenarioError(str(file), "(file)", f"not valid YAML: {err}") from None
+    return scenario_from_dict(data, str(file), default_name=file.stem)
+
+
+# ----------------------------------------------------------------------------------
+# What the sensors see
+# ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PersonView:
+    """Where one present person is, seen from the camera and the head, at one instant.
+
+    ``dyaw``/``dpitch``: direction of the face from the camera relative to its optical
+    axis (rad; left and down positive). ``distance``: camera to face (m).
+    ``base_bearing``: bearing of the person from the head pivot in the base frame (rad).
+    ``x_px``/``y_px``/``width_px``/``height_px``: the face in the image (may lie
+    outside). ``visible``: in front of the camera, inside the image and within
+    :data:`MAX_FACE_DISTANCE_M`. ``mutual_gaze``: visible, looking at the robot, within
+    :data:`MUTUAL_GAZE_CONE` of the centre and :data:`MUTUAL_GAZE_DISTANCE_M`.
+    """
+
+    person: Person
+    x: float
+    y: float
+    dyaw: float
+    dpitch: float
+    distance: float
+    base_bearing: float
+    x_px: float
+    y_px: float
+    width_px: float
+    height_px: float
+    visible: bool
+    looking: bool
+    speaking: bool
+    mutual_gaze: bool
+
+
+def camera_relative(
+    points: npt.ArrayLike,
+    head: HeadAngles,
+    pose: Pose2D,
+    *,
+    kinematics: HeadKinematics = PEPPER_TOP_CAMERA,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """``(dyaw, dpitch, distance)`` of world points (N, 3) from the camera.
+
+    Angles are the azimuth (left positive) and the depression (down positive) of each
+    point in the camera frame, relative to the optical axis; a point behind the camera
+    has ``|dyaw| > pi/2``.
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    t = camera_transform(head, pose, kinematics=kinematics)
+    rel = (pts - t[:3, 3]) @ t[:3, :3]  # rows: R^T (p - o)
+    xc, yc, zc = rel[:, 0], rel[:, 1], rel[:, 2]
+    dyaw = np.arctan2(yc, xc)
+    dpitch = np.arctan2(-zc, np.hypot(xc, yc))
+    distance = np.sqrt(np.sum(rel * rel, axis=1))
+    return dyaw, dpitch, distance
+
+
+def _pivot_xy(pose: Pose2D, kin: HeadKinematics) -> tuple[float, float]:
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    return pose.x + c * kin.pivot_forward, pose.y + s * kin.pivot_forward
+
+
+def observe(
+    people: Sequence[Person],
+    t: float,
+    head: HeadAngles,
+    pose: Pose2D,
+    camera: CameraSpec,
+    *,
+    kinematics: HeadKinematics = PEPPER_TOP_CAMERA,
+) -> list[PersonView]:
+    """Every person present at scenario time ``t``, seen with the head and base as given."""
+    present = [p for p in people if p.present(t)]
+    if not present:
+        return []
+    xy = [p.position(t) for p in present]
+    pts = np.array([(x, y, p.face_height) for p, (x, y) in zip(present, xy, strict=True)])
+    dyaw, dpitch, dist = camera_relative(pts, head, pose, kinematics=kinematics)
+    xs, ys = head_to_pixel_array(dyaw, dpitch, camera)
+    inside = in_image_array(xs, ys, camera)
+    px, py = _pivot_xy(pose, kinematics)
+    views: list[PersonView] = []
+    for i, person in enumerate(present):
+        d = float(dist[i])
+        half = math.atan2(FACE_SIZE_M / 2.0, max(d, 1e-3))
+        width = 2.0 * half / camera.hfov * camera.width
+        height = 2.0 * half / camera.vfov * camera.height
+        front = abs(float(dyaw[i])) < math.pi / 2.0
+        visible = bool(inside[i]) and front and d <= MAX_FACE_DISTANCE_M
+        looking = person.looking_at_robot(t)
+        off_axis = math.hypot(float(dyaw[i]), float(dpitch[i]))
+        mutual = (
+            visible and looking and off_axis <= MUTUAL_GAZE_CONE and d <= MUTUAL_GAZE_DISTANCE_M
+        )
+        x, y = xy[i]
+        bearing = wrap_angle(math.atan2(y - py, x - px) - pose.theta)
+        views.append(
+            PersonView(
+                person=person,
+                x=x,
+                y=y,
+                dyaw=float(dyaw[i]),
+                dpitch=float(dpitch[i]),
+                distance=d,
+                base_bearing=bearing,
+                x_px=float(xs[i]),
+                y_px=float(ys[i]),
+                width_px=width,
+                height_px=height,
+                visible=visible,
+                looking=looking,
+                speaking=person.speaking(t),
+                mutual_gaze=mutual,
+            )
+        )
+    return views
+
+
+def visible_faces(views: Sequence[PersonView]) -> list[PersonView]:
+    """The views a face detector reports: visible ones, nearest first."""
+    return sorted((v for v in views if v.visible), key=lambda v: v.distance)
+
+
+def speaker(views: Sequence[PersonView]) -> PersonView | None:
+    """The person the microphones hear: the nearest one speaking, or None in silence."""
+    talking = [v for v in views if v.speaking]
+    return min(talking, key=lambda v: v.distance) if talking else None
+
+
+def sound_direction_deg(
+    views: Sequence[PersonView],
+    head: HeadAngles,
+    rng: np.random.Generator | None = None,
+    noise_deg: float = 0.0,
+) -> float | None:
+    """Direction of the current speaker relative to the HEAD (degrees, left positive).
+
+    Base-frame bearing from the head pivot minus the head yaw, plus Gaussian noise of
+    standard deviation ``noise_deg`` drawn from ``rng``, wrapped into (-180, 180].
+    None when nobody speaks.
+    """
+    who = speaker(views)
+    if who is None:
+        return None
+    direction = math.degrees(wrap_angle(who.base_bearing - head.yaw))
+    if rng is not None and noise_deg > 0.0:
+        direction += float(rng.normal(0.0, noise_deg))
+    return math.degrees(wrap_angle(math.radians(direction)))
+
+
+# ----------------------------------------------------------------------------------
+# Ground truth
+# ----------------------------------------------------------------------------------
+
+
+def _deg(angle: float) -> float:
+    return round(math.degrees(angle), 3)
+
+
+def ground_truth(
+    t: float,
+    scenario_t: float,
+    head: HeadAngles,
+    pose: Pose2D,
+    views: Sequence[PersonView],
+    extra: Mapping[str, object] | None = None,
+) -> dict[str, object]:
+    """A JSON-ready record of the world at one instant (angles in degrees, lengths in m).
+
+    ``extra`` (e.g. the head's violation counters) is merged in at the top level.
+    """
+    who = speaker(views)
+    record: dict[str, object] = {
+        "t": round(t, 4),
+        "scenario_t": round(scenario_t, 4),
+        "base": {
+            "x": round(pose.x, 4),
+            "y": round(pose.y, 4),
+            "theta_deg": _deg(pose.theta),
+        },
+        "head": {"yaw_deg": _deg(head.yaw), "pitch_deg": _deg(head.pitch)},
+        "camera": {
+            "world_yaw_deg": _deg(wrap_angle(pose.theta + head.yaw)),
+            "pitch_deg": _deg(head.pitch),
+        },
+        "people": [
+            {
+                "id": v.person.id,
+                "x": round(v.x, 4),
+                "y": round(v.y, 4),
+                "face_height": v.person.face_height,
+                "distance_m": round(v.distance, 4),
+                "camera_yaw_deg": _deg(v.dyaw),
+                "camera_pitch_deg": _deg(v.dpitch),
+                "base_bearing_deg": _deg(v.base_bearing),
+                "visible": v.visible,
+                "looking": v.looking,
+                "speaking": v.speaking,
+                "mutual_gaze": v.mutual_gaze,
+            }
+            for v in views
+        ],
+        "speaking": [v.person.id for v in views if v.speaking],
+        "heard": None if who is None else who.person.id,
+        "mutual_gaze": [v.person.id for v in views if v.mutual_gaze],
+    }
+    if extra:
+        record.update(extra)
+    return record
+
+
+class World:
+    """A scenario plus the seeded noise source: what the node asks each tick."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        camera: CameraSpec,
+        *,
+        seed: int | None = None,
+        sound_noise_deg: float = 10.0,
+        kinematics: HeadKinematics = PEPPER_TOP_CAMERA,
+    ) -> None:
+        if not (math.isfinite(sound_noise_deg) and sound_noise_deg >= 0.0):
+            raise ValueError(f"World: sound_noise_deg {sound_noise_deg!r} must be >= 0")
+        self.scenario = scenario
+        self.camera = camera
+        self.sound_noise_deg = sound_noise_deg
+        self.kinematics = kinematics
+        self.rng = np.random.default_rng(scenario.seed if seed is None else seed)
+
+    def observe(self, t: float, head: HeadAngles, pose: Pose2D) -> list[PersonView]:
+        """Everyone present at ``t`` seconds since the start (folded by ``repeat``)."""
+        st = self.scenario.scenario_time(t)
+        return observe(
+            self.scenario.people, st, head, pose, self.camera, kinematics=self.kinematics
+        )
+
+    def sound(self, views: Sequence[PersonView], head: HeadAngles) -> float | None:
+        """Noisy direction of the speaker (degrees relative to the head), None in silence."""
+        return sound_direction_deg(views, head, self.rng, self.sound_noise_deg)

@@ -1,0 +1,292 @@
+"""Actions take time: RUNNING while under way, a result with its reason, clean-up when
+preempted. LookAt, RotateBase and Dwell, each on its own on the fake robot."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from py_trees.common import Status
+
+from attention_bt.actions import Dwell, LookAt, RotateBase
+from attention_bt.blackboard import GazeGoal
+from attention_bt.config import AttentionConfig
+from attention_bt.geometry import HeadAngles
+from attention_bt.limits import PEPPER_HEAD, within_limits
+
+from .rig import Rig, deg, rad, sent_targets
+
+CONFIG = AttentionConfig()
+TOLERANCE = CONFIG.arrival_tolerance
+
+
+def goal(yaw_deg: float, pitch_deg: float = 0.0, why: str = "test goal") -> GazeGoal:
+    return GazeGoal(HeadAngles(rad(yaw_deg), rad(pitch_deg)), why)
+
+
+def look_at_rig(realign: bool = False) -> tuple[Rig, LookAt]:
+    rig = Rig()
+    look = rig.single(LookAt(CONFIG, realign=realign))
+    assert isinstance(look, LookAt)
+    return rig, look
+
+
+# ----------------------------------------------------------------------------------
+# LookAt
+# ----------------------------------------------------------------------------------
+
+
+def test_look_at_runs_while_the_head_moves_and_succeeds_on_arrival() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(30.0, 10.0))
+    rig.tick()
+    assert look.status == Status.RUNNING
+    assert look.feedback_message.startswith("moving to yaw +30 pitch +10 deg in ")
+    assert look.feedback_message.endswith(": test goal")
+    assert rig.read("head_busy") is True
+    ticks = rig.tick_until(lambda: look.status != Status.RUNNING, limit=100)
+    assert look.status == Status.SUCCESS
+    assert look.feedback_message == "arrived at yaw +30 pitch +10 deg: test goal"
+    assert rig.read("head_busy") is False
+    duration = rig.commands("send")[0].trajectory.duration  # type: ignore[union-attr]
+    assert ticks <= math.ceil(duration / 0.05) + 1
+    assert rig.head().yaw == pytest.approx(rad(30.0))
+    assert rig.head().pitch == pytest.approx(rad(10.0))
+
+
+def test_look_at_sends_a_single_goal_while_the_target_is_steady() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(-25.0))
+    rig.tick(60)  # three seconds of the same goal: moving, arrived, holding
+    assert len(rig.commands("send")) == 1
+    assert rig.commands() == rig.commands("send")
+    assert look.status == Status.SUCCESS
+    assert look.feedback_message == "already at yaw -25 pitch +0 deg (test goal)"
+
+
+def test_look_at_ignores_a_goal_that_moves_within_the_tolerance() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(20.0))
+    rig.tick(2)
+    rig.write("goal", goal(20.0 + 0.5 * deg(TOLERANCE)))
+    rig.tick(2)
+    assert len(rig.commands("send")) == 1
+    assert look.status == Status.RUNNING
+
+
+def test_look_at_retargets_when_the_goal_moves_beyond_the_tolerance() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(20.0))
+    rig.tick(2)
+    rig.write("goal", goal(-20.0, why="the person moved"))
+    rig.tick()
+    sends = rig.commands("send")
+    assert len(sends) == 2
+    assert sent_targets(rig)[1].yaw == pytest.approx(rad(-20.0))
+    second = sends[1].trajectory
+    assert second is not None
+    assert second.start.yaw > 0.0  # it starts where the head was, mid-way to +20
+    assert look.status == Status.RUNNING
+    assert look.feedback_message.endswith("the person moved")
+    rig.tick_until(lambda: look.status == Status.SUCCESS, limit=100)
+    assert rig.head().yaw == pytest.approx(rad(-20.0))
+
+
+def test_look_at_fails_without_joint_angles() -> None:
+    rig, look = look_at_rig()
+    rig.robot.sensors.publish_joints = False
+    rig.write("goal", goal(30.0))
+    rig.tick()
+    assert look.status == Status.FAILURE
+    assert look.feedback_message == "no fresh /joint_states: cannot plan a move"
+    assert rig.log == []
+
+
+def test_look_at_fails_when_the_head_controller_rejects_the_move() -> None:
+    rig, look = look_at_rig()
+    rig.robot.head.fail_next = True
+    rig.write("goal", goal(30.0))
+    rig.tick()
+    assert look.status == Status.RUNNING
+    rig.tick()
+    assert look.status == Status.FAILURE
+    assert look.feedback_message == "head move to yaw +30 pitch +0 deg failed"
+    assert rig.read("head_busy") is False
+
+
+def test_look_at_times_out_and_cancels_when_the_head_does_not_move() -> None:
+    rig, look = look_at_rig()
+    rig.robot.head.frozen = True
+    rig.write("goal", goal(30.0))
+    rig.tick()
+    duration = rig.commands("send")[0].trajectory.duration  # type: ignore[union-attr]
+    rig.tick_until(lambda: look.status != Status.RUNNING, limit=400)
+    assert look.status == Status.FAILURE
+    assert look.feedback_message == "head did not reach yaw +30 pitch +0 deg in time"
+    [cancel] = rig.commands("cancel")
+    assert cancel.time > duration + CONFIG.head_move_timeout_s
+    assert cancel.time <= duration + CONFIG.head_move_timeout_s + 0.05 + 1e-9
+
+
+def test_look_at_cancels_the_move_when_preempted() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(40.0))
+    rig.tick(3)
+    assert look.status == Status.RUNNING
+    now = rig.robot.clock.now()
+    look.stop(Status.INVALID)  # what a parent does when another branch takes over
+    [cancel] = rig.commands("cancel")
+    assert cancel.time == now
+    assert look.feedback_message == "preempted: head move cancelled"
+    assert rig.read("head_busy") is False
+    assert 0.0 < rig.head().yaw < rad(40.0)  # stopped mid-way
+    rig.robot.clock.advance(2.0)
+    assert 0.0 < rig.head().yaw < rad(40.0)
+
+
+def test_look_at_does_not_cancel_after_it_has_arrived() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(10.0))
+    rig.tick_until(lambda: look.status == Status.SUCCESS, limit=100)
+    look.stop(Status.INVALID)
+    assert rig.commands("cancel") == []
+
+
+def test_look_at_never_sends_a_target_outside_the_joint_limits() -> None:
+    rig, look = look_at_rig(realign=True)
+    rig.write("goal", goal(170.0, 80.0, why="beyond every limit"))
+    rig.tick_until(lambda: look.status == Status.SUCCESS, limit=400)
+    sends = rig.commands("send")
+    assert sends, "it should still look as far as it can"
+    assert sent_targets(rig)[0] == HeadAngles(PEPPER_HEAD.yaw_max, PEPPER_HEAD.pitch_max)
+    for command in sends:
+        trajectory = command.trajectory
+        assert trajectory is not None
+        for pitch, yaw in trajectory.positions:
+            assert within_limits(HeadAngles(float(yaw), float(pitch)))
+
+
+def test_look_at_refuses_a_non_finite_goal() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", GazeGoal(HeadAngles(math.nan, 0.0), "a broken selector"))
+    rig.tick()
+    assert look.status == Status.FAILURE
+    assert look.feedback_message == "refused a non-finite target from a broken selector"
+    assert rig.log == []
+
+
+def test_look_at_holds_still_without_a_goal() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", None)
+    rig.tick(5)
+    assert look.status == Status.SUCCESS
+    assert look.feedback_message == "no target: head holds still"
+    assert rig.log == []
+
+
+def test_look_at_realigns_base_and_head_when_arriving_beyond_the_threshold() -> None:
+    rig, look = look_at_rig(realign=True)
+    rig.write("goal", goal(70.0, why="a face far left"))
+    rig.tick_until(lambda: rig.commands("rotate") != [], limit=100)
+    assert look.status == Status.RUNNING
+    assert look.feedback_message == "realigning: base turns +70 deg, head counter-rotates"
+    [rotate] = rig.commands("rotate")
+    assert rotate.angle == pytest.approx(rad(70.0), abs=TOLERANCE)
+    kinds = [c.kind for c in rig.log]
+    assert kinds == ["send", "rotate", "send"]  # the move, then base + counter-rotation
+    rig.tick_until(lambda: look.status != Status.RUNNING, limit=100)
+    assert look.status == Status.SUCCESS
+    assert look.feedback_message == "realigned head and base"
+    assert rig.head().yaw == pytest.approx(0.0, abs=1e-9)
+    assert rig.robot.base.theta() == pytest.approx(rotate.angle)
+
+
+def test_look_at_does_not_realign_within_the_threshold() -> None:
+    rig, look = look_at_rig(realign=True)
+    rig.write("goal", goal(40.0))
+    rig.tick_until(lambda: look.status == Status.SUCCESS, limit=100)
+    assert rig.commands("rotate") == []
+    assert look.feedback_message == "arrived at yaw +40 pitch +0 deg: test goal"
+
+
+# ----------------------------------------------------------------------------------
+# RotateBase
+# ----------------------------------------------------------------------------------
+
+
+def test_rotate_base_succeeds_when_the_pose_shows_the_turn() -> None:
+    rig = Rig()
+    turn = rig.single(RotateBase(CONFIG, rad(90.0)))
+    rig.tick()
+    assert turn.status == Status.RUNNING
+    assert turn.feedback_message == "turning base +90 deg (+0 so far)"
+    [rotate] = rig.commands("rotate")
+    assert rotate.angle == pytest.approx(rad(90.0))
+    ticks = rig.tick_until(lambda: turn.status != Status.RUNNING, limit=200)
+    assert turn.status == Status.SUCCESS
+    assert turn.feedback_message == "base turned +90 deg"
+    assert ticks * 0.05 == pytest.approx(math.pi / 2 / CONFIG.base_angular_velocity, abs=0.15)
+    assert len(rig.commands("rotate")) == 1
+
+
+def test_rotate_base_without_a_pose_is_timed() -> None:
+    rig = Rig()
+    rig.robot.sensors.publish_pose = False
+    turn = rig.single(RotateBase(CONFIG, rad(-90.0)))
+    rig.tick()
+    assert turn.feedback_message == "turning base -90 deg (no pose: timing it)"
+    rig.tick_until(lambda: turn.status != Status.RUNNING, limit=200)
+    assert turn.status == Status.SUCCESS
+    assert turn.feedback_message == "base turn -90 deg assumed done (no pose)"
+    expected = math.pi / 2 / CONFIG.base_angular_velocity + 0.5
+    assert rig.history[-1].time == pytest.approx(expected, abs=0.05 + 1e-9)
+
+
+def test_rotate_base_fails_when_the_base_does_not_follow() -> None:
+    rig = Rig()
+    rig.robot.base.rate = 0.0  # the wheels are blocked
+    turn = rig.single(RotateBase(CONFIG, rad(90.0)))
+    rig.tick_until(lambda: turn.status != Status.RUNNING, limit=400)
+    assert turn.status == Status.FAILURE
+    assert turn.feedback_message == "base turned +0 of +90 deg in time"
+    assert [c.kind for c in rig.log] == ["rotate", "stop"]
+
+
+def test_rotate_base_stops_the_base_when_preempted() -> None:
+    rig = Rig()
+    turn = rig.single(RotateBase(CONFIG, rad(90.0)))
+    rig.tick(5)
+    now = rig.robot.clock.now()
+    turn.stop(Status.INVALID)
+    assert [(c.kind, c.time) for c in rig.log] == [("rotate", 0.0), ("stop", now)]
+    assert turn.feedback_message == "preempted: base stopped"
+    heading = rig.robot.base.theta()
+    rig.robot.clock.advance(3.0)
+    assert rig.robot.base.theta() == heading
+
+
+def test_rotate_base_by_nothing_succeeds_at_once() -> None:
+    rig = Rig()
+    turn = rig.single(RotateBase(CONFIG, 0.0))
+    rig.tick()
+    assert turn.status == Status.SUCCESS
+    assert turn.feedback_message == "no base turn needed"
+    assert rig.log == []
+
+
+# ----------------------------------------------------------------------------------
+# Dwell
+# ----------------------------------------------------------------------------------
+
+
+def test_dwell_holds_for_its_time_then_succeeds() -> None:
+    rig = Rig()
+    dwell = rig.single(Dwell(1.0, name="Fixate"), inputs=False)
+    rig.tick()
+    assert dwell.status == Status.RUNNING
+    assert dwell.feedback_message == "holding, 1.0 s left"
+    rig.tick_until(lambda: dwell.status != Status.RUNNING, limit=100)
+    assert dwell.status == Status.SUCCESS
+    assert dwell.feedback_message == "held 1.0 s"
+    assert 1.0 - 1e-9 <= rig.history[-1].time <= 1.05 + 1e-9
+    assert rig.log == []

@@ -1,0 +1,123 @@
+"""Location (turn the base first if the head cannot reach, then look, then hold) and
+disabled (centre the head once, then nothing)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from attention_bt.config import AttentionConfig
+from attention_bt.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.kinematics import aim_at_point
+
+from .rig import Rig, deg, rad, sent_targets
+
+CONFIG = AttentionConfig()
+
+
+def location(x: float, y: float, z: float) -> Rig:
+    rig = Rig.attention(CONFIG)
+    rig.request("location", x, y, z)
+    return rig
+
+
+def holding(rig: Rig) -> bool:
+    return rig.status_pair() == ("location", 2)
+
+
+def test_location_behind_the_robot_turns_the_base_first_then_the_head() -> None:
+    rig = location(-2.0, 0.4, 1.2)
+    rig.tick_until(lambda: holding(rig), limit=400, what="location/2")
+    kinds = [c.kind for c in rig.log]
+    assert kinds[0] == "rotate"
+    assert "send" in kinds
+    assert kinds.index("rotate") < kinds.index("send")
+    assert rig.commands("rotate")[0].angle == pytest.approx(math.atan2(0.4, -2.0))
+    # after the turn the point is straight ahead: the head looks at it
+    pose = Pose2D(0.0, 0.0, wrap_angle(rig.world.base_heading()))
+    aim = aim_at_point(-2.0, 0.4, 1.2, pose)
+    assert aim.reachable
+    assert rig.head().yaw == pytest.approx(aim.yaw, abs=CONFIG.arrival_tolerance)
+    assert rig.head().pitch == pytest.approx(aim.pitch, abs=CONFIG.arrival_tolerance)
+
+
+def test_location_holds_the_point_with_status_2_and_no_further_command() -> None:
+    rig = location(2.0, 0.5, 0.8)
+    rig.tick_until(lambda: holding(rig), limit=400, what="location/2")
+    assert rig.commands("rotate") == []  # the head reaches it alone
+    assert rig.node("Hold the point").feedback_message.startswith("location/2: holding the point")
+    commands = len(rig.log)
+    rig.tick(100)
+    assert holding(rig)
+    assert len(rig.log) == commands
+
+
+def test_location_reports_1_while_it_is_getting_there() -> None:
+    rig = location(-2.0, 0.4, 1.2)
+    rig.tick()
+    assert rig.status_pair() == ("location", 1)
+    assert rig.node("Turn base first").feedback_message.startswith("turning base +169 deg")
+
+
+def test_location_waits_for_a_pose_without_commanding() -> None:
+    rig = location(2.0, 0.0, 1.0)
+    rig.robot.sensors.publish_pose = False
+    rig.tick(10)
+    assert rig.node("Plan aim").feedback_message == "waiting for /robotLocalization/pose"
+    assert rig.log == []
+    assert rig.status_pair() == ("location", 1)
+
+
+def test_location_far_to_the_side_realigns_base_and_head() -> None:
+    rig = location(0.7, 2.0, 1.2)  # about 70 deg left: the head alone can reach it
+    rig.tick_until(lambda: holding(rig), limit=400, what="location/2")
+    [rotate] = rig.commands("rotate")
+    assert deg(rotate.angle) > deg(CONFIG.realignment_threshold)
+    assert abs(rig.head().yaw) < rad(3.0)  # head back over the body, still on the point
+
+
+def test_location_with_the_pitch_out_of_reach_holds_the_best_it_can() -> None:
+    rig = location(0.5, 0.0, 0.0)  # the floor at its feet: pitch is clamped
+    aim = aim_at_point(0.5, 0.0, 0.0, Pose2D(0.0, 0.0, 0.0))
+    assert not aim.reachable and aim.base_rotation == 0.0
+    rig.tick_until(lambda: holding(rig), limit=400, what="location/2")
+    assert len(rig.commands("send")) == 1
+    commands = len(rig.log)
+    rig.tick(40)
+    assert holding(rig)
+    assert len(rig.log) == commands
+
+
+# ----------------------------------------------------------------------------------
+# disabled
+# ----------------------------------------------------------------------------------
+
+
+def test_disabled_centres_the_head_once_then_issues_no_command() -> None:
+    rig = Rig.attention(CONFIG, start=HeadAngles(0.4, 0.1))  # disabled is the initial mode
+    rig.world.add_person(10.0, depth=1.0, mutual_gaze=True)  # nothing makes it look
+    rig.world.speak_from(30.0)
+    rig.tick(200)
+    [only] = rig.log
+    assert only.kind == "send" and only.time == 0.0
+    assert sent_targets(rig) == [HeadAngles(CONFIG.neutral_yaw, CONFIG.neutral_pitch)]
+    assert rig.head() == HeadAngles(CONFIG.neutral_yaw, CONFIG.neutral_pitch)
+    assert rig.status_pair() == ("disabled", 2)
+    assert rig.node("Hold still").feedback_message == (
+        "disabled: head centred, no further commands"
+    )
+
+
+def test_disabled_reports_1_until_the_head_is_centred() -> None:
+    rig = Rig.attention(CONFIG, start=HeadAngles(-1.0, 0.3))
+    rig.tick()
+    assert rig.status_pair() == ("disabled", 1)
+    assert rig.node("Centre head").feedback_message.startswith("moving to yaw +0 pitch -11 deg")
+
+
+def test_disabled_with_the_head_already_centred_sends_nothing() -> None:
+    rig = Rig.attention(CONFIG, start=HeadAngles(CONFIG.neutral_yaw, CONFIG.neutral_pitch))
+    rig.tick(50)
+    assert rig.log == []
+    assert rig.status_pair() == ("disabled", 2)

@@ -1,0 +1,133 @@
+"""Seeking: head angles at each heading, 90 degree base turns, stop at mutual gaze."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from py_trees.common import Status
+
+from attention_bt.config import AttentionConfig
+from attention_bt.geometry import wrap_angle
+
+from .rig import Rig, deg, rad
+
+CONFIG = AttentionConfig()
+HALF_VIEW = deg(CONFIG.camera_spec().hfov) / 2.0  # 34.75 deg
+LIMIT = 3000  # ticks: a whole circle takes about 40 s (800 ticks)
+
+
+def seeking() -> Rig:
+    rig = Rig.attention(CONFIG)
+    rig.request("seeking")
+    return rig
+
+
+def running_leaves(rig: Rig, index: int) -> list[str]:
+    record = rig.history[index]
+    return [
+        n.name for n in record.nodes if not n.children and record.visited[n.name] == Status.RUNNING
+    ]
+
+
+def test_seek_finds_gaze_at_the_third_angle_after_one_rotation() -> None:
+    rig = seeking()
+    # At heading 2 (base +90) the third head angle is +40: the view then reaches
+    # 90 + 40 + 34.75 deg. Nothing before that sees further than 90 + 34.75 deg.
+    rig.world.add_person(150.0, depth=1.5, mutual_gaze=True)
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 2), limit=LIMIT, what="seeking/2")
+    assert running_leaves(rig, -2) == ["h2 look +40"]
+    [rotate] = rig.commands("rotate")
+    assert rotate.angle == pytest.approx(rad(90.0))
+    assert deg(rig.world.base_heading()) == pytest.approx(90.0, abs=3.0)
+    assert rig.head().yaw > rad(150.0 - 90.0 - HALF_VIEW)
+    assert rig.node("Found: hold").feedback_message == "seeking/2: mutual gaze found"
+    assert rig.node("Mutual gaze?").feedback_message == "mutual gaze with face 1 at 1.5 m"
+    # then the head stays still: the move under way is cancelled, nothing else is sent
+    assert rig.log[-1].kind == "cancel"
+    commands, head = len(rig.log), rig.head()
+    rig.tick(200)
+    assert len(rig.log) == commands
+    assert rig.head() == head
+    assert rig.status_pair() == ("seeking", 2)
+    assert rig.node("Search over?").feedback_message == (
+        f"seeking/2: mutual gaze found at yaw {deg(head.yaw):+.0f} deg; holding still"
+    )
+
+
+def test_seek_finding_none_turns_four_times_and_ends_at_the_start_heading() -> None:
+    rig = seeking()
+    rig.world.add_person(0.0, depth=3.5, mutual_gaze=True)  # beyond the engagement distance
+    rig.world.add_person(180.0, depth=1.0, mutual_gaze=False)  # near, but not looking
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 3), limit=LIMIT, what="seeking/3")
+    rotations = rig.commands("rotate")
+    assert [c.angle for c in rotations] == [pytest.approx(rad(90.0))] * 4
+    assert wrap_angle(rig.world.base_heading()) == pytest.approx(0.0, abs=rad(3.0))
+    head_goals = [deg(c.trajectory.target.yaw) for c in rig.commands("send") if c.trajectory]
+    assert head_goals == pytest.approx([-40.0, 0.0, 40.0, 0.0] * 4)
+    assert rig.node("Not found").feedback_message == "seeking/3: nobody found"
+    commands = len(rig.log)
+    rig.tick(200)
+    assert rig.node("Search over?").feedback_message == (
+        "seeking/3: whole circle without mutual gaze; holding"
+    )
+    assert len(rig.log) == commands
+    assert rig.status_pair() == ("seeking", 3)
+
+
+def test_seek_status_is_1_while_searching() -> None:
+    rig = seeking()
+    seen = set()
+    for _ in range(400):  # twenty seconds into the search
+        rig.tick()
+        seen.add(rig.status_pair())
+    assert seen == {("seeking", 1)}
+    assert rig.node("Search over?").feedback_message == "seeking/1: still searching"
+
+
+def test_seek_gaze_at_any_moment_ends_the_search_not_only_after_a_dwell() -> None:
+    rig = seeking()
+    person = rig.world.add_person(-40.0, depth=1.0, mutual_gaze=False)
+    rig.tick(5)  # moving toward -40 deg
+    person.mutual_gaze = True
+    rig.tick()
+    assert rig.status_pair() == ("seeking", 2)
+    assert rig.commands("rotate") == []
+
+
+def test_requesting_seeking_again_restarts_the_search() -> None:
+    config = AttentionConfig(seek_rotations=1, seek_dwell_s=0.2)
+    rig = Rig.attention(config)
+    rig.request("seeking")
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 3), limit=LIMIT, what="seeking/3")
+    first_search = len(rig.log)
+    turns = len(rig.commands("rotate"))  # +90, then -90 back to the start heading
+    assert turns == 2
+    rig.tick(20)
+    assert len(rig.log) == first_search
+    rig.request("seeking")
+    rig.tick(3)
+    assert rig.status_pair() == ("seeking", 1)
+    assert rig.read("mode").seq == 2
+    new = rig.log[first_search:]
+    assert new and new[0].kind == "send"
+    assert new[0].trajectory is not None
+    assert deg(new[0].trajectory.target.yaw) == pytest.approx(-40.0)
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 3), limit=LIMIT, what="seeking/3")
+    assert len(rig.commands("rotate")) == 2 * turns  # the whole search again
+
+
+def test_seek_turns_are_configuration() -> None:
+    config = AttentionConfig(
+        seek_head_angles=(math.radians(-20.0), math.radians(20.0)),
+        seek_rotations=3,
+        seek_rotation=math.radians(120.0),
+        seek_dwell_s=0.1,
+    )
+    rig = Rig.attention(config)
+    rig.request("seeking")
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 3), limit=LIMIT, what="seeking/3")
+    assert [deg(c.angle) for c in rig.commands("rotate")] == pytest.approx([120.0] * 3)
+    head_goals = [deg(c.trajectory.target.yaw) for c in rig.commands("send") if c.trajectory]
+    assert head_goals == pytest.approx([-20.0, 20.0] * 3)
+    assert wrap_angle(rig.world.base_heading()) == pytest.approx(0.0, abs=rad(3.0))

@@ -1,0 +1,223 @@
+"""Social mode, case by case, under both strategies (saliency and random)."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+
+import pytest
+
+from attention_bt.config import AttentionConfig
+from attention_bt.geometry import HeadAngles
+
+from .rig import Rig, deg, rad
+
+SALIENCY = AttentionConfig(social_attention_mode="saliency")
+RANDOM = AttentionConfig(social_attention_mode="random")
+
+
+def social(config: AttentionConfig = SALIENCY, seed: int = 0) -> Rig:
+    rig = Rig.attention(config, rng=random.Random(seed))
+    rig.request("social")
+    return rig
+
+
+def choice(rig: Rig) -> str:
+    """What the social selector said this tick (whichever case ran)."""
+    return str(rig.read("goal").reason) if rig.read("goal", None) else ""
+
+
+def looking_at(rig: Rig, yaw_deg: float, pitch_deg: float = 0.0) -> bool:
+    head = rig.head()
+    return abs(deg(head.yaw) - yaw_deg) < 0.5 and abs(deg(head.pitch) - pitch_deg) < 0.5
+
+
+# ----------------------------------------------------------------------------------
+# saliency
+# ----------------------------------------------------------------------------------
+
+
+def test_saliency_the_closer_face_wins() -> None:
+    rig = social()
+    rig.world.add_person(-20.0, depth=2.5)
+    rig.world.add_person(15.0, pitch_deg=-5.0, depth=1.0)
+    rig.tick()
+    assert rig.node("Choose: faces only").feedback_message == (
+        "2 faces; face 2 at 1.00 m: weight 0.50 wins"
+    )
+    assert rig.goal_angles() == HeadAngles(pytest.approx(rad(15.0)), pytest.approx(rad(-5.0)))
+    rig.tick(20)
+    assert looking_at(rig, 15.0, -5.0)
+
+
+def test_saliency_an_in_view_voice_wins_over_faces() -> None:
+    rig = social()
+    rig.world.add_person(-20.0, depth=1.0)
+    rig.world.speak_from(25.0)  # nobody visible there
+    rig.tick()
+    assert choice(rig) == "1 face; voice at +25 deg, in view: weight 1.00 wins"
+    rig.tick(20)
+    assert looking_at(rig, 25.0)
+
+
+def test_saliency_an_in_view_voice_looks_at_the_speakers_face() -> None:
+    rig = social()
+    rig.world.add_person(-20.0, depth=1.0)
+    rig.world.add_person(18.0, pitch_deg=-6.0, depth=2.5, label="speaker")
+    rig.world.speak_from(25.0)  # 7 deg from the speaker: within voiceFaceMatch (15)
+    rig.tick()
+    assert choice(rig) == (
+        "2 faces; voice at +25 deg, in view: weight 1.00 wins; face 2 is speaking"
+    )
+    rig.tick(20)
+    assert looking_at(rig, 18.0, -6.0)
+
+
+def test_saliency_an_out_of_view_voice_is_ignored_while_faces_are_visible() -> None:
+    rig = social()
+    rig.world.add_person(10.0, depth=1.5)
+    rig.world.speak_from(120.0)
+    rig.tick(30)
+    assert rig.node("Faces and voice").status.name == "SUCCESS"
+    assert looking_at(rig, 10.0)
+    assert rig.commands("rotate") == []
+    assert all(abs(deg(t.yaw) - 10.0) < 1.0 for t in _targets(rig))
+
+
+def test_saliency_an_out_of_view_voice_does_not_break_the_fixation() -> None:
+    rig = social()
+    rig.world.add_person(-15.0, depth=1.5)
+    rig.world.add_person(15.0, depth=1.5)  # equally salient: habituation would alternate
+    rig.world.speak_from(120.0)
+    fixation_ticks = int(SALIENCY.social_fixation_s / 0.05)
+    rig.tick(fixation_ticks - 2)
+    assert len(rig.commands("send")) == 1, "the head should stay with one person"
+    assert "staying with face 1" in choice(rig)
+
+
+def test_saliency_an_out_of_view_voice_is_attended_when_no_face_is_visible() -> None:
+    rig = social()
+    rig.world.speak_from(100.0)
+    rig.tick()
+    assert rig.node("Choose: voice only").feedback_message == (
+        "no face in view; turning to the voice at +100 deg"
+    )
+    assert rig.goal_angles() is not None
+    assert deg(rig.goal_angles().yaw) == pytest.approx(100.0)
+    [first] = rig.commands("send")
+    assert first.trajectory is not None
+    assert deg(first.trajectory.target.yaw) == pytest.approx(100.0)
+
+
+def test_social_with_nothing_to_attend_issues_no_command() -> None:
+    rig = social()
+    rig.tick(40)
+    assert rig.log == []
+    assert rig.node("Nothing: stay still").feedback_message == (
+        "no faces and no voice: the head stays still"
+    )
+    assert rig.read("goal") is None
+    assert rig.status_pair() == ("social", 1)
+
+
+def test_saliency_turns_to_a_voice_from_elsewhere_in_view() -> None:
+    rig = social()
+    rig.world.add_person(-20.0, depth=1.0)
+    rig.tick(10)
+    assert looking_at(rig, -20.0)
+    rig.world.speak_from(5.0)  # someone calls from inside the view, no face there
+    rig.tick()
+    assert "voice at" in choice(rig)
+    rig.tick(20)
+    assert looking_at(rig, 5.0)
+
+
+# ----------------------------------------------------------------------------------
+# random
+# ----------------------------------------------------------------------------------
+
+
+def test_random_picks_a_random_face_from_the_seeded_generator() -> None:
+    seed = 11
+    rig = social(RANDOM, seed)
+    yaws = (-12.0, 0.0, 12.0)  # all three stay in view wherever it looks
+    for yaw, depth in zip(yaws, (3.0, 1.0, 2.0), strict=True):
+        rig.world.add_person(yaw, depth=depth)
+    expected = random.Random(seed)
+    picked: list[float] = []
+    for _ in range(int(10 * RANDOM.social_fixation_s / 0.05)):  # about ten fixations
+        rig.tick()
+        if "picked at random" in choice(rig):  # a new choice, not "staying with"
+            want = expected.choice(yaws)
+            assert deg(rig.goal_angles().yaw) == pytest.approx(want, abs=0.5)
+            picked.append(want)
+    assert 9 <= len(picked) <= 11, "one choice per fixation"
+    assert len(set(picked)) > 1, "a random face, not always the same one"
+
+
+def test_random_attends_the_voice_on_every_twentieth_tick() -> None:
+    every = RANDOM.random_voice_every
+    rig = social(RANDOM, seed=3)
+    rig.world.add_person(-20.0, depth=1.0)
+    rig.world.add_person(-5.0, depth=1.0)
+    rig.world.speak_from(25.0)  # in view, 30 deg from the nearest face: nobody's voice
+    voice_ticks = []
+    for tick in range(1, 3 * every + 1):
+        rig.tick()
+        assert rig.read("tick") == tick
+        if choice(rig).startswith(f"tick {tick} is a voice tick"):
+            voice_ticks.append(tick)
+        if tick < every:
+            assert "voice" not in choice(rig), f"tick {tick}: {choice(rig)}"
+    assert voice_ticks == [every, 2 * every, 3 * every]
+
+
+def test_random_stays_with_its_face_between_voice_ticks() -> None:
+    rig = social(RANDOM, seed=5)
+    rig.world.add_person(-20.0, depth=1.0)
+    rig.world.add_person(0.0, depth=1.0)
+    rig.world.add_person(20.0, depth=1.0)
+    rig.world.speak_from(-100.0)  # a voice outside the view, never in the face map
+    rig.tick(RANDOM.random_voice_every - 1)
+    assert len(rig.commands("send")) == 1, "no new random face every tick"
+
+
+# ----------------------------------------------------------------------------------
+# engagement status
+# ----------------------------------------------------------------------------------
+
+
+def test_social_status_is_2_while_a_person_is_within_the_engaged_distance() -> None:
+    rig = social()
+    person = rig.world.add_person(0.0, depth=SALIENCY.social_engaged_distance_m - 0.5)
+    rig.tick()
+    assert rig.status_pair() == ("social", 2)
+    assert rig.node("Report engagement").feedback_message == (
+        "social/2: engaged with face 1 at 2.5 m"
+    )
+    person.depth = SALIENCY.social_engaged_distance_m + 1.0
+    rig.tick()
+    assert rig.status_pair() == ("social", 1)
+    assert rig.node("Report engagement").feedback_message == "social/1: nobody within 3.0 m"
+
+
+def test_social_status_counts_an_unknown_depth_at_the_assumed_depth() -> None:
+    far = dataclasses.replace(SALIENCY, unknown_depth_m=5.0)
+    rig = social(far)
+    rig.world.add_person(0.0, depth=0.0)
+    rig.tick()
+    assert rig.status_pair() == ("social", 1)
+
+
+def test_social_status_is_1_when_the_person_leaves() -> None:
+    rig = social()
+    person = rig.world.add_person(0.0, depth=1.0)
+    rig.tick(5)
+    assert rig.status_pair() == ("social", 2)
+    person.visible = False
+    rig.tick()
+    assert rig.status_pair() == ("social", 1)
+
+
+def _targets(rig: Rig) -> list[HeadAngles]:
+    return [c.trajectory.target for c in rig.commands("send") if c.trajectory is not None]

@@ -1,0 +1,47 @@
+"""The README's main job, headless: it runs every phase, says what happened, exits 0,
+and leaves nothing running."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+from .harness import REPO, free_port, master_answers, ros_environment
+
+
+def processes_using(master_uri: str) -> list[int]:
+    """PIDs of processes whose environment points at ``master_uri``."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            env = (entry / "environ").read_bytes()
+        except OSError:
+            continue
+        if f"ROS_MASTER_URI={master_uri}".encode() in env.split(b"\0"):
+            found.append(int(entry.name))
+    return found
+
+
+def test_headless_demo_runs_every_mode_and_cleans_up() -> None:
+    home = Path(tempfile.mkdtemp(prefix="attention-demo-"))
+    uri = f"http://127.0.0.1:{free_port()}/"
+    env = ros_environment(uri, home)  # no master runs there: the demo starts its own
+    done = subprocess.run(
+        [str(REPO / ".venv" / "bin" / "attention-demo"), "--headless", "--duration", "25"],
+        env=env, capture_output=True, text=True, timeout=240, check=False,
+    )
+    out = done.stdout
+    assert done.returncode == 0, out + done.stderr
+    assert f"started a ROS master at {uri}" in out
+    for mode in ("social", "scanning", "seeking", "location", "disabled"):
+        assert f"--- {mode}:" in out, f"{mode} phase missing:\n{out}"
+        assert f"status {mode}/" in out, f"no {mode} status seen:\n{out}"
+    assert "social: camera on a person" in out
+    assert "disabled: 0 head goals after centring" in out
+    assert "summary:" in out
+    assert not master_answers(uri), "the demo's master is still running"
+    assert processes_using(uri) == [], "the demo left processes behind"

@@ -1,0 +1,385 @@
+"""The overtAttention node on a real master, in its own process, as other nodes see it.
+
+The simulator (empty room) stands in for the head action server and the joint and pose
+topics; its face, sound and camera topics are moved aside so that this test alone
+publishes what the node perceives. Head goals and cancels are read off actionlib's own
+topics, as any ROS tool would see them.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from attention_bt.limits import PEPPER_HEAD
+
+from .harness import REPO, RosMaster
+
+HEAD = "/pepper_dcm/Head_controller/follow_joint_trajectory"
+VENV_BIN = REPO / ".venv" / "bin"
+
+
+def wait_until(check: Callable[[], Any], timeout: float = 15.0, what: str = "condition") -> Any:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = check()
+        if value:
+            return value
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+class Watcher:
+    """The test process's view of the node: statuses, head goals and cancels."""
+
+    def __init__(self) -> None:
+        import rospy
+        from actionlib_msgs.msg import GoalID
+        from control_msgs.msg import FollowJointTrajectoryActionGoal
+        from cssr_system.msg import Status
+
+        self.lock = threading.Lock()
+        self.statuses: list[tuple[float, str, int]] = []
+        self.goals: list[tuple[float, Any]] = []
+        self.cancels: list[float] = []
+        self.subs = [
+            rospy.Subscriber("/overtAttention/mode", Status, self._status, queue_size=100),
+            rospy.Subscriber(
+                f"{HEAD}/goal", FollowJointTrajectoryActionGoal, self._goal, queue_size=100
+            ),
+            rospy.Subscriber(f"{HEAD}/cancel", GoalID, self._cancel, queue_size=100),
+        ]
+
+    def _status(self, msg: Any) -> None:
+        with self.lock:
+            self.statuses.append((time.monotonic(), msg.state, msg.value))
+
+    def _goal(self, msg: Any) -> None:
+        with self.lock:
+            self.goals.append((time.monotonic(), msg.goal.trajectory))
+
+    def _cancel(self, msg: Any) -> None:
+        with self.lock:
+            self.cancels.append(time.monotonic())
+
+    def status_since(self, t0: float, state: str, value: int) -> bool:
+        with self.lock:
+            return any(t >= t0 and s == state and v == value for t, s, v in self.statuses)
+
+    def goals_since(self, t0: float) -> list[Any]:
+        with self.lock:
+            return [g for t, g in self.goals if t >= t0]
+
+    def cancels_since(self, t0: float) -> int:
+        with self.lock:
+            return sum(1 for t in self.cancels if t >= t0)
+
+
+def set_mode(state: str, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> int:
+    import rospy
+    from cssr_system.srv import setMode
+
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=15)
+    return int(
+        rospy.ServiceProxy("/overtAttention/set_mode", setMode)(state, x, y, z).mode_set_success
+    )
+
+
+@pytest.fixture(scope="module")
+def sim_topics(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    text = (REPO / "config" / "simulatorTopics.dat").read_text()
+    for key in ("FaceDetection", "SoundLocalization", "RealSenseCamera"):
+        text = re.sub(rf"^{key}\s+\S+", f"{key} /unused_sim/{key}", text, flags=re.MULTILINE)
+    path = tmp_path_factory.mktemp("sim") / "topics.dat"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def node(ros_node: RosMaster, sim_topics: Path) -> Iterator[subprocess.Popen[str]]:
+    """The node, started BEFORE any head action server exists; then the simulator."""
+    proc = ros_node.spawn(
+        [str(VENV_BIN / "attention-node"), "_platform:=simulator", "_initialMode:=disabled"],
+        python=False,
+    )
+    import rospy
+
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=20)
+    yield proc
+    RosMaster.stop_process(proc)
+
+
+@pytest.fixture(scope="module")
+def watcher(node: subprocess.Popen[str]) -> Watcher:
+    return Watcher()
+
+
+@pytest.fixture(scope="module")
+def sim(
+    ros_node: RosMaster, node: subprocess.Popen[str], sim_topics: Path, watcher: Watcher
+) -> Iterator[subprocess.Popen[str]]:
+    t0 = time.monotonic()
+    proc = ros_node.spawn(
+        [
+            str(VENV_BIN / "attention-sim"),
+            "--scenario",
+            str(REPO / "scenarios" / "nobody.yaml"),
+            "--topics",
+            str(sim_topics),
+        ],
+        python=False,
+    )
+    # The node had no action server at start; once the simulator serves one, the
+    # seeking search's first goal gets through.
+    wait_until(
+        lambda: ros_node.run(["rostopic", "list"]).stdout.count(HEAD) > 0,
+        20,
+        "the simulated head action server",
+    )
+    assert set_mode("seeking") == 1
+    wait_until(lambda: watcher.goals_since(t0), 30, "a head goal once the server appears")
+    yield proc
+    RosMaster.stop_process(proc)
+
+
+class Inputs:
+    """Publishers for what the node perceives (the test process owns them)."""
+
+    def __init__(self) -> None:
+        import rospy
+        from cssr_system.msg import face_detection_msg_file
+        from sensor_msgs.msg import Image
+        from std_msgs.msg import Float32
+
+        self.faces = rospy.Publisher("/faceDetection/data", face_detection_msg_file, queue_size=10)
+        self.sound = rospy.Publisher("/soundDetection/direction", Float32, queue_size=10)
+        self.image = rospy.Publisher("/camera/color/image_raw", Image, queue_size=1)
+        wait_until(lambda: self.faces.get_num_connections() > 0, 15, "the node's face subscriber")
+
+    def face(self, x: float, y: float, depth: float, gaze: bool, label: str = "1") -> Any:
+        from cssr_system.msg import face_detection_msg_file
+        from geometry_msgs.msg import Point
+
+        return face_detection_msg_file(
+            face_label_id=[label],
+            centroids=[Point(x, y, depth)],
+            width=[40.0],
+            height=[40.0],
+            mutualGaze=[gaze],
+        )
+
+    def nobody(self) -> Any:
+        from cssr_system.msg import face_detection_msg_file
+
+        return face_detection_msg_file()
+
+    def keep_publishing(self, msg: Any, seconds: float, pub: Any = None) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            (pub or self.faces).publish(msg)
+            time.sleep(0.05)
+
+
+@pytest.fixture(scope="module")
+def inputs(sim: subprocess.Popen[str]) -> Inputs:
+    return Inputs()
+
+
+def in_limits(traj: Any) -> bool:
+    pitch_i = traj.joint_names.index("HeadPitch")
+    yaw_i = traj.joint_names.index("HeadYaw")
+    for point in traj.points:
+        pitch, yaw = point.positions[pitch_i], point.positions[yaw_i]
+        if not (PEPPER_HEAD.yaw_min <= yaw <= PEPPER_HEAD.yaw_max):
+            return False
+        if not (PEPPER_HEAD.pitch_min <= pitch <= PEPPER_HEAD.pitch_max):
+            return False
+    return True
+
+
+# --------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("state", ["social", "scanning", "seeking", "disabled"])
+def test_every_mode_is_accepted_and_reported(inputs: Inputs, watcher: Watcher, state: str) -> None:
+    t0 = time.monotonic()
+    assert set_mode(state) == 1
+    wait_until(
+        lambda: any(t >= t0 and s == state for t, s, _ in watcher.statuses),
+        10,
+        f"{state} on /overtAttention/mode",
+    )
+
+
+def test_location_is_accepted_and_reported_on_target(inputs: Inputs, watcher: Watcher) -> None:
+    t0 = time.monotonic()
+    assert set_mode("location", 2.0, 0.5, 1.0) == 1
+    wait_until(lambda: watcher.status_since(t0, "location", 2), 15, "location/2")
+    assert all(in_limits(g) for g in watcher.goals_since(t0))
+
+
+def test_unknown_state_and_nan_location_are_refused(inputs: Inputs) -> None:
+    assert set_mode("seek") == 0
+    assert set_mode("location", math.nan, 0.0, 0.0) == 0
+    assert set_mode("location", 1.0, math.inf, 0.0) == 0
+
+
+def test_modes_through_the_rosservice_command_line(ros_node: RosMaster, inputs: Inputs) -> None:
+    for state, expected in (("seeking", 1), ("disabled", 1), ("bogus", 0)):
+        done = ros_node.run(
+            ["rosservice", "call", "/overtAttention/set_mode", state, "0", "0", "0"]
+        )
+        match = re.search(r"mode_set_success:\s*(\d+)", done.stdout)
+        assert match is not None, done.stdout + done.stderr
+        assert int(match.group(1)) == expected, state
+
+
+def test_social_reports_2_while_a_person_is_near(inputs: Inputs, watcher: Watcher) -> None:
+    assert set_mode("social") == 1
+    t0 = time.monotonic()
+    inputs.keep_publishing(inputs.face(400, 200, 1.2, False), 1.5)
+    assert watcher.status_since(t0, "social", 2)
+    assert watcher.goals_since(t0), "the head turned to the face"
+    assert all(in_limits(g) for g in watcher.goals_since(t0))
+
+
+def test_seeking_reports_2_on_mutual_gaze(inputs: Inputs, watcher: Watcher) -> None:
+    t0 = time.monotonic()
+    assert set_mode("seeking") == 1
+    inputs.keep_publishing(inputs.face(320, 240, 1.0, True), 1.5)
+    assert watcher.status_since(t0, "seeking", 2)
+
+
+def test_a_mode_switch_cancels_the_running_head_goal(inputs: Inputs, watcher: Watcher) -> None:
+    inputs.keep_publishing(inputs.nobody(), 0.3)  # nobody in view: the search goes on
+    t0 = time.monotonic()
+    assert set_mode("seeking") == 1  # the search starts moving the head at once
+    wait_until(lambda: watcher.goals_since(t0), 10, "a seeking head goal")
+    t1 = time.monotonic()
+    assert set_mode("disabled") == 1
+    wait_until(lambda: watcher.cancels_since(t1), 5, "a cancel of the seeking goal")
+
+
+def test_malformed_input_does_not_stop_the_node(
+    node: subprocess.Popen[str], inputs: Inputs, watcher: Watcher
+) -> None:
+    from cssr_system.msg import face_detection_msg_file
+    from geometry_msgs.msg import Point
+    from sensor_msgs.msg import Image
+    from std_msgs.msg import Float32
+
+    assert set_mode("social") == 1
+    bad_faces = [
+        face_detection_msg_file(
+            face_label_id=["a", "b"],
+            centroids=[Point(1, 2, 3)],
+            width=[],
+            height=[1.0, 2.0, 3.0],
+            mutualGaze=[],
+        ),
+        face_detection_msg_file(
+            face_label_id=["a"],
+            centroids=[Point(math.nan, math.inf, 1)],
+            width=[1.0],
+            height=[1.0],
+            mutualGaze=[True],
+        ),
+        face_detection_msg_file(
+            face_label_id=["a"],
+            centroids=[Point(-50, 9000, -1)],
+            width=[1.0],
+            height=[1.0],
+            mutualGaze=[True],
+        ),
+        face_detection_msg_file(
+            face_label_id=[str(i) for i in range(500)],
+            centroids=[Point(i % 640, i % 480, 1.0) for i in range(500)],
+            width=[10.0] * 500,
+            height=[10.0] * 500,
+            mutualGaze=[False] * 500,
+        ),
+    ]
+    for msg in bad_faces:
+        inputs.keep_publishing(msg, 0.3)
+    inputs.keep_publishing(Float32(math.nan), 0.3, inputs.sound)
+    inputs.keep_publishing(Float32(math.inf), 0.3, inputs.sound)
+    for image in (
+        Image(height=10, width=10, encoding="rgb8", step=30, data=bytes(10)),  # short data
+        Image(height=480, width=640, encoding="yuv422", step=1280, data=bytes(640 * 480 * 2)),
+        Image(height=48, width=64, encoding="rgb8", step=192, data=bytes(64 * 48 * 3)),
+    ):
+        inputs.keep_publishing(image, 0.3, inputs.image)
+    assert set_mode("scanning") == 1
+    inputs.keep_publishing(
+        Image(height=48, width=64, encoding="rgb8", step=192, data=bytes(range(256)) * 36),
+        0.5,
+        inputs.image,
+    )
+    assert node.poll() is None, "the node is still running"
+    t0 = time.monotonic()
+    assert set_mode("social") == 1
+    wait_until(
+        lambda: any(t >= t0 and s == "social" for t, s, _ in watcher.statuses),
+        5,
+        "statuses after the bad input",
+    )
+
+
+def test_attention_watch_shows_the_running_tree(ros_node: RosMaster, inputs: Inputs) -> None:
+    assert set_mode("disabled") == 1
+    time.sleep(0.5)  # one snapshot period, so the latched snapshot shows the new mode
+    done = ros_node.run([str(VENV_BIN / "attention-watch"), "--once", "--no-colour"], timeout=30)
+    assert done.returncode == 0, done.stderr
+    out = done.stdout
+    assert "mode: disabled" in out
+    assert "Disabled" in out and "Centre head" in out
+    assert "inputs: faces" in out
+    assert re.search(r"--> Hold still \[\*\] -- disabled: head centred", out), out
+
+
+def test_client_behaviours_drive_the_node_from_a_py_trees_controller(inputs: Inputs) -> None:
+    import py_trees
+
+    from ros_adapter.clients import (
+        SetAttentionMode,
+        WaitForAttentionStatus,
+        is_mutual_gaze_discovered,
+    )
+
+    root = py_trees.composites.Sequence(
+        "Controller",
+        memory=True,
+        children=[
+            SetAttentionMode("seeking"),
+            is_mutual_gaze_discovered(timeout_s=10.0),
+            SetAttentionMode("bogus", name="Refused mode"),
+        ],
+    )
+    tree = py_trees.trees.BehaviourTree(root)
+    tree.setup(timeout=15.0)
+    face = inputs.face(320, 240, 1.0, True)
+    deadline = time.monotonic() + 20.0
+    while root.status != py_trees.common.Status.FAILURE and time.monotonic() < deadline:
+        tree.tick()
+        inputs.faces.publish(face)
+        time.sleep(0.05)
+    waited, refused = root.children[1], root.children[2]
+    assert waited.status == py_trees.common.Status.SUCCESS, waited.feedback_message
+    assert "seeking/2" in waited.feedback_message
+    assert refused.status == py_trees.common.Status.FAILURE
+    assert "refused" in refused.feedback_message
+    timeout = WaitForAttentionStatus("scanning", (2,), timeout_s=0.3)
+    timeout.setup()
+    timeout.tick_once()
+    time.sleep(0.4)
+    timeout.tick_once()
+    assert timeout.status == py_trees.common.Status.FAILURE
+    assert "within" in timeout.feedback_message
