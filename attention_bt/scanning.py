@@ -25,6 +25,7 @@ from .geometry import HeadAngles, head_to_base, pixel_to_head_array
 from .memory import AttentionMemory
 from .saliency import SpectralResidual, raise_faces, scale_to_image, winner_take_all
 
+EDGE_CELLS = 2  # small-map cells at each border that never win (DFT wrap-around)
 DISCOVERY_HOLD_S = 1.0  # scanning/2 stays up this long after the person is last seen
 
 
@@ -155,6 +156,10 @@ class SelectScanTarget(AttentionBehaviour):
         yaw_bad = np.abs(yaw) > self.config.scan_yaw_limit
         pitch_bad = (pitch < self.config.scan_pitch_min) | (pitch > self.config.scan_pitch_max)
         mask = pitch_bad[:, None] | yaw_bad[None, :]
+        # The DFT treats the image as wrapping round at its edges, so the map's outer
+        # cells light up with edge artefacts: they are never a place to look.
+        m = EDGE_CELLS
+        mask[:m, :] = mask[-m:, :] = mask[:, :m] = mask[:, -m:] = True
         if len(self._range_cache) > 64:
             self._range_cache.clear()
         self._range_cache[key] = mask

@@ -10,11 +10,12 @@ Timings, median per 640x480 frame over all frames and rounds:
   spectral residual map -> winner-take-all -> winner scaled to the image
   (:class:`attention_bt.saliency.SpectralResidual`, one instance reused).
 - ``contrib_us``: ``cv2.saliency.StaticSaliencySpectralResidual.computeSaliency`` with
-  ImageWidth=64, ImageHeight=48 (our small size instead of its default 64x64), fed
-  GREY VGA input as figures.md measured it: the rgb->grey conversion and finding the
-  winner are not charged to it. That is the cheapest reading of contrib, so
-  ``speedup = contrib_us / ours_us`` is conservative; ``speedup_with_winner`` charges
-  contrib for its winner too (its map comes back at VGA size, so that costs).
+  ImageWidth=64, ImageHeight=48 (our small size instead of its default 64x64), fed the
+  SAME rgb8 VGA frame (it converts to grey itself); finding its winner is not charged
+  to it, while ours includes the winner, so ``speedup = contrib_us / ours_us`` leans
+  toward contrib. ``contrib_grey_us`` / ``speedup_grey_input``: contrib fed grey VGA
+  input converted untimed (as figures.md measured it), the cheapest reading of contrib;
+  ``speedup_with_winner`` charges that reading for its winner too.
 - Three conditions, the same for both sides. The headline, "fresh": the rgb8 frame
   has just been copied into a reused buffer, as a camera driver writes it (contrib's
   grey input is then converted from it, untimed). ``*_cold_us``: straight from the
@@ -490,12 +491,14 @@ def main(argv: list[str] | None = None) -> int:
     for label, value in rows:
         print(f"{label:44s} {value:8.1f}")
     print()
-    speedup = us["contrib"] / us["ours"]
+    speedup = us["contrib_rgb"] / us["ours"]
+    speedup_grey = us["contrib"] / us["ours"]
     speedup_cold = us["contrib_cold"] / us["ours_cold"]
     speedup_winner = us["contrib_winner"] / us["ours"]
     speedup_hot = us["contrib_hot"] / us["ours_hot"]
     median_corr = statistics.median(correlations)
-    print(f"speedup, contrib (grey input) / ours (whole path from rgb8): {speedup:.2f}x")
+    print(f"speedup, contrib / ours, both from the same rgb8 frame: {speedup:.2f}x")
+    print(f"  contrib given grey input for free / ours from rgb8: {speedup_grey:.2f}x")
     print(f"  the same with frames not in the cache: {speedup_cold:.2f}x")
     print(f"  the same frame twice, all in the cache (figures.md's case): {speedup_hot:.2f}x")
     print(f"  contrib charged for finding its winner too: {speedup_winner:.2f}x")
@@ -513,8 +516,10 @@ def main(argv: list[str] | None = None) -> int:
     summary = {
         "frames": len(frames),
         "ours_us": round(us["ours"], 1),
-        "contrib_us": round(us["contrib"], 1),
+        "contrib_us": round(us["contrib_rgb"], 1),
         "speedup": round(speedup, 2),
+        "contrib_grey_us": round(us["contrib"], 1),
+        "speedup_grey_input": round(speedup_grey, 2),
         "ours_cold_us": round(us["ours_cold"], 1),
         "contrib_cold_us": round(us["contrib_cold"], 1),
         "speedup_cold": round(speedup_cold, 2),
@@ -528,7 +533,6 @@ def main(argv: list[str] | None = None) -> int:
         "winner_distance_median_px": round(statistics.median(distances), 1),
         "ours_small_grey_us": round(us["ours_small_grey"], 1),
         "ours_transform_us": round(us["ours_transform"], 1),
-        "contrib_rgb_us": round(us["contrib_rgb"], 1),
         "contrib_with_winner_us": round(us["contrib_winner"], 1),
         "memory_apply_10_us": round(memory_us, 1),
         "ours_vs_own_area_reference": round(ours_vs_area, 3),
