@@ -263,6 +263,7 @@ def image_from_msg(
     padding (``step`` > width x channels) is honoured; ``step`` 0 is taken as packed.
     Zero size, an unknown encoding, a short step or a data length other than
     step x height give None. A size other than ``expected``'s is accepted and said.
+    The array is read-only (it may be a view of the message's bytes).
     """
     try:
         width, height, step = int(msg.width), int(msg.height), int(msg.step)
@@ -297,6 +298,7 @@ def image_from_msg(
     elif enc == "rgba8":
         pixels = pixels[:, :, :3]
     out = np.ascontiguousarray(pixels, dtype=np.uint8)
+    out.setflags(write=False)  # frames are shared by snapshots: nobody draws on them
     size = image_size_problem(width, height, expected)
     if size is not None:
         problems.append(size)

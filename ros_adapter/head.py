@@ -1,14 +1,19 @@
 """The head as a FollowJointTrajectory action client: the ROS side of :class:`HeadPort`.
 
-One ``actionlib.SimpleActionClient`` for the node's lifetime (the original built one
-per move: 243 ms from face to goal). Nothing here blocks the tick:
+One ``actionlib.ActionClient`` for the node's lifetime (the original built a client
+per move: 243 ms from face to goal; this one gets a goal to the server in ~2 ms).
+It is the layer under ``SimpleActionClient``, used directly: the simple client's
+state machine logs spurious errors when a status races a new goal or a cancel
+("Got a transition callback on a goal handle that we're not tracking", "Received comm
+state PREEMPTING when in simple state DONE", actionlib#126), and the goal handle's
+status is all a non-blocking port needs. Nothing here blocks the tick:
 
 - :meth:`ActionHeadPort.send` publishes the goal and returns; if the action server
   is not (yet, or no longer) there, the move is recorded as FAILED with a reason, and
   the tree tries again later. A missing server is never a reason to exit.
 - A daemon thread watches the server's connection without blocking anyone, and logs
   ``head action server ... available`` / ``... lost`` when that changes.
-- :meth:`status` maps actionlib's ``GoalStatus`` onto :class:`MoveStatus`;
+- :meth:`status` maps the goal's ``GoalStatus`` onto :class:`MoveStatus`;
   :attr:`last_reason` says why, for a behaviour's ``feedback_message``.
 
 Only :meth:`neutral` blocks (up to its timeout): it is for shutdown, when the node
@@ -23,6 +28,7 @@ from typing import Any
 
 import actionlib
 import rospy
+from actionlib import CommState
 from actionlib_msgs.msg import GoalStatus
 from control_msgs.msg import FollowJointTrajectoryAction
 
@@ -48,11 +54,11 @@ _TERMINAL = {
 
 
 def move_status(goal_status: int, cancelled: bool) -> MoveStatus:
-    """actionlib ``GoalStatus`` (as SimpleActionClient.get_state reports it) -> MoveStatus.
+    """actionlib ``GoalStatus`` of our goal -> MoveStatus.
 
-    PENDING/ACTIVE (and PREEMPTING/RECALLING) are ACTIVE; SUCCEEDED is SUCCEEDED;
-    PREEMPTED/RECALLED are IDLE when we cancelled, else FAILED (someone else's goal
-    took the head); ABORTED, REJECTED and LOST are FAILED.
+    PENDING/ACTIVE (and PREEMPTING/RECALLING) are ACTIVE, or IDLE once we cancelled;
+    SUCCEEDED is SUCCEEDED; PREEMPTED/RECALLED are IDLE when we cancelled, else FAILED
+    (someone else's goal took the head); ABORTED, REJECTED and LOST are FAILED.
     """
     if goal_status == GoalStatus.SUCCEEDED:
         return MoveStatus.SUCCEEDED
@@ -74,7 +80,7 @@ def server_connected(client: Any) -> bool:
     cannot be used with a short timeout: its timeout runs on ROS time, which stands
     still under ``use_sim_time`` until ``/clock`` ticks.)
     """
-    ac = client.action_client
+    ac = client
     status = ac.last_status_msg
     if not status:
         return False
@@ -89,7 +95,7 @@ def server_connected(client: Any) -> bool:
 
 
 class ActionHeadPort:
-    """Implements :class:`attention_bt.ports.HeadPort` with one SimpleActionClient.
+    """Implements :class:`attention_bt.ports.HeadPort` with one actionlib ActionClient.
 
     ``__init__`` takes configuration only; :meth:`start` (after ``rospy.init_node``)
     makes the client and the watcher thread; :meth:`shutdown` stops the watcher.
@@ -102,7 +108,7 @@ class ActionHeadPort:
         self._client: Any = None
         self._available = False
         self._ever_available = False
-        self._sent = False  # a goal is tracked by the client
+        self._goal: Any = None  # the ClientGoalHandle of the last goal sent
         self._cancelled = False
         self._failed = False  # the last send failed before reaching the server
         self._stop = threading.Event()
@@ -116,7 +122,7 @@ class ActionHeadPort:
         """Create the action client and start watching for its server; returns self."""
         if self._client is not None:
             return self
-        self._client = actionlib.SimpleActionClient(self.action, FollowJointTrajectoryAction)
+        self._client = actionlib.ActionClient(self.action, FollowJointTrajectoryAction)
         self._watcher = threading.Thread(
             target=self._watch, name=f"head-server-watch {self.action}", daemon=True
         )
@@ -172,14 +178,16 @@ class ActionHeadPort:
                 return
         goal = trajectory_to_goal(trajectory)
         try:
-            self._client.send_goal(goal)
+            # No transition callback: status() reads the handle. The goal under way,
+            # if any, is preempted by the server when this one arrives.
+            handle = self._client.send_goal(goal)
         except (rospy.ROSException, OSError) as err:
             with self._lock:
                 self._fail(f"sending the head goal failed: {err}")
             return
         target = trajectory.target
         with self._lock:
-            self._sent, self._cancelled, self._failed = True, False, False
+            self._goal, self._cancelled, self._failed = handle, False, False
             self.goals_sent += 1
             self.last_reason = (
                 f"goal sent: yaw {target.yaw:+.3f}, pitch {target.pitch:+.3f} rad "
@@ -190,43 +198,45 @@ class ActionHeadPort:
         """Record a move that never reached the server; call with the lock held."""
         self._failed = True
         self.last_reason = reason
-        if self._sent and self._client is not None:
-            self._client.stop_tracking_goal()  # the old goal is not ours to track any more
-        self._sent = False
+        self._goal = None  # an older goal is not ours to track any more
 
     def cancel(self) -> None:
         """Cancel the goal under way, if any (publishes the cancel; never blocks)."""
         with self._lock:
-            if not self._sent or self._client is None:
+            if self._goal is None:
                 self._failed = False
                 return
-            state = self._client.get_state()
-            if state in _TERMINAL:
+            if self._cancelled or self._goal_done():
+                # Never cancel twice or cancel a finished goal: Python actionlib then
+                # moves DONE -> WAITING_FOR_CANCEL_ACK and logs errors (actionlib#126).
                 return
             try:
-                self._client.cancel_goal()
+                self._goal.cancel()
             except (rospy.ROSException, OSError) as err:
                 self.last_reason = f"cancelling the head goal failed: {err}"
                 return
             self._cancelled = True
             self.last_reason = "move cancelled"
 
+    def _goal_done(self) -> bool:
+        """The tracked goal has finished (result or terminal status); lock held."""
+        gh = self._goal
+        return bool(gh.get_comm_state() == CommState.DONE or gh.get_goal_status() in _TERMINAL)
+
     def status(self) -> MoveStatus:
         """The state of the last move sent (non-blocking)."""
         with self._lock:
             if self._failed:
                 return MoveStatus.FAILED
-            if not self._sent or self._client is None:
+            if self._goal is None:
                 return MoveStatus.IDLE
-            state = int(self._client.get_state())
+            state = int(self._goal.get_goal_status())
             result = move_status(state, self._cancelled)
             if result is MoveStatus.ACTIVE and not self._available:
                 self.last_reason = f"head action server {self.action} lost during the move"
                 return MoveStatus.FAILED
-            if result is MoveStatus.FAILED or (
-                state in _TERMINAL and result is not MoveStatus.IDLE
-            ):
-                text = self._client.get_goal_status_text() or ""
+            if state in _TERMINAL and result is not MoveStatus.IDLE:
+                text = self._goal.get_goal_status_text() or ""
                 name = _STATUS_NAMES.get(state, str(state))
                 self.last_reason = f"head goal {name}" + (f": {text}" if text else "")
             return result

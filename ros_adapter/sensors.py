@@ -76,6 +76,10 @@ class _ProblemLog:
         more = f" (and {suppressed} more such messages)" if suppressed else ""
         self._warn(f"{topic}: rejected or repaired input{more}: {'; '.join(problems)}")
 
+    def latest_problems(self) -> dict[str, list[str]]:
+        with self._lock:
+            return {topic: list(p) for topic, p in self.latest.items()}
+
     def once(self, key: str, text: str) -> None:
         with self._lock:
             if key in self._once:
@@ -189,7 +193,7 @@ class RosSensorSource:
 
     def problems(self) -> dict[str, list[str]]:
         """Topic -> the problems of its latest rejected or repaired message."""
-        return {topic: list(p) for topic, p in self._problems.latest.items()}
+        return self._problems.latest_problems()
 
     # --- callbacks: convert and cache only ------------------------------------------
 
@@ -213,6 +217,14 @@ class RosSensorSource:
             rospy.loginfo("got %s after %.1f s", topic, since)
 
     def _decode(self, topic: str, raw: Any, classes: Iterable[type[Any]]) -> Any | None:
+        classes = tuple(classes)
+        if not isinstance(raw, rospy.AnyMsg):
+            # rospy shares one subscription per topic and process: if a typed
+            # subscriber came first, its class decodes for us too.
+            if isinstance(raw, classes):
+                return raw
+            self._problems.report(topic, [f"unexpected message class {type(raw).__name__}"])
+            return None
         header = getattr(raw, "_connection_header", None) or {}
         wire_type, md5 = header.get("type", "?"), header.get("md5sum", "?")
         for cls in classes:
