@@ -187,30 +187,45 @@ class AttentionNode:
         self.head.shutdown()
 
 
+def _settings_or_exit(
+    config_path: Path, params: dict[str, Any], platform: str | None
+) -> tuple[AttentionConfig, TopicMap] | None:
+    try:
+        return load_settings(config_path, params, platform)
+    except ConfigError as err:
+        print(f"attention-node: bad configuration: {err}", file=sys.stderr, flush=True)
+        return None
+
+
 def main(argv: list[str] | None = None) -> int:
     import rospy
+    from rospy.client import load_command_line_node_params
 
-    args_in = rospy.myargv(sys.argv if argv is None else argv)[1:]
+    raw = sys.argv if argv is None else argv
     parser = argparse.ArgumentParser(prog="attention-node", description=__doc__.splitlines()[0])
     parser.add_argument("--config", type=Path, default=None, help="configuration .ini file")
     parser.add_argument("--platform", choices=("robot", "simulator"), default=None)
-    args = parser.parse_args(args_in)
+    args = parser.parse_args(rospy.myargv(raw)[1:])
+    # Check the file and the command line's _key:=value parameters before touching ROS,
+    # so a bad configuration stops start-up at once (even with no master running).
+    cli = load_command_line_node_params(raw)
+    config_path = args.config or Path(cli.get("config", DEFAULT_CONFIG))
+    if _settings_or_exit(config_path, cli, args.platform or cli.get("platform")) is None:
+        return 2
     # Our own signal handling: Ctrl-C ends the tick loop, then the head is centred
     # while rospy can still talk, then rospy shuts down.
     rospy.init_node(NODE_NAME, disable_signals=True)
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
-    params = rospy.get_param("~", {})
+    params = rospy.get_param("~", {})  # the command line's and a launch file's
     params = params if isinstance(params, dict) else {}
     config_path = args.config or Path(params.get("config", DEFAULT_CONFIG))
-    platform = args.platform or params.get("platform")
-    try:
-        config, topics = load_settings(config_path, params, platform)
-    except ConfigError as err:
-        rospy.logfatal("%s: bad configuration: %s", NODE_NAME, err)
-        print(f"attention-node: bad configuration: {err}", file=sys.stderr)
+    settings = _settings_or_exit(config_path, params, args.platform or params.get("platform"))
+    if settings is None:
+        rospy.logfatal("%s: bad configuration (see above)", NODE_NAME)
         return 2
+    config, topics = settings
     for name in unknown_parameters(params):
         rospy.logwarn("%s: ignoring unknown private parameter ~%s", NODE_NAME, name)
     node = AttentionNode(config, topics)

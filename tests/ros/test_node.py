@@ -107,7 +107,12 @@ def sim_topics(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def node(ros_node: RosMaster, sim_topics: Path) -> Iterator[subprocess.Popen[str]]:
     """The node, started BEFORE any head action server exists; then the simulator."""
     proc = ros_node.spawn(
-        [str(VENV_BIN / "attention-node"), "_platform:=simulator", "_initialMode:=disabled"],
+        [
+            str(VENV_BIN / "attention-node"),
+            "_platform:=simulator",
+            "_initialMode:=disabled",
+            "_verboseMode:=true",  # so the diagnostic images can be checked too
+        ],
         python=False,
     )
     import rospy
@@ -383,3 +388,71 @@ def test_client_behaviours_drive_the_node_from_a_py_trees_controller(inputs: Inp
     timeout.tick_once()
     assert timeout.status == py_trees.common.Status.FAILURE
     assert "within" in timeout.feedback_message
+
+
+def camera_frame(shift: int) -> Any:
+    import numpy as np
+    from skimage import data
+
+    from ros_adapter.conversions import image_to_msg
+
+    photo = data.astronaut()  # 512 x 512 rgb
+    frame = np.zeros((480, 640, 3), np.uint8)
+    frame[:, :512] = np.roll(photo, shift, axis=1)[16:496]
+    return image_to_msg(frame)
+
+
+def test_verbose_mode_publishes_diagnostic_images(inputs: Inputs) -> None:
+    import rospy
+    from sensor_msgs.msg import Image
+
+    assert set_mode("scanning") == 1
+    got: dict[str, Any] = {}
+    subs = [
+        rospy.Subscriber(
+            f"/overtAttention/{name}",
+            Image,
+            lambda msg, name=name: got.setdefault(name, msg),
+            queue_size=1,
+        )
+        for name in ("saliency", "memory", "annotated")
+    ]
+    deadline = time.monotonic() + 15
+    shift = 0
+    while len(got) < 3 and time.monotonic() < deadline:
+        inputs.image.publish(camera_frame(shift))
+        shift += 7
+        time.sleep(0.1)
+    for sub in subs:
+        sub.unregister()
+    assert set(got) == {"saliency", "memory", "annotated"}
+    annotated = got["annotated"]
+    assert (annotated.width, annotated.height, annotated.encoding) == (640, 480, "rgb8")
+    assert got["saliency"].encoding == "rgb8" and got["saliency"].width == 320
+
+
+def test_on_shutdown_the_head_returns_to_neutral(
+    node: subprocess.Popen[str], inputs: Inputs, watcher: Watcher
+) -> None:
+    """Last in this module: it stops the node."""
+    import rospy
+
+    from attention_bt.config import AttentionConfig
+
+    assert set_mode("location", 1.0, 1.5, 0.5) == 1  # look away from neutral first
+    t_aim = time.monotonic()
+    wait_until(lambda: watcher.goals_since(t_aim), 10, "the head to leave neutral")
+    time.sleep(1.0)
+    t0 = time.monotonic()
+    RosMaster.stop_process(node)
+    assert node.returncode == 0
+    goals = watcher.goals_since(t0)
+    assert goals, "a goal was sent on shutdown"
+    last = goals[-1].points[-1]
+    names = goals[-1].joint_names
+    neutral = AttentionConfig()
+    assert last.positions[names.index("HeadYaw")] == pytest.approx(neutral.neutral_yaw, abs=1e-4)
+    assert last.positions[names.index("HeadPitch")] == pytest.approx(
+        neutral.neutral_pitch, abs=1e-4
+    )
+    del rospy
