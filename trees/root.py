@@ -27,7 +27,6 @@ import random
 import py_trees
 from py_trees.common import Status
 
-from attention_bt.actions import HoldStill
 from attention_bt.behaviour import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, MODES, ModeRequest, key
 from attention_bt.blackboard import Status as AttentionStatus
@@ -65,6 +64,28 @@ class ReportStatus(AttentionBehaviour):
         return self.says(Status.SUCCESS, f"{status.state}/{status.value}")
 
 
+class NoModeRan(AttentionBehaviour):
+    """The dispatcher's last child: no mode subtree ran this tick. Issues no command.
+
+    Reads ``mode``. Always SUCCESS; says why: no mode yet, or the mode's subtree
+    failed (its own feedback says why) or is restarting for a fresh request.
+    """
+
+    def __init__(self, name: str = "No mode", namespace: str = DEFAULT_NAMESPACE) -> None:
+        super().__init__(name, namespace)
+        self.reads("mode")
+
+    def update(self) -> Status:
+        mode: ModeRequest | None = self.get("mode")
+        if mode is None:
+            return self.says(Status.SUCCESS, "no mode requested yet")
+        return self.says(
+            Status.SUCCESS,
+            f"{mode.state} did not run this tick: its subtree failed, or it restarts "
+            f"for request #{mode.seq}",
+        )
+
+
 def create_mode_dispatcher(
     config: AttentionConfig, namespace: str = DEFAULT_NAMESPACE, rng: random.Random | None = None
 ) -> py_trees.composites.Selector:
@@ -86,9 +107,7 @@ def create_mode_dispatcher(
         )
         for mode, subtree in subtrees.items()
     ]
-    guards.append(
-        HoldStill("no mode requested yet", name="No mode", namespace=namespace, succeed=True)
-    )
+    guards.append(NoModeRan(namespace=namespace))
     return py_trees.composites.Selector("Modes", memory=False, children=guards)
 
 
