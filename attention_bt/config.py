@@ -100,7 +100,7 @@ class AttentionConfig:
     voice_face_match: float = math.radians(15.0)  # a face this close to a voice is the speaker
     # seeking
     seek_head_angles: tuple[float, ...] = tuple(math.radians(a) for a in (-40.0, 0.0, 40.0, 0.0))
-    seek_pitch: float = 0.0
+    seek_pitch: float = -0.2  # the neutral pitch; see seekingHeadPitch in the .ini
     seek_dwell_s: float = 1.5
     seek_rotations: int = 4
     seek_rotation: float = math.radians(90.0)

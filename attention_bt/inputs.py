@@ -12,7 +12,8 @@ from typing import Any
 from py_trees.common import Status
 
 from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, ModeRequest
+from .blackboard import DEFAULT_NAMESPACE, SEARCHING, ModeRequest
+from .blackboard import Status as AttentionStatus
 from .config import AttentionConfig
 
 
@@ -85,8 +86,9 @@ def _stamp(reading: object) -> float | None:
 class ModeRequests2BB(AttentionBehaviour):
     """Takes the newest validated mode request from the ports and owns the ``mode`` key.
 
-    Writes ``mode`` (exclusive: the single owner). The first mode is ``initial_mode``.
-    Always SUCCESS.
+    Writes ``mode`` (exclusive: the single owner) and, on a new request, resets
+    ``status`` to ``<mode>/1`` so an old outcome is never reported for it. The first
+    mode is ``initial_mode``. Always SUCCESS.
     """
 
     def __init__(
@@ -97,6 +99,7 @@ class ModeRequests2BB(AttentionBehaviour):
     ) -> None:
         super().__init__(name, namespace)
         self.writes("mode", exclusive=True)
+        self.writes("status")
         self._mode = ModeRequest(initial_mode, 0)
 
     def update(self) -> Status:
@@ -105,6 +108,7 @@ class ModeRequests2BB(AttentionBehaviour):
         if request is not None:
             self._mode = request
             self.set("mode", request)
+            self.set("status", AttentionStatus(request.state, SEARCHING))
             return self.says(Status.SUCCESS, f"new request #{request.seq}: {request.state}")
         self.set("mode", self._mode)
         return self.says(Status.SUCCESS, f"mode {self._mode.state} (request #{self._mode.seq})")
@@ -129,7 +133,7 @@ class SetMode(AttentionBehaviour):
         self.state = state
         self.location = location
         self.reads("mode")
-        self.writes("mode")
+        self.writes("mode", "status")
 
     def setup(self, **kwargs: Any) -> None:
         """Nothing to get: SetMode only writes the blackboard, so a controller's tree
@@ -145,4 +149,5 @@ class SetMode(AttentionBehaviour):
         current: ModeRequest | None = self.get("mode")
         seq = (current.seq if current is not None else 0) + 1
         self.set("mode", ModeRequest(mode, seq, location))
+        self.set("status", AttentionStatus(mode, SEARCHING))  # no stale outcome
         return self.says(Status.SUCCESS, f"asked for {mode} (request #{seq})")

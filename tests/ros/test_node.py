@@ -8,6 +8,7 @@ topics, as any ROS tool would see them.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import re
 import subprocess
@@ -120,6 +121,9 @@ def node(ros_node: RosMaster, sim_topics: Path) -> Iterator[subprocess.Popen[str
     rospy.wait_for_service("/overtAttention/set_mode", timeout=20)
     yield proc
     RosMaster.stop_process(proc)
+    # Private parameters outlive the node: leave none for the next overtAttention.
+    with contextlib.suppress(KeyError):
+        rospy.delete_param("/overtAttention")
 
 
 @pytest.fixture(scope="module")
