@@ -131,3 +131,17 @@ def test_seek_turns_are_configuration() -> None:
     head_goals = [deg(c.trajectory.target.yaw) for c in rig.commands("send") if c.trajectory]
     assert head_goals == pytest.approx([-20.0, 20.0] * 3)
     assert wrap_angle(rig.world.base_heading()) == pytest.approx(0.0, abs=rad(3.0))
+
+
+def test_a_new_seeking_request_never_reports_the_old_outcome() -> None:
+    """behaviorController asks for seeking again and reads the next status it sees."""
+    config = AttentionConfig(seek_rotations=1, seek_dwell_s=0.2)
+    rig = Rig.attention(config)
+    rig.request("seeking")
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 3), limit=LIMIT, what="seeking/3")
+    rig.request("seeking")
+    seen = []
+    for _ in range(5):
+        rig.tick()
+        seen.append(rig.status_pair())
+    assert seen == [("seeking", 1)] * 5
