@@ -31,7 +31,7 @@ from attention_bt.modes import ModeInbox
 from attention_bt.motion import minimum_jerk
 from attention_bt.ports import MoveStatus
 
-from .harness import RosMaster
+from .harness import RosMaster, wait_for
 from .nodes import adapter_publisher as pub
 
 NODES = Path(__file__).parent / "nodes"
@@ -41,17 +41,6 @@ T = TypeVar("T")
 
 def unique(stem: str) -> str:
     return f"/adapter_test/{stem}_{next(_names)}"
-
-
-def wait_for(what: str, probe: Callable[[], T | None], timeout: float = 8.0) -> T:
-    """Poll ``probe`` until it returns something truthy; fail naming ``what``."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = probe()
-        if value:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 class Lines:

@@ -14,7 +14,7 @@ import re
 import subprocess
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -22,20 +22,10 @@ import pytest
 
 from attention_bt.limits import PEPPER_HEAD
 
-from .harness import REPO, RosMaster
+from .harness import REPO, RosMaster, wait_for
 
 HEAD = "/pepper_dcm/Head_controller/follow_joint_trajectory"
 VENV_BIN = REPO / ".venv" / "bin"
-
-
-def wait_until(check: Callable[[], Any], timeout: float = 15.0, what: str = "condition") -> Any:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = check()
-        if value:
-            return value
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 class Watcher:
@@ -148,13 +138,13 @@ def sim(
     )
     # The node had no action server at start; once the simulator serves one, the
     # seeking search's first goal gets through.
-    wait_until(
+    wait_for(
+        "the simulated head action server",
         lambda: ros_node.run(["rostopic", "list"]).stdout.count(HEAD) > 0,
         20,
-        "the simulated head action server",
     )
     assert set_mode("seeking") == 1
-    wait_until(lambda: watcher.goals_since(t0), 30, "a head goal once the server appears")
+    wait_for("a head goal once the server appears", lambda: watcher.goals_since(t0), 30)
     yield proc
     RosMaster.stop_process(proc)
 
@@ -171,7 +161,7 @@ class Inputs:
         self.faces = rospy.Publisher("/faceDetection/data", face_detection_msg_file, queue_size=10)
         self.sound = rospy.Publisher("/soundDetection/direction", Float32, queue_size=10)
         self.image = rospy.Publisher("/camera/color/image_raw", Image, queue_size=1)
-        wait_until(lambda: self.faces.get_num_connections() > 0, 15, "the node's face subscriber")
+        wait_for("the node's face subscriber", lambda: self.faces.get_num_connections() > 0, 15)
 
     def face(self, x: float, y: float, depth: float, gaze: bool, label: str = "1") -> Any:
         from cssr_system.msg import face_detection_msg_file
@@ -221,17 +211,17 @@ def in_limits(traj: Any) -> bool:
 def test_every_mode_is_accepted_and_reported(inputs: Inputs, watcher: Watcher, state: str) -> None:
     t0 = time.monotonic()
     assert set_mode(state) == 1
-    wait_until(
+    wait_for(
+        f"{state} on /overtAttention/mode",
         lambda: any(t >= t0 and s == state for t, s, _ in watcher.statuses),
         10,
-        f"{state} on /overtAttention/mode",
     )
 
 
 def test_location_is_accepted_and_reported_on_target(inputs: Inputs, watcher: Watcher) -> None:
     t0 = time.monotonic()
     assert set_mode("location", 2.0, 0.5, 1.0) == 1
-    wait_until(lambda: watcher.status_since(t0, "location", 2), 15, "location/2")
+    wait_for("location/2", lambda: watcher.status_since(t0, "location", 2), 15)
     assert all(in_limits(g) for g in watcher.goals_since(t0))
 
 
@@ -271,10 +261,10 @@ def test_a_mode_switch_cancels_the_running_head_goal(inputs: Inputs, watcher: Wa
     inputs.keep_publishing(inputs.nobody(), 0.3)  # nobody in view: the search goes on
     t0 = time.monotonic()
     assert set_mode("seeking") == 1  # the search starts moving the head at once
-    wait_until(lambda: watcher.goals_since(t0), 10, "a seeking head goal")
+    wait_for("a seeking head goal", lambda: watcher.goals_since(t0), 10)
     t1 = time.monotonic()
     assert set_mode("disabled") == 1
-    wait_until(lambda: watcher.cancels_since(t1), 5, "a cancel of the seeking goal")
+    wait_for("a cancel of the seeking goal", lambda: watcher.cancels_since(t1), 5)
 
 
 def test_malformed_input_does_not_stop_the_node(
@@ -335,10 +325,10 @@ def test_malformed_input_does_not_stop_the_node(
     assert node.poll() is None, "the node is still running"
     t0 = time.monotonic()
     assert set_mode("social") == 1
-    wait_until(
+    wait_for(
+        "statuses after the bad input",
         lambda: any(t >= t0 and s == "social" for t, s, _ in watcher.statuses),
         5,
-        "statuses after the bad input",
     )
 
 
@@ -445,7 +435,7 @@ def test_on_shutdown_the_head_returns_to_neutral(
 
     assert set_mode("location", 1.0, 1.5, 0.5) == 1  # look away from neutral first
     t_aim = time.monotonic()
-    wait_until(lambda: watcher.goals_since(t_aim), 10, "the head to leave neutral")
+    wait_for("the head to leave neutral", lambda: watcher.goals_since(t_aim), 10)
     time.sleep(1.0)
     t0 = time.monotonic()
     RosMaster.stop_process(node)
