@@ -51,6 +51,34 @@ class RosClock:
         return float(rospy.get_time())
 
 
+class WallRate:
+    """``rospy.Rate`` on the monotonic clock, for when ROS time is wall time.
+
+    The same schedule (deadlines one period apart; more than two periods behind, it
+    starts again from now) without rospy.Rate's genpy ``Time`` arithmetic, which costs
+    ~0.12 ms of CPU a tick, ~0.25 % of a core at 20 Hz (``docs/performance.md``).
+    """
+
+    def __init__(self, hz: float) -> None:
+        self.period = 1.0 / hz
+        self.deadline = time.monotonic() + self.period
+
+    def sleep(self) -> None:
+        now = time.monotonic()
+        if now - self.deadline > self.period:  # two periods behind (or a clock jump)
+            self.deadline = now
+        elif self.deadline > now:
+            time.sleep(self.deadline - now)
+        self.deadline += self.period
+
+
+def tick_rate(hz: float) -> Any:
+    """The tick loop's rate: :class:`WallRate`, or ``rospy.Rate`` under /use_sim_time."""
+    import rospy
+
+    return WallRate(hz) if rospy.rostime.is_wallclock() else rospy.Rate(hz)
+
+
 def load_settings(
     config_path: Path, overrides: dict[str, Any], platform: str | None
 ) -> tuple[AttentionConfig, TopicMap]:
@@ -123,7 +151,7 @@ class AttentionNode:
 
         from trees.render import snapshot
 
-        rate = rospy.Rate(self.config.tick_rate_hz)
+        rate = tick_rate(self.config.tick_rate_hz)
         started = time.monotonic()
         next_beat = started + HEARTBEAT_S
         next_snapshot = 0.0
