@@ -129,6 +129,7 @@ class LookAt(AttentionBehaviour):
                 joints,
                 self.config.realignment_threshold,
                 self.config.base_angular_velocity,
+                base_angular_acceleration=self.config.base_angular_acceleration,
                 limits=PEPPER_HEAD,
             )
             if plan is not None:
@@ -169,13 +170,21 @@ class LookAt(AttentionBehaviour):
 class RotateBase(AttentionBehaviour):
     """Turns the base by a relative angle (radians, counter-clockwise positive).
 
-    SUCCESS when the pose shows the turn done (or, without a pose, after the time the
-    turn takes at the configured rate); FAILURE if the pose does not follow in time.
+    SUCCESS when the pose shows the turn done and the base at rest (within
+    ``TOLERANCE`` of the target and turning less than ``STILL`` over ``STILL_S``, or
+    within ``TOLERANCE`` for ``SETTLE_S`` whatever the pose does), or, without a pose,
+    after the time the turn takes at the configured rate; FAILURE if the pose does not
+    follow in time. Waiting for rest matters to whoever plans from the pose next
+    (location aims the head from it): a base still braking 3 degrees short would leave
+    that aim off by as much.
     ``angle`` may be a number or a callable returning one at ``initialise()``. Stops
     the base in ``terminate()`` when preempted. Reads ``pose``.
     """
 
     TOLERANCE = math.radians(3.0)
+    STILL = math.radians(0.1)  # turning less than this over STILL_S: at rest
+    STILL_S = 0.1  # longer than one pose period at 20 Hz, so a repeated pose is not rest
+    SETTLE_S = 1.0  # within TOLERANCE this long: done, even if odometry jitters
 
     def __init__(
         self,
@@ -195,6 +204,8 @@ class RotateBase(AttentionBehaviour):
         self._started = 0.0
         self._expected = 0.0
         self._active = False
+        self._rest: tuple[float, float] | None = None  # (since, turned) while not moving
+        self._near_since: float | None = None
 
     def initialise(self) -> None:
         angle = self.angle
@@ -205,6 +216,8 @@ class RotateBase(AttentionBehaviour):
         self._started = self.now()
         self._expected = abs(self._target) / self.config.base_angular_velocity
         self._active = False
+        self._rest = None
+        self._near_since = None
         if abs(self._target) > 1e-6:
             self.ports.base.rotate(self._target)
             self._active = True
@@ -217,9 +230,18 @@ class RotateBase(AttentionBehaviour):
         pose: Pose2D | None = self.get("pose")
         if self._start is not None and pose is not None:
             turned = wrap_angle(pose.theta - self._start.theta)
+            now = self.now()
+            if self._rest is None or abs(wrap_angle(turned - self._rest[1])) > self.STILL:
+                self._rest = (now, turned)
             if abs(wrap_angle(self._target - turned)) <= self.TOLERANCE:
-                self._active = False
-                return self.says(Status.SUCCESS, f"base turned {want}")
+                if self._near_since is None:
+                    self._near_since = now
+                if now - self._rest[0] >= self.STILL_S or now - self._near_since >= self.SETTLE_S:
+                    self._active = False
+                    return self.says(Status.SUCCESS, f"base turned {want}")
+                return self.says(
+                    Status.RUNNING, f"base turned {math.degrees(turned):+.0f} deg, coming to rest"
+                )
             if elapsed > 2.0 * self._expected + 2.0:
                 self.ports.base.stop()
                 self._active = False

@@ -70,6 +70,7 @@ class AttentionConfig:
     peak_head_velocity: float = math.radians(200.0)  # rad/s
     base_topic_semantics: str = "moveto"
     base_angular_velocity: float = 1.0  # rad/s, NAOqi MaxVelTheta default
+    base_angular_acceleration: float = 0.75  # rad/s^2, NAOqi MaxAccTheta default
     image_width: int = 640
     image_height: int = 480
     front_hfov: float = math.radians(55.2)
@@ -233,6 +234,7 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
     "peakHeadVelocity": ("peak_head_velocity", _degrees(_positive_float)),
     "baseTopicSemantics": ("base_topic_semantics", _one_of(BASE_SEMANTICS)),
     "baseAngularVelocity": ("base_angular_velocity", _positive_float),
+    "baseAngularAcceleration": ("base_angular_acceleration", _positive_float),
     "imageWidth": ("image_width", _positive_int),
     "imageHeight": ("image_height", _positive_int),
     "frontCameraHorizontalFov": ("front_hfov", _fov),

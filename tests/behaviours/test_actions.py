@@ -229,6 +229,22 @@ def test_rotate_base_succeeds_when_the_pose_shows_the_turn() -> None:
     assert len(rig.commands("rotate")) == 1
 
 
+def test_rotate_base_waits_for_the_base_to_come_to_rest() -> None:
+    # a slow base (0.5 rad/s) spends two ticks within the 3 deg tolerance: the turn
+    # is done only once it stops, so a plan made from the pose next is not off by them
+    rig = Rig()
+    rig.robot.base.rate = 0.5
+    turn = rig.single(RotateBase(CONFIG, rad(20.0)))
+    rig.tick_until(lambda: turn.feedback_message.endswith("coming to rest"), limit=200)
+    assert turn.status == Status.RUNNING
+    assert deg(rig.robot.base.theta()) == pytest.approx(20.0, abs=3.0)
+    assert deg(rig.robot.base.theta()) < 20.0 - 1e-6  # still turning
+    rig.tick_until(lambda: turn.status != Status.RUNNING, limit=200)
+    assert turn.status == Status.SUCCESS
+    assert turn.feedback_message == "base turned +20 deg"
+    assert deg(rig.robot.base.theta()) == pytest.approx(20.0, abs=1e-9)
+
+
 def test_rotate_base_without_a_pose_is_timed() -> None:
     rig = Rig()
     rig.robot.sensors.publish_pose = False

@@ -18,7 +18,9 @@ from trees.render import COLOURS, RESET, render, snapshot
 
 from .rig import Rig, rad
 
-CONFIG = AttentionConfig()
+# The fake base turns at a constant rate from the first instant: plan realignment for
+# that (no ramp), as the configuration of a real base would describe its own.
+CONFIG = AttentionConfig(base_angular_acceleration=1000.0)
 NS = "/robot/attention"
 
 

@@ -27,7 +27,9 @@ def holding(rig: Rig) -> bool:
 
 
 def test_location_behind_the_robot_turns_the_base_first_then_the_head() -> None:
-    rig = location(-2.0, 0.4, 1.2)
+    # a low point (0.6 m): once the base has turned and come to rest, the head still
+    # has to pitch down to it (at 1.2 m it would already be within the tolerance)
+    rig = location(-2.0, 0.4, 0.6)
     rig.tick_until(lambda: holding(rig), limit=400, what="location/2")
     kinds = [c.kind for c in rig.log]
     assert kinds[0] == "rotate"
@@ -36,7 +38,7 @@ def test_location_behind_the_robot_turns_the_base_first_then_the_head() -> None:
     assert rig.commands("rotate")[0].angle == pytest.approx(math.atan2(0.4, -2.0))
     # after the turn the point is straight ahead: the head looks at it
     pose = Pose2D(0.0, 0.0, wrap_angle(rig.world.base_heading()))
-    aim = aim_at_point(-2.0, 0.4, 1.2, pose)
+    aim = aim_at_point(-2.0, 0.4, 0.6, pose)
     assert aim.reachable
     assert rig.head().yaw == pytest.approx(aim.yaw, abs=CONFIG.arrival_tolerance)
     assert rig.head().pitch == pytest.approx(aim.pitch, abs=CONFIG.arrival_tolerance)

@@ -1,0 +1,669 @@
+"""Attention quality in the built-in simulator: does the robot behave like a person would?
+
+Run as ``.venv/bin/python benchmarks/quality.py [--seeds N] [--quick] [--out DIR]``.
+
+It starts a ROS master of its own on a free port and, for each run (a scenario, a mode
+and a seed), the attention node (``attention-node _platform:=simulator``) and then the
+simulator (``attention-sim --scenario ... --seed N``), asks for the mode through
+``/overtAttention/set_mode``, and records the simulator's ground truth (10 Hz),
+``/joint_states`` (50 Hz) and ``/overtAttention/mode``. Each run is measured under an
+exclusive lock on ``/tmp/attention-bench.lock`` (other benchmarks on this machine take
+it too), held from the node's start to the end of the recording.
+
+Runs (seeds 1..N each):
+
+- ``social_three``: scenarios/three_talking.yaml, 24 s: three people taking turns;
+  orienting to a voice, time on faces, share per person, dwell times;
+- ``social_side``: scenarios/voice_side.yaml, 22 s: voices from outside the view;
+- ``scan``: scenarios/scan_face_appears.yaml, 52 s: an empty room for 34 s (directions,
+  revisits), then two people appear one after the other (time to fixate each);
+- ``seek_found``: scenarios/behind.yaml: someone silent behind the robot, looking at it;
+- ``seek_none``: scenarios/nobody.yaml: nobody there, the failure must be reported;
+- ``location``: scenarios/nobody.yaml, four points (one behind the robot).
+
+The metrics and their definitions are in ``benchmarks/quality_metrics.py`` and
+``docs/metrics.md``. Prints a table (each metric against its target, by how much it
+misses), writes plots to ``--out`` (default docs/img; build/quality-img for a
+``--quick`` or ``--only`` run), then ONE JSON object as the
+last line. ``--quick`` is a ~90 s run for the test suite (one seed, short runs, a
+short seeking dwell); ``--from-traces FILE`` recomputes everything from traces saved
+with ``--save-traces FILE`` without ROS.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import fcntl
+import gzip
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import IO, Any
+
+REPO = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+SCENARIOS = REPO / "scenarios"
+LOCK = "/tmp/attention-bench.lock"
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from quality_metrics import Summary, Trace, format_table, summarise, truth_offset  # noqa: E402
+
+LOCATION_POINTS: tuple[tuple[float, float, float], ...] = (
+    (1.5, 1.0, 0.8),  # ahead-left, table height (the demo's point)
+    (2.0, -0.6, 1.6),  # ahead-right, face height
+    (1.2, 0.2, 0.4),  # ahead, low
+    (-1.0, 1.5, 1.2),  # behind-left: the base turns first
+)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One measured run: the scenario, the mode, how long, which metrics it feeds."""
+
+    name: str
+    mode: str
+    scenario: str
+    seconds: float
+    roles: tuple[str, ...]
+    node_params: tuple[str, ...] = ()
+    points: tuple[tuple[float, float, float], ...] = ()
+    hold_s: float = 4.0
+    until_outcome: bool = False
+    scan_until_appear: bool = False
+
+
+def plan(quick: bool) -> list[Run]:
+    if not quick:
+        return [
+            Run(
+                "social_three",
+                "social",
+                "three_talking.yaml",
+                24.0,
+                ("orient", "social", "persons"),
+            ),
+            Run("social_side", "social", "voice_side.yaml", 22.0, ("orient", "social")),
+            Run(
+                "scan",
+                "scanning",
+                "scan_face_appears.yaml",
+                52.0,
+                ("scan", "face_appears"),
+                scan_until_appear=True,
+            ),
+            Run("seek_found", "seeking", "behind.yaml", 100.0, ("seek_found",), until_outcome=True),
+            Run("seek_none", "seeking", "nobody.yaml", 100.0, ("seek_none",), until_outcome=True),
+            Run(
+                "location",
+                "location",
+                "nobody.yaml",
+                0.0,
+                ("location",),
+                points=LOCATION_POINTS,
+                hold_s=3.0,
+            ),
+        ]
+    # Quick: one short run of each kind, for tests/ros/test_quality_short.py. The seek
+    # runs use a short dwell (_seekingDwellTime:=0.6 instead of 1.5 s at each head
+    # angle): the search is the same sequence of poses and base turns, only faster, so
+    # "found when someone looks" and "failure reported when nobody is there" hold alike.
+    short_seek = ("_seekingDwellTime:=0.6",)
+    return [
+        Run("social_three", "social", "three_talking.yaml", 10.0, ("orient", "social", "persons")),
+        Run(
+            "seek_found",
+            "seeking",
+            "behind.yaml",
+            40.0,
+            ("seek_found",),
+            node_params=short_seek,
+            until_outcome=True,
+        ),
+        Run(
+            "seek_none",
+            "seeking",
+            "nobody.yaml",
+            50.0,
+            ("seek_none",),
+            node_params=short_seek,
+            until_outcome=True,
+        ),
+        Run(
+            "location",
+            "location",
+            "nobody.yaml",
+            0.0,
+            ("location",),
+            points=LOCATION_POINTS[:2],
+            hold_s=3.0,
+        ),
+    ]
+
+
+# ----------------------------------------------------------------------------------
+# Processes
+# ----------------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def bench_lock(enabled: bool) -> Iterator[None]:
+    """The machine-wide benchmark lock (``flock``), held only while measuring."""
+    if not enabled:
+        yield
+        return
+    with open(LOCK, "a+") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+class Launcher:
+    """Processes started against our master, each in its own group, logged to files."""
+
+    def __init__(self, env: dict[str, str], log_dir: Path) -> None:
+        self.env = env
+        self.log_dir = log_dir
+        self.procs: list[subprocess.Popen[bytes]] = []
+
+    def start(self, name: str, cmd: Sequence[str]) -> subprocess.Popen[bytes]:
+        log: IO[bytes] = open(self.log_dir / f"{name}.log", "ab")  # noqa: SIM115
+        proc = subprocess.Popen(
+            list(cmd),
+            env=self.env,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+        log.close()
+        self.procs.append(proc)
+        return proc
+
+    def stop(self, proc: subprocess.Popen[bytes]) -> None:
+        for sig, wait in ((signal.SIGINT, 8.0), (signal.SIGKILL, 3.0)):
+            if proc.poll() is not None:
+                break
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, sig)
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                proc.wait(wait)
+        self.procs = [p for p in self.procs if p is not proc]
+
+    def stop_all(self) -> None:
+        for proc in reversed(list(self.procs)):
+            self.stop(proc)
+
+
+# ----------------------------------------------------------------------------------
+# Recording
+# ----------------------------------------------------------------------------------
+
+
+class Recorder:
+    """This process's rospy node: ground truth, joint states and status, timestamped."""
+
+    def __init__(self, tree: bool = False) -> None:
+        import rospy
+        from cssr_system.msg import Status
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import String
+
+        rospy.init_node("attention_quality", anonymous=True, disable_signals=True)
+        self.lock = threading.Lock()
+        self.reset()
+        rospy.Subscriber("/attention_sim/ground_truth", String, self._truth, queue_size=200)
+        rospy.Subscriber("/joint_states", JointState, self._joints, queue_size=500)
+        rospy.Subscriber("/overtAttention/mode", Status, self._status, queue_size=500)
+        if tree:
+            rospy.Subscriber("/overtAttention/tree", String, self._tree, queue_size=50)
+
+    def reset(self) -> None:
+        with self.lock:
+            self.truth: list[tuple[float, dict[str, Any]]] = []
+            self.joints: list[tuple[float, ...]] = []
+            self.status: list[tuple[float, str, int]] = []
+            self.tree: list[tuple[float, dict[str, Any]]] = []
+
+    def _tree(self, msg: Any) -> None:
+        now = time.time()
+        snap = json.loads(msg.data)
+        with self.lock:
+            self.tree.append((now, snap))
+
+    def _truth(self, msg: Any) -> None:
+        now = time.time()
+        record = json.loads(msg.data)
+        with self.lock:
+            self.truth.append((now, record))
+
+    def _joints(self, msg: Any) -> None:
+        try:
+            iy, ip = list(msg.name).index("HeadYaw"), list(msg.name).index("HeadPitch")
+            sample: tuple[float, ...] = (
+                msg.header.stamp.to_sec(),
+                float(msg.position[iy]),
+                float(msg.position[ip]),
+            )
+            if len(msg.velocity) == len(msg.name):
+                sample += (float(msg.velocity[iy]), float(msg.velocity[ip]))
+        except (ValueError, IndexError):
+            return
+        with self.lock:
+            self.joints.append(sample)
+
+    def _status(self, msg: Any) -> None:
+        with self.lock:
+            self.status.append((time.time(), str(msg.state), int(msg.value)))
+
+    def latest_status(self) -> tuple[float, str, int] | None:
+        with self.lock:
+            return self.status[-1] if self.status else None
+
+    def has_truth(self) -> bool:
+        with self.lock:
+            return bool(self.truth)
+
+
+def set_mode(mode: str, point: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> float:
+    import rospy
+    from cssr_system.srv import setMode
+
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=30)
+    sent = time.time()
+    reply = rospy.ServiceProxy("/overtAttention/set_mode", setMode)(mode, *point)
+    if int(reply.mode_set_success) != 1:
+        raise RuntimeError(f"the node refused mode {mode} {point}")
+    return sent
+
+
+def _wait(what: str, ok: Any, timeout: float, procs: Sequence[subprocess.Popen[bytes]]) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if ok():
+            return
+        for p in procs:
+            if p.poll() is not None:
+                raise RuntimeError(f"{what}: a process exited with {p.returncode} (see its log)")
+        time.sleep(0.05)
+    raise RuntimeError(f"timed out waiting for {what}")
+
+
+def scripted(
+    scenario_file: Path, offset: float, duration: float
+) -> tuple[dict[str, list[tuple[float, float]]], dict[str, float]]:
+    """Speech intervals and appearance times of the scenario's people, in wall time
+    (simulator time + ``offset``), over the first ``duration`` seconds."""
+    from ros_adapter.sim.world import load_scenario
+
+    sc = load_scenario(scenario_file)
+    period = sc.repeat or math.inf
+    cycles = 1 if not math.isfinite(period) else int(duration // period) + 2
+    speech: dict[str, list[tuple[float, float]]] = {}
+    appear: dict[str, float] = {}
+    for p in sc.people:
+        for k in range(cycles):
+            base = 0.0 if not math.isfinite(period) else k * period
+            for s, e in p.speaks:
+                s2, e2 = max(s, p.appear), min(e, p.leave, period)
+                if s2 < e2 and base + s2 <= duration:
+                    speech.setdefault(p.id, []).append((base + s2 + offset, base + e2 + offset))
+        if p.appear > 0.0:
+            appear[p.id] = p.appear + offset
+    return speech, appear
+
+
+def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) -> Trace:
+    """One run, from the node's start to its stop; the lock is held throughout."""
+    scenario = SCENARIOS / run.scenario
+    with bench_lock(lock):
+        rec.reset()
+        node = launcher.start(
+            f"{run.name}-{seed}-node",
+            [str(BIN / "attention-node"), "_platform:=simulator", *run.node_params],
+        )
+        sim = None
+        try:
+            _wait("the node's status", lambda: rec.latest_status() is not None, 30.0, [node])
+            sim = launcher.start(
+                f"{run.name}-{seed}-sim",
+                [str(BIN / "attention-sim"), "--scenario", str(scenario), "--seed", str(seed)],
+            )
+            _wait("the simulator's ground truth", rec.has_truth, 30.0, [node, sim])
+            requests: list[tuple[float, str, tuple[float, float, float]]] = []
+            if run.points:
+                for point in run.points:
+                    requests.append((set_mode("location", point), "location", point))
+                    # behind the robot: the base turns first (124 deg, ~3.5 s)
+                    time.sleep(run.hold_s + (3.5 if point[0] < 0 else 0.0))
+            else:
+                requests.append((set_mode(run.mode), run.mode, (0.0, 0.0, 0.0)))
+                end = requests[0][0] + run.seconds
+                done_at: float | None = None
+                while time.time() < end:
+                    st = rec.latest_status()
+                    if run.until_outcome and st and st[1] == "seeking" and st[2] in (2, 3):
+                        done_at = done_at or time.time()
+                        if time.time() > done_at + 1.0:
+                            break
+                    time.sleep(0.05)
+            stop = time.time()
+            with rec.lock:
+                truth = list(rec.truth)
+                joints = list(rec.joints)
+                status = list(rec.status)
+                tree = list(rec.tree)
+        finally:
+            launcher.stop(node)
+            if sim is not None:
+                launcher.stop(sim)
+    start = requests[0][0]
+    offset = truth_offset([w for w, _ in truth], [r["t"] for _, r in truth])
+    records = []
+    for _, r in truth:
+        r["wall"] = r["t"] + offset
+        records.append(r)
+    speech, appear = scripted(scenario, offset, stop - offset)
+    window = None
+    if run.scan_until_appear:
+        window = (start, min(appear.values()) if appear else stop)
+    return Trace(
+        name=f"{run.name}/seed{seed}",
+        scenario=run.scenario,
+        mode=run.mode,
+        seed=seed,
+        start=start,
+        end=stop,
+        roles=run.roles,
+        truth=[r for r in records if start - 1.0 <= r["wall"] <= stop],
+        joints=[j for j in joints if start - 1.0 <= j[0] <= stop],
+        status=[s for s in status if s[0] >= start - 1.0],
+        requests=requests,
+        speech=speech,
+        appear=appear,
+        window=window,
+        tree=[s for s in tree if s[0] >= start - 1.0],
+        node_params=run.node_params,
+    )
+
+
+def record_all(
+    runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: Path, tree: bool = False
+) -> list[Trace]:
+    from tests.ros.harness import RosMaster
+
+    master = RosMaster()
+    master.start()
+    for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
+        os.environ[k] = master.env[k]
+    launcher = Launcher(master.env, log_dir)
+    traces: list[Trace] = []
+    try:
+        rec = Recorder(tree)
+        for seed in seeds:
+            for run in runs:
+                t0 = time.monotonic()
+                trace = measure(run, seed, rec, launcher, lock)
+                traces.append(trace)
+                print(
+                    f"# {trace.name}: {len(trace.truth)} truth, {len(trace.joints)} joint "
+                    f"samples, {time.monotonic() - t0:.0f} s",
+                    file=sys.stderr,
+                    flush=True,
+                )
+    finally:
+        launcher.stop_all()
+        with contextlib.suppress(Exception):
+            import rospy
+
+            rospy.signal_shutdown("quality benchmark done")
+        master.stop()
+    return traces
+
+
+# ----------------------------------------------------------------------------------
+# Plots
+# ----------------------------------------------------------------------------------
+
+
+def plots(traces: Sequence[Trace], summary: Summary, out: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from quality_metrics import dense_view
+
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
+
+    # 1. head (camera) yaw over time, with speech and people's bearings
+    shown = []
+    for name in ("social_three", "social_side", "scan", "seek_found"):
+        tr = next((t for t in traces if t.name.startswith(name + "/")), None)
+        if tr is not None:
+            shown.append(tr)
+    if shown:
+        fig, axes = plt.subplots(len(shown), 1, figsize=(10, 2.6 * len(shown)), squeeze=False)
+        for ax, tr in zip(axes[:, 0], shown, strict=True):
+            d = dense_view(tr)
+            ids = sorted({str(p["id"]) for r in tr.truth for p in r.get("people", [])})
+            col = {pid: colours[i % len(colours)] for i, pid in enumerate(ids)}
+            for pid, intervals in tr.speech.items():
+                for s, e in intervals:
+                    if e < tr.start or s > tr.end:
+                        continue
+                    ax.axvspan(s - tr.start, e - tr.start, color=col.get(pid, "grey"), alpha=0.15)
+            for pid in ids:
+                ts, bs = [], []
+                for r in tr.truth:
+                    for p in r.get("people", []):
+                        if str(p["id"]) == pid:
+                            ts.append(r["wall"] - tr.start)
+                            b = r["base"]["theta_deg"] + p["base_bearing_deg"]
+                            bs.append((b + 180.0) % 360.0 - 180.0)
+                ax.plot(ts, bs, ".", ms=2, color=col[pid], label=f"person {pid} bearing")
+            yaw = d.world_yaw_deg.copy()
+            yaw[1:][np.abs(np.diff(yaw)) > 180.0] = np.nan  # no line across +-180
+            ax.plot(d.t - tr.start, yaw, "k-", lw=1.0, label="camera world yaw")
+            ax.set_xlim(0, tr.end - tr.start)
+            ax.set_ylabel("yaw (deg)")
+            ax.set_title(f"{tr.name} ({tr.mode}, {tr.scenario}); shaded: speech", fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7, loc="upper right")
+        axes[-1, 0].set_xlabel("time since the mode request (s)")
+        fig.tight_layout()
+        path = out / "quality_head_yaw.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+
+    # 2. where the camera looked: histogram of camera world yaw, per kind of run
+    groups = {
+        "social, three people (three_talking)": [t for t in traces if "persons" in t.roles],
+        "scanning, empty room (scan_face_appears before the face)": [
+            t for t in traces if "scan" in t.roles
+        ],
+    }
+    fig, axes = plt.subplots(1, len(groups), figsize=(11, 3.4), squeeze=False)
+    for ax, (title, trs) in zip(axes[0], groups.items(), strict=True):
+        yaws: list[float] = []
+        bearings: set[float] = set()
+        for tr in trs:
+            d = dense_view(tr)
+            lo, hi = tr.window or (tr.start, tr.end)
+            sel = (d.t >= lo + 1.0) & (d.t <= hi)
+            yaws.extend(d.world_yaw_deg[sel].tolist())
+            for r in tr.truth_in(lo, hi)[:1]:
+                for p in r.get("people", []):
+                    bearings.add(round(r["base"]["theta_deg"] + p["base_bearing_deg"], 1))
+        if yaws:
+            ax.hist(
+                yaws,
+                bins=np.arange(-90, 91, 2.5),
+                color="tab:blue",
+                weights=np.full(len(yaws), 1.0 / 50.0),
+            )
+        for b in sorted(bearings):
+            ax.axvline(b, color="tab:red", ls="--", lw=1)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("camera world yaw (deg); dashed: people")
+        ax.set_ylabel("seconds")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    path = out / "quality_fixations.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    written.append(path)
+
+    # 3. dwell times on faces (three people) and scanning fixation durations
+    from quality_metrics import fixations
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.2))
+    dw = summary.details.get("dwells", [])
+    if dw:
+        people = sorted({d["person"] for d in dw})
+        top = max(d["seconds"] for d in dw)
+        axes[0].hist(
+            [[d["seconds"] for d in dw if d["person"] == pid] for pid in people],
+            bins=np.arange(0, top + 0.5, 0.25),
+            stacked=True,
+            color=colours[: len(people)],
+            label=[f"person {pid}" for pid in people],
+        )
+    axes[0].axvspan(1.0, 4.0, color="grey", alpha=0.15, label="target 1-4 s (median)")
+    axes[0].set_title("dwell on a face, three people", fontsize=9)
+    axes[0].set_xlabel("seconds")
+    axes[0].set_ylabel("dwells")
+    axes[0].legend(fontsize=7)
+    fx_s: list[float] = []
+    for tr in traces:
+        if "scan" not in tr.roles:
+            continue
+        d = dense_view(tr)
+        lo, hi = tr.window or (tr.start, tr.end)
+        sel = (d.t >= lo + 1.0) & (d.t <= hi)
+        fx_s.extend(
+            f.seconds for f in fixations(d.t[sel], d.world_yaw_deg[sel], d.world_pitch_deg[sel])
+        )
+    if fx_s:
+        axes[1].hist(fx_s, bins=np.arange(0, max(fx_s) + 0.25, 0.1), color="tab:purple")
+    axes[1].set_title("scanning fixation durations", fontsize=9)
+    axes[1].set_xlabel("seconds")
+    axes[1].set_ylabel("fixations")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    path = out / "quality_dwells.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    written.append(path)
+    return written
+
+
+# ----------------------------------------------------------------------------------
+# main
+# ----------------------------------------------------------------------------------
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--seeds", type=int, default=None, help="seeds per scenario (default 3; quick 1)"
+    )
+    parser.add_argument("--quick", action="store_true", help="a short run (~90 s) for the tests")
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="plot folder (default docs/img; with --quick or --only, build/quality-img)",
+    )
+    parser.add_argument("--no-plots", action="store_true")
+    parser.add_argument(
+        "--no-lock",
+        action="store_true",
+        help=f"do not take {LOCK} (tests; the figures are then not clean)",
+    )
+    parser.add_argument("--save-traces", type=Path, default=None, help="write traces (.json.gz)")
+    parser.add_argument(
+        "--from-traces", type=Path, default=None, help="recompute from saved traces, without ROS"
+    )
+    parser.add_argument("--only", action="append", default=None, help="run only this run name")
+    parser.add_argument(
+        "--record-tree",
+        action="store_true",
+        help="also record /overtAttention/tree snapshots (with --save-traces)",
+    )
+    parser.add_argument(
+        "--node-param",
+        action="append",
+        default=[],
+        help="extra node parameter for every run, e.g. _verboseMode:=true",
+    )
+    args = parser.parse_args(argv)
+    seeds = list(range(1, 1 + (args.seeds or (1 if args.quick else 3))))
+    started = time.monotonic()
+    if args.from_traces:
+        with gzip.open(args.from_traces, "rt", encoding="utf-8") as fh:
+            traces = [Trace.from_dict(d) for d in json.load(fh)]
+    else:
+        runs = plan(args.quick)
+        if args.only:
+            runs = [r for r in runs if r.name in args.only]
+        if args.node_param:
+            runs = [replace(r, node_params=(*r.node_params, *args.node_param)) for r in runs]
+        log_dir = Path(tempfile.mkdtemp(prefix="attention-quality-"))
+        print(f"# logs in {log_dir}", file=sys.stderr)
+        traces = record_all(runs, seeds, not args.no_lock, log_dir, args.record_tree)
+        if args.save_traces:
+            args.save_traces.parent.mkdir(parents=True, exist_ok=True)
+            with gzip.open(args.save_traces, "wt", encoding="utf-8") as fh:
+                json.dump([t.to_dict() for t in traces], fh)
+    from attention_bt.config import AttentionConfig
+
+    cfg = AttentionConfig()
+    window = (cfg.habituation_frames + cfg.ior_frames) / 10.0  # frames at the 10 Hz camera
+    summary = summarise(
+        traces, inhibition_window_s=window, half_hfov_deg=math.degrees(cfg.camera_spec().hfov) / 2
+    )
+    print(
+        f"attention quality: {len(traces)} runs, seeds {seeds[0]}..{seeds[-1]}, "
+        f"{'quick' if args.quick else 'full'}, {time.monotonic() - started:.0f} s"
+    )
+    runs_seen: dict[str, Trace] = {}
+    for tr in traces:
+        runs_seen.setdefault(tr.name.split("/")[0], tr)
+    for name, tr in runs_seen.items():
+        params = " ".join(tr.node_params) or "defaults"
+        print(f"  {name}: {tr.mode} in {tr.scenario}, node {params}")
+    print(format_table(summary.rows))
+    print()
+    for row in summary.rows:
+        if row.detail:
+            print(f"- {row.label}: {row.detail}")
+    if not args.no_plots:
+        out = args.out
+        if out is None:  # a partial run must not replace the report's plots
+            partial = args.quick or args.only
+            out = REPO / "build" / "quality-img" if partial else REPO / "docs" / "img"
+        for path in plots(traces, summary, out):
+            print(f"plot: {path}")
+    print(json.dumps(summary.json))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
