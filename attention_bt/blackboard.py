@@ -124,10 +124,16 @@ KEYS: tuple[Key, ...] = (
     Key("image", "CameraFrame | None", "px", "Inputs2BB", "fresh camera frame"),
     Key("input_ages", "dict[str, float | None]", "s", "Inputs2BB", "age of each input's newest"),
     Key("mode", "ModeRequest", "-", "ModeRequests2BB (exclusive)", "the active mode request"),
-    Key("status", "Status", "-", "mode subtrees", "what /overtAttention/mode publishes"),
+    Key(
+        "status",
+        "Status",
+        "-",
+        "mode subtrees; reset by a new request",
+        "what /overtAttention/mode publishes",
+    ),
     Key("goal", "GazeGoal | None", "rad", "target selectors", "where the head should look"),
-    Key("head_busy", "bool", "-", "LookAt, Realign", "a head move is under way"),
-    Key("diagnostics", "dict[str, object]", "-", "selectors", "maps and winners for verbose"),
+    Key("head_busy", "bool", "-", "LookAt", "a head move (or realignment) is under way"),
+    Key("diagnostics", "Diagnostics", "-", "SelectScanTarget", "maps and winner for verbose"),
 )
 
 KEY_NAMES = tuple(k.name for k in KEYS)
