@@ -42,7 +42,7 @@ from attention_bt.config import load_config
 from attention_bt.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.kinematics import aim_error
 
-from .harness import REPO, RosMaster
+from .harness import REPO, RosMaster, wait_for
 
 PREFIX = "/harness"
 TRUTH = f"{PREFIX}/ground_truth"
@@ -68,17 +68,6 @@ Record = Callable[[str, object], None]
 
 
 # --- helpers --------------------------------------------------------------------------
-
-
-def poll(check: Callable[[], Any], timeout: float, what: str) -> Any:
-    """The first truthy value of ``check()`` within ``timeout`` seconds, else fail."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = check()
-        if value:
-            return value
-        time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
 
 
 def prefixed_topics(directory: Path) -> Path:
@@ -186,8 +175,8 @@ class Observer:
 
     def fresh_truth(self, after: float, timeout: float = 2.0) -> dict[str, Any]:
         """The first ground truth record that arrives after ``after``."""
-        records: list[dict[str, Any]] = poll(
-            lambda: self.truth_since(after), timeout, "fresh ground truth"
+        records: list[dict[str, Any]] = wait_for(
+            "fresh ground truth", lambda: self.truth_since(after), timeout
         )
         return records[0]
 
@@ -202,10 +191,10 @@ class Observer:
     def wait_status(
         self, state: str, values: Sequence[int], since: float, timeout: float
     ) -> tuple[float, int]:
-        found: tuple[float, int] = poll(
+        found: tuple[float, int] = wait_for(
+            f"{state}/{'|'.join(map(str, values))} from {NODE}",
             lambda: self.status(state, values, since),
             timeout,
-            f"{state}/{'|'.join(map(str, values))} from {NODE}",
         )
         return found
 
@@ -224,7 +213,7 @@ class Observer:
                     return b
             return None
 
-        record: dict[str, Any] = poll(settled, timeout, "head and base at rest")
+        record: dict[str, Any] = wait_for("head and base at rest", settled, timeout)
         return record
 
 
@@ -305,10 +294,10 @@ def node(ros_node: RosMaster, topics_file: Path, observer: Observer) -> Iterator
         ],
         python=False,
     )
-    poll(
+    wait_for(
+        f"{SERVICE} served by {NODE}",
         lambda: proc.poll() is not None or rosservice.get_service_node(SERVICE) == NODE,
         20,
-        f"{SERVICE} served by {NODE}",
     )
     assert proc.poll() is None, RosMaster.stop_process(proc)
     yield proc
@@ -345,12 +334,14 @@ def world(
             python=False,
         )
         procs.append(proc)
-        poll(lambda: proc.poll() is not None or observer.latest(), 20, f"{scenario.name} running")
+        wait_for(
+            f"{scenario.name} running", lambda: proc.poll() is not None or observer.latest(), 20
+        )
         assert proc.poll() is None, RosMaster.stop_process(proc)
-        poll(
+        wait_for(
+            "the node connected to the simulator's head, base and every input",
             lambda: needed <= connected_peers(NODE, SIM),
             10,
-            "the node connected to the simulator's head, base and every input",
         )
 
     yield start
@@ -423,7 +414,7 @@ def test_social_ends_aimed_at_the_person_who_speaks(
     world(SCENARIOS / "social_speaker.yaml")
     t0 = ask(observer, "social")
     observer.wait_status("social", (2,), t0, timeout=10)
-    poll(lambda: (observer.latest() or {}).get("t", 0.0) >= 9.0, 15, "9 s of the scenario")
+    wait_for("9 s of the scenario", lambda: (observer.latest() or {}).get("t", 0.0) >= 9.0, 15)
     speech = [r for r in observer.truth_since(t0) if r["t"] >= 3.0]  # 1 s to turn to them
     assert speech and all(r["speaking"] == ["2"] for r in speech)
 
@@ -515,7 +506,7 @@ def test_scanning_looks_in_several_directions_within_its_range(
         looked = distinct(fixations(samples[moved[0] :]), apart_deg=8.0) if moved else []
         return looked if len(looked) >= 3 else []
 
-    looked = poll(three_directions, 10, "fixations in 3 directions at least 8 deg apart")
+    looked = wait_for("fixations in 3 directions at least 8 deg apart", three_directions, 10)
     samples = observer.truth_since(t0)
     record_property("fixation_yaws_deg", [round(d, 1) for d in looked])
     yaw_limit = math.degrees(CONFIG.scan_yaw_limit) + RANGE_TOLERANCE_DEG
