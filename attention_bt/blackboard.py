@@ -7,7 +7,7 @@ exactly the keys they use, with the access they need (``READ``, ``WRITE``, or
 
 Threading contract: only the tick thread writes the blackboard. The ROS adapter's
 callbacks cache the newest message in a :class:`~attention_bt.ports.SensorSource`;
-:class:`~attention_bt.inputs.Inputs2BB` copies them here at the start of each tick,
+:class:`~attention_bt.behaviours.inputs.Inputs2BB` copies them here at the start of each tick,
 dropping anything older than the staleness budget (absent is ``None``).
 """
 
@@ -18,65 +18,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from .geometry import HeadAngles, Pose2D
-from .saliency import Face
+from attention_bt.model.geometry import HeadAngles
 
 DEFAULT_NAMESPACE = "/attention"
-MODES = ("social", "scanning", "seeking", "location", "disabled")
 
 
 # ----------------------------------------------------------------------------------
 # Values stored on the blackboard (and carried by the ports)
 # ----------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class FaceFrame:
-    """The faces of one detector message, and the head pose when its image was taken."""
-
-    faces: tuple[Face, ...]
-    stamp: float  # seconds, clock time of arrival
-    head: HeadAngles | None = None  # joint angles at image time (None: unknown)
-
-
-@dataclass(frozen=True)
-class VoiceReading:
-    """Direction of arrival of speech, head-relative yaw in radians (positive left)."""
-
-    yaw: float
-    stamp: float
-    head: HeadAngles | None = None  # joint angles when it was heard
-
-
-@dataclass(frozen=True)
-class CameraFrame:
-    """One camera image (H x W x 3 rgb8 or H x W mono8) and the head pose at its time."""
-
-    pixels: npt.NDArray[np.uint8]
-    stamp: float
-    seq: int
-    head: HeadAngles | None = None
-
-
-@dataclass(frozen=True)
-class Stamped:
-    """A joint or pose reading with its arrival time."""
-
-    value: HeadAngles | Pose2D
-    stamp: float
-
-
-@dataclass(frozen=True)
-class ModeRequest:
-    """A validated request from ``/overtAttention/set_mode`` (or a behaviour controller).
-
-    ``seq`` increases with every request, so asking for the mode already running starts
-    it afresh (seeking searches again; location re-plans).
-    """
-
-    state: str
-    seq: int
-    location: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -88,7 +37,7 @@ class GazeGoal:
 
 
 @dataclass(frozen=True)
-class Status:
+class AttentionStatus:
     """What ``/overtAttention/mode`` carries: the mode and its value (1, 2 or 3)."""
 
     state: str

@@ -12,8 +12,9 @@ import time
 from dataclasses import dataclass
 from typing import Protocol
 
-from .blackboard import CameraFrame, FaceFrame, ModeRequest, Stamped, VoiceReading
-from .motion import HeadTrajectory
+from attention_bt.model.modes import ModeRequest
+from attention_bt.model.motion import HeadTrajectory
+from attention_bt.model.percepts import CameraFrame, FaceFrame, Stamped, VoiceReading
 
 
 class MoveStatus(enum.Enum):

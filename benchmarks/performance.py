@@ -12,7 +12,7 @@ What runs, all against a ``rosmaster --core`` of its own on a free port
   default configuration (20 Hz tick, RealSense camera 640x480, saliency strategy);
 - a head helper (this file, ``--helper head``): a FollowJointTrajectory action server
   that executes each goal over its duration on the simulator's kinematic head model
-  (:class:`ros_adapter.sim.head.HeadModel`), honours preemption, and publishes
+  (:class:`attention_bt.sim.head.HeadModel`), honours preemption, and publishes
   ``/joint_states`` from that model at 50 Hz, so the node plans from where the head is
   (all 20 joints of a Pepper in each message, as naoqi_driver publishes them);
 - a camera helper (``--helper camera``, scanning phase only): 640x480 rgb8 frames at
@@ -117,7 +117,7 @@ def helper_head() -> None:
     from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryResult
     from sensor_msgs.msg import JointState
 
-    from ros_adapter.sim.head import HeadModel, TrajectoryGoal, TrajectoryPoint
+    from attention_bt.sim.head import HeadModel, TrajectoryGoal, TrajectoryPoint
 
     rospy.init_node("perf_head", anonymous=True, disable_signals=True)
     lock = threading.Lock()
@@ -433,7 +433,7 @@ class Probe:
         from cssr_system.msg import face_detection_msg_file
         from geometry_msgs.msg import Point
 
-        from attention_bt.geometry import head_to_pixel, in_image, wrap_angle
+        from attention_bt.model.geometry import head_to_pixel, in_image, wrap_angle
 
         head = self.head() or (0.0, -0.2)
         msg = face_detection_msg_file()
@@ -451,7 +451,7 @@ class Probe:
     def sound_msg(self, yaw: float) -> Any:
         from std_msgs.msg import Float32
 
-        from attention_bt.geometry import wrap_angle
+        from attention_bt.model.geometry import wrap_angle
 
         head = self.head() or (0.0, -0.2)
         return Float32(data=math.degrees(wrap_angle(yaw - head[0])))
@@ -535,8 +535,8 @@ def latency_trials(
     probe: Probe, kind: str, n: int, rng: random.Random, places: tuple[float, float]
 ) -> list[Trial]:
     """``n`` jumps of a face (kind 'face') or the voice (kind 'sound') between places."""
-    from attention_bt.geometry import HeadAngles
-    from attention_bt.limits import clamp_head
+    from attention_bt.model.geometry import HeadAngles
+    from attention_bt.model.limits import clamp_head
 
     pitch = -0.2
     publish: Callable[[float], None]
@@ -665,7 +665,7 @@ class Processes:
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
-    from attention_bt.config import load_config
+    from attention_bt.model.config import load_config
     from tests.ros.harness import RosMaster
 
     config = load_config(REPO / "config" / "overtAttentionConfiguration.ini", {})

@@ -21,7 +21,7 @@ Runs (seeds 1..N each):
 - ``seek_none``: scenarios/nobody.yaml: nobody there, the failure must be reported;
 - ``location``: scenarios/nobody.yaml, four points (one behind the robot).
 
-The metrics and their definitions are in ``benchmarks/quality_metrics.py`` and
+The metrics and their definitions are in ``benchmarks/attention_bt.metrics.quality.py`` and
 ``docs/metrics.md``. Prints a table (each metric against its target, by how much it
 misses), writes plots to ``--out`` (default docs/img; build/quality-img for a
 ``--quick`` or ``--only`` run), then ONE JSON object as the
@@ -55,9 +55,14 @@ BIN = Path(sys.executable).parent
 SCENARIOS = REPO / "scenarios"
 LOCK = "/tmp/attention-bench.lock"
 sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from quality_metrics import Summary, Trace, format_table, summarise, truth_offset  # noqa: E402
+from attention_bt.metrics import (  # noqa: E402
+    Summary,
+    Trace,
+    format_table,
+    summarise,
+    truth_offset,
+)
 
 LOCATION_POINTS: tuple[tuple[float, float, float], ...] = (
     (1.5, 1.0, 0.8),  # ahead-left, table height (the demo's point)
@@ -306,7 +311,7 @@ def scripted(
 ) -> tuple[dict[str, list[tuple[float, float]]], dict[str, float]]:
     """Speech intervals and appearance times of the scenario's people, in wall time
     (simulator time + ``offset``), over the first ``duration`` seconds."""
-    from ros_adapter.sim.world import load_scenario
+    from attention_bt.sim.world import load_scenario
 
     sc = load_scenario(scenario_file)
     period = sc.repeat or math.inf
@@ -444,7 +449,8 @@ def plots(traces: Sequence[Trace], summary: Summary, out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
-    from quality_metrics import dense_view
+
+    from attention_bt.metrics.quality import dense_view
 
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
@@ -530,7 +536,7 @@ def plots(traces: Sequence[Trace], summary: Summary, out: Path) -> list[Path]:
     written.append(path)
 
     # 3. dwell times on faces (three people) and scanning fixation durations
-    from quality_metrics import fixations
+    from attention_bt.metrics.quality import fixations
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.2))
     dw = summary.details.get("dwells", [])
@@ -632,7 +638,7 @@ def main(argv: list[str] | None = None) -> int:
             args.save_traces.parent.mkdir(parents=True, exist_ok=True)
             with gzip.open(args.save_traces, "wt", encoding="utf-8") as fh:
                 json.dump([t.to_dict() for t in traces], fh)
-    from attention_bt.config import AttentionConfig
+    from attention_bt.model.config import AttentionConfig
 
     cfg = AttentionConfig()
     window = (cfg.habituation_frames + cfg.ior_frames) / 10.0  # frames at the 10 Hz camera

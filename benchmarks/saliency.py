@@ -8,7 +8,7 @@ Timings, median per 640x480 frame over all frames and rounds:
 
 - ``ours_us``: the whole scanning path, rgb8 VGA frame -> small grey (64x48) ->
   spectral residual map -> winner-take-all -> winner scaled to the image
-  (:class:`attention_bt.saliency.SpectralResidual`, one instance reused).
+  (:class:`attention_bt.model.saliency.SpectralResidual`, one instance reused).
 - ``contrib_us``: ``cv2.saliency.StaticSaliencySpectralResidual.computeSaliency`` with
   ImageWidth=64, ImageHeight=48 (our small size instead of its default 64x64), fed the
   SAME rgb8 VGA frame (it converts to grey itself); finding its winner is not charged
@@ -77,10 +77,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from attention_bt.config import AttentionConfig  # noqa: E402
-from attention_bt.geometry import HeadAngles  # noqa: E402
-from attention_bt.memory import AttentionMemory  # noqa: E402
-from attention_bt.saliency import (  # noqa: E402
+from attention_bt.model.config import AttentionConfig  # noqa: E402
+from attention_bt.model.geometry import HeadAngles  # noqa: E402
+from attention_bt.model.memory import AttentionMemory  # noqa: E402
+from attention_bt.model.saliency import (  # noqa: E402
     SpectralResidual,
     Winner,
     scale_to_image,

@@ -1,7 +1,7 @@
 """Microseconds per tick of the whole attention tree, for each mode, without ROS.
 
 Run as ``.venv/bin/python benchmarks/tick.py``. Each mode runs on
-:class:`attention_bt.fakes.FakeRobot` ports with a :class:`ManualClock` advanced 50 ms
+:class:`attention_bt.sim.fakes.FakeRobot` ports with a :class:`ManualClock` advanced 50 ms
 per tick (20 Hz, as on the robot). Sensors are refreshed between ticks, outside the
 timed region; only ``tree.tick()`` is timed, with ``time.perf_counter_ns``.
 
@@ -33,11 +33,10 @@ import numpy as np
 import numpy.typing as npt
 import py_trees
 
-from attention_bt.blackboard import CameraFrame, FaceFrame
-from attention_bt.config import AttentionConfig, CameraSpec
-from attention_bt.fakes import FakeRobot
-from attention_bt.geometry import HeadAngles, head_to_pixel, in_image, wrap_angle
-from attention_bt.saliency import Face
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_pixel, in_image, wrap_angle
+from attention_bt.model.percepts import CameraFrame, Face, FaceFrame
+from attention_bt.sim.fakes import FakeRobot
 from trees import create_attention_tree
 
 TICK_S = 0.05

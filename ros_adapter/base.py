@@ -21,7 +21,7 @@ from typing import Any
 import rospy
 from geometry_msgs.msg import Twist
 
-from attention_bt.config import BASE_SEMANTICS
+from attention_bt.model.config import BASE_SEMANTICS
 
 from .conversions import rotation_duration, twist_for_rotation
 

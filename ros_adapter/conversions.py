@@ -34,12 +34,10 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from attention_bt.blackboard import FaceFrame, VoiceReading
-from attention_bt.config import CameraSpec
-from attention_bt.geometry import HeadAngles, Pose2D
-from attention_bt.limits import PEPPER_HEAD, JointLimits, clamp_head, within_limits
-from attention_bt.motion import HeadTrajectory
-from attention_bt.saliency import Face
+from attention_bt.model.geometry import CameraSpec, HeadAngles, Pose2D
+from attention_bt.model.limits import PEPPER_HEAD, JointLimits, clamp_head, within_limits
+from attention_bt.model.motion import HeadTrajectory
+from attention_bt.model.percepts import Face, FaceFrame, VoiceReading
 
 MAX_FACES = 50
 """At most this many faces are read from one message; the rest are dropped (and said)."""
@@ -372,7 +370,7 @@ def trajectory_limit_problems(traj: HeadTrajectory, limits: JointLimits = PEPPER
 def trajectory_to_goal(traj: HeadTrajectory, limits: JointLimits = PEPPER_HEAD) -> Any:
     """A FollowJointTrajectoryGoal of ``traj``, joints in ``traj.joint_names`` order.
 
-    Every position is passed through :func:`attention_bt.limits.clamp_head` once more
+    Every position is passed through :func:`attention_bt.model.limits.clamp_head` once more
     (defence in depth: the head is never driven outside its limits, whatever made the
     trajectory). ``time_from_start`` is a genpy.Duration; the header stamp is zero,
     which the controller reads as "start now".

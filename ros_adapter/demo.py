@@ -313,8 +313,8 @@ class PhaseStats:
     def _aim_error(self, truth: dict[str, Any]) -> float:
         import numpy as np
 
-        from attention_bt.geometry import HeadAngles, Pose2D
-        from attention_bt.kinematics import aim_error
+        from attention_bt.model.geometry import HeadAngles, Pose2D
+        from attention_bt.model.kinematics import aim_error
 
         base, head = truth["base"], truth["head"]
         pose = Pose2D.from_wire(base["x"], base["y"], base["theta_deg"])

@@ -20,9 +20,10 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.blackboard import CameraFrame, Diagnostics, FaceFrame, GazeGoal
-from attention_bt.config import AttentionConfig, CameraSpec
-from attention_bt.geometry import base_to_head, head_to_pixel
+from attention_bt.blackboard import Diagnostics, GazeGoal
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import CameraSpec, base_to_head, head_to_pixel
+from attention_bt.model.percepts import CameraFrame, FaceFrame
 
 Rgb = npt.NDArray[np.uint8]
 

@@ -37,7 +37,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from attention_bt.config import AttentionConfig, ConfigError, TopicMap, load_topics
+from attention_bt.model.config import AttentionConfig, ConfigError, TopicMap, load_topics
 
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_TOPICS = "config/pepperTopics.dat"

@@ -32,7 +32,7 @@ from actionlib import CommState
 from actionlib_msgs.msg import GoalStatus
 from control_msgs.msg import FollowJointTrajectoryAction
 
-from attention_bt.motion import HeadTrajectory
+from attention_bt.model.motion import HeadTrajectory
 from attention_bt.ports import MoveStatus
 
 from .conversions import trajectory_limit_problems, trajectory_to_goal

@@ -1,8 +1,8 @@
 """``/overtAttention/set_mode`` and ``/overtAttention/mode``: the node's own interfaces.
 
 :class:`ModeService` answers ``cssr_system/setMode`` at once: 1 and the request goes
-into a :class:`~attention_bt.modes.ModeInbox` (the tick takes it), or 0 and the reason
-is logged. Validation is :func:`attention_bt.modes.validate`; nothing else is decided
+into a :class:`~attention_bt.model.modes.ModeInbox` (the tick takes it), or 0 and the reason
+is logged. Validation is :func:`attention_bt.model.modes.validate`; nothing else is decided
 in the service callback. :class:`StatusPublisher` publishes ``cssr_system/Status``.
 
 Both names are absolute, as the original's: a node started in a namespace still
@@ -17,8 +17,8 @@ import rospy
 from cssr_system.msg import Status as StatusMsg
 from cssr_system.srv import setMode, setModeResponse
 
-from attention_bt.blackboard import ModeRequest, Status
-from attention_bt.modes import ModeInbox, ModeRejected
+from attention_bt.blackboard import AttentionStatus
+from attention_bt.model.modes import ModeInbox, ModeRejected, ModeRequest
 
 SET_MODE_SERVICE = "/overtAttention/set_mode"
 STATUS_TOPIC = "/overtAttention/mode"
@@ -66,7 +66,7 @@ class ModeService:
 
 
 class StatusPublisher:
-    """Publishes :class:`~attention_bt.blackboard.Status` as ``cssr_system/Status``."""
+    """Publishes :class:`~attention_bt.blackboard.AttentionStatus` as ``cssr_system/Status``."""
 
     def __init__(self, name: str = STATUS_TOPIC, queue_size: int = 10) -> None:
         self.name = name
@@ -82,7 +82,7 @@ class StatusPublisher:
     def subscriber_count(self) -> int:
         return 0 if self._pub is None else int(self._pub.get_num_connections())
 
-    def publish(self, status: Status) -> None:
+    def publish(self, status: AttentionStatus) -> None:
         if self._pub is None:
             raise RuntimeError("StatusPublisher.publish before start()")
         self._pub.publish(StatusMsg(state=status.state, value=int(status.value)))

@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from attention_bt.config import (
+from attention_bt.model.config import (
     KEYS,
     AttentionConfig,
     ConfigError,
@@ -30,8 +30,8 @@ from attention_bt.config import (
     load_config,
     load_topics,
 )
-from attention_bt.geometry import HeadAngles
-from attention_bt.motion import minimum_jerk
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.motion import minimum_jerk
 from attention_bt.ports import Ports
 
 REPO = Path(__file__).resolve().parent.parent
@@ -108,7 +108,7 @@ class AttentionNode:
         import rospy
         from std_msgs.msg import String
 
-        from attention_bt.modes import ModeInbox
+        from attention_bt.model.modes import ModeInbox
         from trees import create_attention_tree
 
         from .base import TwistBasePort

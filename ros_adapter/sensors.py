@@ -33,9 +33,9 @@ from geometry_msgs.msg import Pose2D as Pose2DMsg
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Float32, Float64
 
-from attention_bt.blackboard import CameraFrame, FaceFrame, Stamped, VoiceReading
-from attention_bt.config import AttentionConfig, CameraSpec, TopicMap
-from attention_bt.geometry import HeadAngles
+from attention_bt.model.config import AttentionConfig, TopicMap
+from attention_bt.model.geometry import CameraSpec, HeadAngles
+from attention_bt.model.percepts import CameraFrame, FaceFrame, Stamped, VoiceReading
 from attention_bt.ports import SensorSnapshot
 
 from . import conversions

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from attention_bt.config import KEYS, AttentionConfig, ConfigError, load_config, load_topics
+from attention_bt.model.config import KEYS, AttentionConfig, ConfigError, load_config, load_topics
 
 CONFIG = Path(__file__).resolve().parents[1] / "config"
 

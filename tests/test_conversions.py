@@ -13,10 +13,10 @@ from geometry_msgs.msg import Point
 from geometry_msgs.msg import Pose2D as Pose2DMsg
 from sensor_msgs.msg import Image, JointState
 
-from attention_bt.config import AttentionConfig, CameraSpec
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD, within_limits
-from attention_bt.motion import JOINT_NAMES, HeadTrajectory, minimum_jerk
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import CameraSpec, HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD, within_limits
+from attention_bt.model.motion import JOINT_NAMES, HeadTrajectory, minimum_jerk
 from ros_adapter import conversions as cv
 
 CAMERA = CameraSpec("RealSenseCamera", 640, 480, math.radians(69.5), math.radians(42.5))

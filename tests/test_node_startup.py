@@ -14,14 +14,18 @@ NODE = Path(__file__).resolve().parents[1] / ".venv" / "bin" / "attention-node"
 
 def run_node(*args: str) -> subprocess.CompletedProcess[str]:
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:9/")
-    return subprocess.run([str(NODE), *args], env=env, capture_output=True, text=True,
-                          timeout=30, check=False)
+    return subprocess.run(
+        [str(NODE), *args], env=env, capture_output=True, text=True, timeout=30, check=False
+    )
 
 
 @pytest.mark.parametrize(
     ("text", "key", "value"),
-    [("tickRate fast\n", "tickRate", "fast"), ("camera Kinect\n", "camera", "Kinect"),
-     ("noSuchKey 3\n", "noSuchKey", "3")],
+    [
+        ("tickRate fast\n", "tickRate", "fast"),
+        ("camera Kinect\n", "camera", "Kinect"),
+        ("noSuchKey 3\n", "noSuchKey", "3"),
+    ],
 )
 def test_a_bad_file_stops_start_up_naming_file_key_value(
     tmp_path: Path, text: str, key: str, value: str

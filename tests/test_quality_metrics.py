@@ -2,26 +2,21 @@
 
 Each test builds a small trace whose answer is known by construction (a head that
 turns to a speaker 0.5 s after they start, a camera that rests on one face for 3 s)
-and checks the metric of ``benchmarks/quality_metrics.py`` that measures it.
+and checks the metric of ``benchmarks/attention_bt.metrics.quality.py`` that measures it.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-from attention_bt.geometry import Pose2D
-from attention_bt.kinematics import aim_at_point
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-
-import quality_metrics as qm  # noqa: E402
+import attention_bt.metrics.quality as qm
+from attention_bt.model.geometry import Pose2D
+from attention_bt.model.kinematics import aim_at_point
 
 T0 = 1000.0  # wall time of the mode request in every synthetic trace
 

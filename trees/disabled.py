@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import py_trees
 
-from attention_bt.actions import HoldStill, LookAt, SetStatus
+from attention_bt.behaviours.actions import HoldStill, LookAt, SetStatus
 from attention_bt.blackboard import DEFAULT_NAMESPACE
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles
 
 
 def create_disabled(

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import py_trees
 
-from attention_bt.actions import LookAt, RotateBase
+from attention_bt.behaviours.actions import LookAt, RotateBase
+from attention_bt.behaviours.location import HoldLocation, LocationState, PlanLocationAim
 from attention_bt.blackboard import DEFAULT_NAMESPACE
-from attention_bt.config import AttentionConfig
-from attention_bt.location import HoldLocation, LocationState, PlanLocationAim
+from attention_bt.model.config import AttentionConfig
 
 
 def create_location(

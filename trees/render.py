@@ -15,9 +15,9 @@ from typing import Any
 import py_trees
 from py_trees.common import Status
 
-from attention_bt.actions import describe
-from attention_bt.blackboard import DEFAULT_NAMESPACE, GazeGoal, ModeRequest, key
-from attention_bt.blackboard import Status as AttentionStatus
+from attention_bt.behaviours.actions import describe
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal, key
+from attention_bt.model.modes import ModeRequest
 
 SYMBOLS = {"SUCCESS": "✓", "FAILURE": "✕", "RUNNING": "*", "INVALID": "-"}
 COLOURS = {
@@ -107,7 +107,7 @@ def render(snap: dict[str, Any], colour: bool = False) -> str:
     head += "   status: " + (f"{status['state']}/{status['value']}" if status else "none")
     lines.append(head + f"   tick: {snap.get('tick')}")
     if goal:
-        from attention_bt.geometry import HeadAngles
+        from attention_bt.model.geometry import HeadAngles
 
         lines.append(
             f"target: {describe(HeadAngles(goal['yaw'], goal['pitch']))} ({goal['reason']})"

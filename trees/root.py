@@ -27,12 +27,12 @@ import random
 import py_trees
 from py_trees.common import Status
 
-from attention_bt.behaviour import AttentionBehaviour
-from attention_bt.blackboard import DEFAULT_NAMESPACE, MODES, ModeRequest, key
-from attention_bt.blackboard import Status as AttentionStatus
-from attention_bt.checks import ModeIs
-from attention_bt.config import AttentionConfig
-from attention_bt.inputs import Inputs2BB, ModeRequests2BB
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.checks import ModeIs
+from attention_bt.behaviours.inputs import Inputs2BB, ModeRequests2BB
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, key
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.modes import MODES, ModeRequest
 from attention_bt.ports import Ports
 
 from .disabled import create_disabled
@@ -122,7 +122,7 @@ def create_attention_tree(
     A behaviour controller can hold it as a child and share the blackboard under
     ``namespace``. With ``ports.modes`` set, the tree owns the ``mode`` key and takes
     requests from it; with ``ports.modes`` None, whoever embeds the tree writes
-    ``<namespace>/mode`` (e.g. with :class:`attention_bt.inputs.SetMode`).
+    ``<namespace>/mode`` (e.g. with :class:`attention_bt.behaviours.inputs.SetMode`).
     """
     topics: list[py_trees.behaviour.Behaviour] = [Inputs2BB(config, namespace=namespace)]
     if ports.modes is not None:

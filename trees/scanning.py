@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import py_trees
 
-from attention_bt.actions import Dwell, LookAt
+from attention_bt.behaviours.actions import Dwell, LookAt
+from attention_bt.behaviours.scanning import (
+    ReportDiscovery,
+    ScanState,
+    SelectScanTarget,
+    UpdateSaliency,
+)
 from attention_bt.blackboard import DEFAULT_NAMESPACE
-from attention_bt.config import AttentionConfig
-from attention_bt.scanning import ReportDiscovery, ScanState, SelectScanTarget, UpdateSaliency
+from attention_bt.model.config import AttentionConfig
 
 
 def create_scanning(

@@ -6,12 +6,12 @@ import math
 
 import py_trees
 
-from attention_bt.actions import Dwell, LookAt, RotateBase
+from attention_bt.behaviours.actions import Dwell, LookAt, RotateBase
+from attention_bt.behaviours.checks import CheckMutualGaze
+from attention_bt.behaviours.seeking import LatchSeekOutcome, SeekOutcome, SeekState
 from attention_bt.blackboard import DEFAULT_NAMESPACE, FAILURE, SUCCESS
-from attention_bt.checks import CheckMutualGaze
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, wrap_angle
-from attention_bt.seeking import LatchSeekOutcome, SeekOutcome, SeekState
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, wrap_angle
 
 
 def create_seeking(

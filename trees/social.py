@@ -6,11 +6,16 @@ import random
 
 import py_trees
 
-from attention_bt.actions import LookAt
+from attention_bt.behaviours.actions import LookAt
+from attention_bt.behaviours.checks import CheckFacesVisible, CheckVoiceHeard
+from attention_bt.behaviours.social import (
+    ChooseSocialTarget,
+    NothingToAttend,
+    ReportEngagement,
+    SocialState,
+)
 from attention_bt.blackboard import DEFAULT_NAMESPACE
-from attention_bt.checks import CheckFacesVisible, CheckVoiceHeard
-from attention_bt.config import AttentionConfig
-from attention_bt.social import ChooseSocialTarget, NothingToAttend, ReportEngagement, SocialState
+from attention_bt.model.config import AttentionConfig
 
 
 def create_social(

@@ -1,8 +1,7 @@
-"""The simulated Pepper and world.
+"""The simulated Pepper and world on a ROS graph.
 
-ROS-free parts (importable and tested without rospy): :mod:`.world` (people,
-scenarios, projection, sound, ground truth), :mod:`.camera` (panorama frames),
-:mod:`.head` and :mod:`.base` (kinematic models). :mod:`.node` wires them to ROS;
+The models themselves are ROS-free and live in :mod:`attention_bt.sim` (world,
+camera, head, base); :mod:`.node` wires them to topics and an action server, and
 :mod:`.main` is the ``attention-sim`` command.
 """
 

@@ -20,10 +20,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import FrameType
 
-from attention_bt.config import CAMERA_NAMES, ConfigError, TopicMap, load_topics
+from attention_bt.model.config import CAMERA_NAMES, ConfigError, TopicMap, load_topics
+from attention_bt.sim.base import SEMANTICS
+from attention_bt.sim.world import Scenario, ScenarioError, load_scenario
 from ros_adapter.sim import GROUND_TRUTH_TOPIC
-from ros_adapter.sim.base import SEMANTICS
-from ros_adapter.sim.world import Scenario, ScenarioError, load_scenario
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_TOPICS = "config/simulatorTopics.dat"

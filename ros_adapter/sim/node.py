@@ -43,12 +43,12 @@ from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Float32, String
 from trajectory_msgs.msg import JointTrajectoryPoint
 
-from attention_bt.config import AttentionConfig, TopicMap
+from attention_bt.model.config import AttentionConfig, TopicMap
+from attention_bt.sim.base import BaseModel
+from attention_bt.sim.camera import Panorama, SimCamera
+from attention_bt.sim.head import JOINTS, HeadModel, TrajectoryGoal, TrajectoryPoint
+from attention_bt.sim.world import PersonView, Scenario, World, ground_truth, visible_faces
 from ros_adapter.sim import GROUND_TRUTH_TOPIC
-from ros_adapter.sim.base import BaseModel
-from ros_adapter.sim.camera import Panorama, SimCamera
-from ros_adapter.sim.head import JOINTS, HeadModel, TrajectoryGoal, TrajectoryPoint
-from ros_adapter.sim.world import PersonView, Scenario, World, ground_truth, visible_faces
 
 TICK_HZ = 50.0
 

@@ -3,10 +3,10 @@
 - :class:`World` holds people (and a voice, and optionally a panorama) at fixed
   *world* angles and turns them into what the sensors would report from the fake
   head's pose at that moment: face pixels through
-  :func:`attention_bt.geometry.head_to_pixel`, a head-relative voice direction, a
+  :func:`attention_bt.model.geometry.head_to_pixel`, a head-relative voice direction, a
   VGA camera view. Every reading carries the head angles at "image time".
 - :class:`Rig` builds the whole tree, one subtree or a single behaviour on
-  :class:`attention_bt.fakes.FakeRobot` ports, and ticks it: the world publishes,
+  :class:`attention_bt.sim.fakes.FakeRobot` ports, and ticks it: the world publishes,
   the tree ticks, the :class:`~attention_bt.ports.ManualClock` moves 50 ms. Time moves
   only that way; nothing sleeps.
 
@@ -28,21 +28,14 @@ import numpy.typing as npt
 import py_trees
 from py_trees.common import Status
 
-from attention_bt.behaviour import AttentionBehaviour
-from attention_bt.blackboard import (
-    DEFAULT_NAMESPACE,
-    CameraFrame,
-    FaceFrame,
-    ModeRequest,
-    VoiceReading,
-    key,
-)
-from attention_bt.blackboard import Status as AttentionStatus
-from attention_bt.config import AttentionConfig, CameraSpec
-from attention_bt.fakes import CENTRE, Command, FakeRobot
-from attention_bt.geometry import HeadAngles, head_to_pixel, in_image, wrap_angle
-from attention_bt.inputs import Inputs2BB
-from attention_bt.saliency import Face
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.inputs import Inputs2BB
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, key
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_pixel, in_image, wrap_angle
+from attention_bt.model.modes import ModeRequest
+from attention_bt.model.percepts import CameraFrame, Face, FaceFrame, VoiceReading
+from attention_bt.sim.fakes import CENTRE, Command, FakeRobot
 from trees import create_attention_tree
 
 TICK_S = 0.05
@@ -80,7 +73,7 @@ class Panorama:
     Column ``cx - yaw_deg * sx`` and row ``cy + pitch_deg * sy`` show world direction
     (yaw, pitch), with ``sx = W / hfov_deg`` and ``sy = H / vfov_deg``, so that a
     camera view is a plain crop and agrees with
-    :func:`attention_bt.geometry.pixel_to_head` to a pixel.
+    :func:`attention_bt.model.geometry.pixel_to_head` to a pixel.
     """
 
     def __init__(

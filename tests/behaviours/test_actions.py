@@ -8,11 +8,11 @@ import math
 import pytest
 from py_trees.common import Status
 
-from attention_bt.actions import Dwell, LookAt, RotateBase
+from attention_bt.behaviours.actions import Dwell, LookAt, RotateBase
 from attention_bt.blackboard import GazeGoal
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD, within_limits
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD, within_limits
 
 from .rig import Rig, deg, rad, sent_targets
 

@@ -6,9 +6,14 @@ import dataclasses
 
 from py_trees.common import Status
 
-from attention_bt.blackboard import ModeRequest
-from attention_bt.checks import CheckFacesVisible, CheckModeIs, CheckMutualGaze, CheckVoiceHeard
-from attention_bt.config import AttentionConfig
+from attention_bt.behaviours.checks import (
+    CheckFacesVisible,
+    CheckModeIs,
+    CheckMutualGaze,
+    CheckVoiceHeard,
+)
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.modes import ModeRequest
 
 from .rig import Rig
 

@@ -9,10 +9,10 @@ import py_trees
 import pytest
 from py_trees.common import ComparisonExpression, ParallelPolicy, Status
 
-from attention_bt.blackboard import Status as AttentionStatus
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles
-from attention_bt.inputs import SetMode
+from attention_bt.behaviours.inputs import SetMode
+from attention_bt.blackboard import AttentionStatus
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles
 from trees import create_attention_tree
 from trees.render import COLOURS, RESET, render, snapshot
 

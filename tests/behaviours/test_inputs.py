@@ -10,13 +10,12 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from attention_bt.blackboard import CameraFrame, FaceFrame, ModeRequest, Stamped, VoiceReading
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, Pose2D
-from attention_bt.inputs import Inputs2BB, ModeRequests2BB, SetMode
-from attention_bt.modes import ModeInbox, ModeRejected, validate
+from attention_bt.behaviours.inputs import Inputs2BB, ModeRequests2BB, SetMode
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D
+from attention_bt.model.modes import ModeInbox, ModeRejected, ModeRequest, validate
+from attention_bt.model.percepts import CameraFrame, Face, FaceFrame, Stamped, VoiceReading
 from attention_bt.ports import ManualClock, Ports, SensorSnapshot
-from attention_bt.saliency import Face
 
 from .rig import Rig
 

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, Pose2D, wrap_angle
-from attention_bt.kinematics import aim_at_point
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.kinematics import aim_at_point
 
 from .rig import Rig, deg, rad, sent_targets
 

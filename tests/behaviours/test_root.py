@@ -12,9 +12,9 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from attention_bt.behaviour import AttentionBehaviour
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles
 
 from .rig import Panorama, Rig, attention_leaves, rad
 

@@ -9,8 +9,8 @@ import math
 import pytest
 from py_trees.common import Status
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, wrap_angle
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, wrap_angle
 
 from .rig import Panorama, Rig, deg, rad, sent_targets
 

@@ -7,8 +7,8 @@ import math
 import pytest
 from py_trees.common import Status
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import wrap_angle
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import wrap_angle
 
 from .rig import Rig, deg, rad
 

@@ -7,8 +7,8 @@ import random
 
 import pytest
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles
 
 from .rig import Rig, deg, rad
 

@@ -9,8 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attention_bt.config import CAMERA_NAMES, AttentionConfig, CameraSpec
-from attention_bt.geometry import (
+from attention_bt.model.config import CAMERA_NAMES, AttentionConfig
+from attention_bt.model.geometry import (
+    CameraSpec,
     HeadAngles,
     Pose2D,
     base_to_head,

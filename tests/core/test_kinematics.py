@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attention_bt.geometry import HeadAngles, Pose2D, base_to_world_xy, wrap_angle
-from attention_bt.kinematics import PEPPER_TOP_CAMERA, aim_at_point, aim_error, camera_ray
-from attention_bt.limits import PEPPER_HEAD, within_limits
+from attention_bt.model.geometry import HeadAngles, Pose2D, base_to_world_xy, wrap_angle
+from attention_bt.model.kinematics import PEPPER_TOP_CAMERA, aim_at_point, aim_error, camera_ray
+from attention_bt.model.limits import PEPPER_HEAD, within_limits
 
 HOME = Pose2D(0.0, 0.0, 0.0)
 TENTH_OF_A_DEGREE = math.radians(0.1)

@@ -10,10 +10,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, head_to_pixel, pixel_to_head
-from attention_bt.memory import AttentionMemory, MemoryEntry
-from attention_bt.saliency import (
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, head_to_pixel, pixel_to_head
+from attention_bt.model.memory import AttentionMemory, MemoryEntry
+from attention_bt.model.saliency import (
     Candidate,
     scale_to_image,
     select_candidate,

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD, JointLimits, clamp_head, within_limits
-from attention_bt.motion import (
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD, JointLimits, clamp_head, within_limits
+from attention_bt.model.motion import (
     HUMAN_HEAD_PEAK_ACCELERATION,
     PEAK_ACCELERATION_FACTOR,
     HeadTrajectory,

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD
-from attention_bt.realignment import (
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD
+from attention_bt.model.realignment import (
     base_rotation_profile,
     base_rotation_time,
     needs_realignment,

@@ -11,11 +11,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import pixel_to_head
-from attention_bt.saliency import (
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import pixel_to_head
+from attention_bt.model.percepts import Face
+from attention_bt.model.saliency import (
     Candidate,
-    Face,
     SpectralResidual,
     Winner,
     face_weight,

@@ -23,12 +23,12 @@ from typing import Any, TypeVar
 import numpy as np
 import pytest
 
-from attention_bt.blackboard import Status
-from attention_bt.config import AttentionConfig, TopicMap
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD
-from attention_bt.modes import ModeInbox
-from attention_bt.motion import minimum_jerk
+from attention_bt.blackboard import AttentionStatus
+from attention_bt.model.config import AttentionConfig, TopicMap
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD
+from attention_bt.model.modes import ModeInbox
+from attention_bt.model.motion import minimum_jerk
 from attention_bt.ports import MoveStatus
 
 from .harness import RosMaster, wait_for
@@ -551,7 +551,7 @@ def test_status_publisher_publishes_the_status(ros_node: RosMaster) -> None:
     publisher = StatusPublisher(topic).start()
     try:
         wait_for("the Status subscriber", lambda: publisher.subscriber_count > 0)
-        publisher.publish(Status("scanning", 2))
+        publisher.publish(AttentionStatus("scanning", 2))
         msg = received.get(timeout=5)
         assert (msg.state, msg.value) == ("scanning", 2)
     finally:

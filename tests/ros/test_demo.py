@@ -32,7 +32,11 @@ def test_headless_demo_runs_every_mode_and_cleans_up() -> None:
     env = ros_environment(uri, home)  # no master runs there: the demo starts its own
     done = subprocess.run(
         [str(REPO / ".venv" / "bin" / "attention-demo"), "--headless", "--duration", "25"],
-        env=env, capture_output=True, text=True, timeout=240, check=False,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=240,
+        check=False,
     )
     out = done.stdout
     assert done.returncode == 0, out + done.stderr

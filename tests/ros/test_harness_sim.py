@@ -38,9 +38,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from attention_bt.config import load_config
-from attention_bt.geometry import HeadAngles, Pose2D, wrap_angle
-from attention_bt.kinematics import aim_error
+from attention_bt.model.config import load_config
+from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.kinematics import aim_error
 
 from .harness import REPO, RosMaster, wait_for
 

@@ -20,7 +20,7 @@ from typing import Any
 
 import pytest
 
-from attention_bt.limits import PEPPER_HEAD
+from attention_bt.model.limits import PEPPER_HEAD
 
 from .harness import REPO, RosMaster, wait_for
 
@@ -431,7 +431,7 @@ def test_on_shutdown_the_head_returns_to_neutral(
     """Last in this module: it stops the node."""
     import rospy
 
-    from attention_bt.config import AttentionConfig
+    from attention_bt.model.config import AttentionConfig
 
     assert set_mode("location", 1.0, 1.5, 0.5) == 1  # look away from neutral first
     t_aim = time.monotonic()

@@ -8,10 +8,10 @@ import time
 import numpy as np
 import pytest
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, Pose2D
-from ros_adapter.sim.camera import Panorama, SimCamera, skin_tone
-from ros_adapter.sim.world import Person, Waypoint, observe
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D
+from attention_bt.sim.camera import Panorama, SimCamera, skin_tone
+from attention_bt.sim.world import Person, Waypoint, observe
 
 CAMERA = AttentionConfig().camera_spec("RealSenseCamera")
 HOME = Pose2D(0.0, 0.0, 0.0)

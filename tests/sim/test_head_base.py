@@ -6,11 +6,11 @@ import math
 
 import pytest
 
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD
-from attention_bt.motion import minimum_jerk
-from ros_adapter.sim.base import BaseModel
-from ros_adapter.sim.head import HeadModel, TrajectoryGoal, TrajectoryPoint
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD
+from attention_bt.model.motion import minimum_jerk
+from attention_bt.sim.base import BaseModel
+from attention_bt.sim.head import HeadModel, TrajectoryGoal, TrajectoryPoint
 
 DT = 0.02
 NAMES = ("HeadPitch", "HeadYaw")

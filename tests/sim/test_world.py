@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from attention_bt.config import AttentionConfig
-from attention_bt.geometry import HeadAngles, Pose2D, head_to_base, pixel_to_head, wrap_angle
-from attention_bt.kinematics import aim_at_point
-from ros_adapter.sim.world import (
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D, head_to_base, pixel_to_head, wrap_angle
+from attention_bt.model.kinematics import aim_at_point
+from attention_bt.sim.world import (
     FACE_SIZE_M,
     Person,
     Scenario,

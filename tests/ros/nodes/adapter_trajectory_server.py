@@ -25,8 +25,8 @@ def main() -> None:
     import rospy
     from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryResult
 
-    from attention_bt.geometry import HeadAngles
-    from attention_bt.limits import within_limits
+    from attention_bt.model.geometry import HeadAngles
+    from attention_bt.model.limits import within_limits
 
     rospy.init_node("adapter_trajectory_server", anonymous=True)
     count = 0

@@ -5,7 +5,7 @@ stored in base-frame ("absolute") angles, head-relative angle plus the joint ang
 image time, so a remembered location stays put in the world while the head moves,
 and each frame they are brought back into the current image (D5.3 section 4.3): a
 map cell is covered by an entry when the direction of the cell's centre, through
-:func:`attention_bt.geometry.pixel_to_head_array` and the joint angles of the current
+:func:`attention_bt.model.geometry.pixel_to_head_array` and the joint angles of the current
 image, lies within ``radius`` of it. That is the paper's projection done from the
 pixel side, which keeps the disc round in angles whatever the pixel model.
 
@@ -39,8 +39,8 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.config import AttentionConfig, CameraSpec
-from attention_bt.geometry import HeadAngles, pixel_to_head_array, wrap_angle
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import CameraSpec, HeadAngles, pixel_to_head_array, wrap_angle
 
 FloatMap = npt.NDArray[np.float32]
 BoolMap = npt.NDArray[np.bool_]
@@ -245,7 +245,7 @@ class AttentionMemory:
 
         A cell is covered by an entry when the direction at the cell's centre, seen
         from ``head_at_image``, is within ``radius`` of the entry. The directions of
-        the cell centres come once from :func:`attention_bt.geometry.pixel_to_head_array`
+        the cell centres come once from :func:`attention_bt.model.geometry.pixel_to_head_array`
         (cached, see :meth:`_basis`); per frame only the entries move, and the squared
         angular distances of all (entry, cell) pairs are one small matrix product.
         """
@@ -345,7 +345,7 @@ class AttentionMemory:
         """Where on a map of ``small_shape`` the memory acts: True inside any disc.
 
         For the diagnostic image. ``blocked_only=True`` gives just the blocked places,
-        usable as the ``mask`` of :func:`attention_bt.saliency.winner_take_all`.
+        usable as the ``mask`` of :func:`attention_bt.model.saliency.winner_take_all`.
         """
         h, w = small_shape
         cut = self._cuts((h, w), camera, head_at_image, frame, full_shape, yaw_offset, pitch_offset)

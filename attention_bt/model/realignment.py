@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD, JointLimits, clamp_head
-from attention_bt.motion import JOINT_NAMES, HeadTrajectory, sample_times
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD, JointLimits, clamp_head
+from attention_bt.model.motion import JOINT_NAMES, HeadTrajectory, sample_times
 
 
 def _check_profile(velocity: float, acceleration: float | None) -> None:

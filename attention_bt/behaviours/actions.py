@@ -10,15 +10,14 @@ import math
 
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, GazeGoal
-from .blackboard import Status as AttentionStatus
-from .config import AttentionConfig
-from .geometry import HeadAngles, Pose2D, wrap_angle
-from .limits import PEPPER_HEAD, clamp_head
-from .motion import minimum_jerk
-from .ports import MoveStatus
-from .realignment import plan_realignment
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.limits import PEPPER_HEAD, clamp_head
+from attention_bt.model.motion import minimum_jerk
+from attention_bt.model.realignment import plan_realignment
+from attention_bt.ports import MoveStatus
 
 
 def _deg(angle: float) -> str:

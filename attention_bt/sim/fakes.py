@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .blackboard import CameraFrame, FaceFrame, ModeRequest, Stamped, VoiceReading
-from .geometry import HeadAngles, Pose2D, wrap_angle
-from .modes import ModeInbox
-from .motion import HeadTrajectory
-from .ports import ManualClock, MoveStatus, Ports, SensorSnapshot
+from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.modes import ModeInbox, ModeRequest
+from attention_bt.model.motion import HeadTrajectory
+from attention_bt.model.percepts import CameraFrame, FaceFrame, Stamped, VoiceReading
+from attention_bt.ports import ManualClock, MoveStatus, Ports, SensorSnapshot
 
 CENTRE = HeadAngles(0.0, 0.0)
 
@@ -35,9 +35,7 @@ class FakeHead:
     from moving (a controller that accepts goals and does nothing).
     """
 
-    def __init__(
-        self, clock: ManualClock, log: list[Command], start: HeadAngles = CENTRE
-    ) -> None:
+    def __init__(self, clock: ManualClock, log: list[Command], start: HeadAngles = CENTRE) -> None:
         self.clock = clock
         self.log = log
         self._held = start

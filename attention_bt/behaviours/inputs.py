@@ -11,10 +11,10 @@ from typing import Any
 
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, SEARCHING, ModeRequest
-from .blackboard import Status as AttentionStatus
-from .config import AttentionConfig
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.blackboard import DEFAULT_NAMESPACE, SEARCHING, AttentionStatus
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.modes import ModeRequest
 
 
 def _age(now: float, stamp: float) -> float:
@@ -140,7 +140,7 @@ class SetMode(AttentionBehaviour):
         can call ``setup()`` without handing over the attention ports."""
 
     def update(self) -> Status:
-        from .modes import ModeRejected, validate
+        from attention_bt.model.modes import ModeRejected, validate
 
         try:
             mode, location = validate(self.state, *self.location)

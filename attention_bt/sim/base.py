@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from attention_bt.geometry import Pose2D, wrap_angle
+from attention_bt.model.geometry import Pose2D, wrap_angle
 
 SEMANTICS = ("moveto", "velocity")
 

@@ -23,14 +23,14 @@ from dataclasses import dataclass
 
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, FaceFrame, GazeGoal, VoiceReading
-from .blackboard import Status as AttentionStatus
-from .checks import engaged_face
-from .config import AttentionConfig
-from .geometry import HeadAngles, head_to_base, wrap_angle
-from .memory import AttentionMemory
-from .saliency import Candidate, select_candidate, social_candidates
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.checks import engaged_face
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, head_to_base, wrap_angle
+from attention_bt.model.memory import AttentionMemory
+from attention_bt.model.percepts import FaceFrame, VoiceReading
+from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
 
 CASES = ("faces and voice", "faces only", "voice only")
 

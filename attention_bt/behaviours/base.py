@@ -13,8 +13,8 @@ from typing import Any
 import py_trees
 from py_trees.common import Access, Status
 
-from .blackboard import DEFAULT_NAMESPACE, key
-from .ports import Ports
+from attention_bt.blackboard import DEFAULT_NAMESPACE, key
+from attention_bt.ports import Ports
 
 
 class AttentionBehaviour(py_trees.behaviour.Behaviour):

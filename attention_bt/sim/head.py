@@ -4,7 +4,7 @@ What a FollowJointTrajectory action server does with a goal, without the middlew
 validate it (joint names, finite values, increasing times, position limits), then
 follow it over its ``time_from_start`` — linear interpolation between points, starting
 from where the head is when the goal starts — with each joint rate-limited to its
-velocity limit (:data:`attention_bt.limits.PEPPER_HEAD`: HeadYaw 7.34, HeadPitch 9.23
+velocity limit (:data:`attention_bt.model.limits.PEPPER_HEAD`: HeadYaw 7.34, HeadPitch 9.23
 rad/s). The model never leaves the joint ranges.
 
 Ground truth the model keeps, for the simulator's log:
@@ -25,8 +25,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from attention_bt.geometry import HeadAngles
-from attention_bt.limits import PEPPER_HEAD, JointLimits
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD, JointLimits
 
 JOINTS: tuple[str, str] = ("HeadYaw", "HeadPitch")
 """The joints the model has, in the order it reports them."""

@@ -9,8 +9,23 @@ from __future__ import annotations
 import itertools
 import math
 import threading
+from dataclasses import dataclass
 
-from .blackboard import MODES, ModeRequest
+MODES = ("social", "scanning", "seeking", "location", "disabled")
+"""The five attention modes, as ``/overtAttention/set_mode`` names them."""
+
+
+@dataclass(frozen=True)
+class ModeRequest:
+    """A validated request from ``/overtAttention/set_mode`` (or a behaviour controller).
+
+    ``seq`` increases with every request, so asking for the mode already running starts
+    it afresh (seeking searches again; location re-plans).
+    """
+
+    state: str
+    seq: int
+    location: tuple[float, float, float] | None = None
 
 
 class ModeRejected(ValueError):

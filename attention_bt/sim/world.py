@@ -5,7 +5,7 @@ needs, so tests can ask "what does the robot see at t = 3 s with the head at yaw
 without a master. The ROS node (:mod:`ros_adapter.sim.node`) turns the answers into
 messages.
 
-Conventions are the core's (:mod:`attention_bt.geometry`): world x, y in metres as on
+Conventions are the core's (:mod:`attention_bt.model.geometry`): world x, y in metres as on
 ``/robotLocalization/pose``, z up from the floor; angles in radians inside the program,
 degrees in scenario files, in sound messages and in the ground truth (fields end in
 ``_deg``). Yaw is positive to the LEFT (counter-clockwise), pitch positive DOWN.
@@ -49,15 +49,15 @@ import numpy as np
 import numpy.typing as npt
 import yaml
 
-from attention_bt.config import CameraSpec
-from attention_bt.geometry import (
+from attention_bt.model.geometry import (
+    CameraSpec,
     HeadAngles,
     Pose2D,
     head_to_pixel_array,
     in_image_array,
     wrap_angle,
 )
-from attention_bt.kinematics import PEPPER_TOP_CAMERA, HeadKinematics, camera_transform
+from attention_bt.model.kinematics import PEPPER_TOP_CAMERA, HeadKinematics, camera_transform
 
 Interval = tuple[float, float]
 

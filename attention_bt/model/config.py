@@ -19,11 +19,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from attention_bt.model.geometry import CameraSpec
+from attention_bt.model.modes import MODES
+
 CAMERA_NAMES = ("FrontCamera", "StereoCamera", "RealSenseCamera")
 SOCIAL_STRATEGIES = ("saliency", "random")
 PLATFORMS = ("robot", "simulator")
 BASE_SEMANTICS = ("moveto", "velocity")
-MODES = ("social", "scanning", "seeking", "location", "disabled")
 
 
 class ConfigError(ValueError):
@@ -35,17 +37,6 @@ class ConfigError(ValueError):
         self.value = value
         self.reason = reason
         super().__init__(f"{source}: key '{key}' = '{value}': {reason}")
-
-
-@dataclass(frozen=True)
-class CameraSpec:
-    """A camera's image size and field of view (radians, horizontal and vertical)."""
-
-    name: str
-    width: int
-    height: int
-    hfov: float
-    vfov: float
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ the top camera look straight at a given point (D5.3 sections 3.7 and 4.4).
 
 Conventions: angles in radians; HeadYaw positive turns LEFT, HeadPitch positive looks
 DOWN; base rotation counter-clockwise positive (REP 103); world x, y as in
-:class:`~attention_bt.geometry.Pose2D`, z up from the floor, metres.
+:class:`~attention_bt.model.geometry.Pose2D`, z up from the floor, metres.
 
 Pepper geometry (pepper_description URDF, ``figures.md``): the head pivot (HeadYaw and
 HeadPitch axes) is 0.9899 m above the floor and 0.038 m behind the base centre; the top
@@ -35,8 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.geometry import FloatArray, HeadAngles, Pose2D, world_to_base_xy
-from attention_bt.limits import PEPPER_HEAD, JointLimits
+from attention_bt.model.geometry import FloatArray, HeadAngles, Pose2D, world_to_base_xy
+from attention_bt.model.limits import PEPPER_HEAD, JointLimits
 
 
 @dataclass(frozen=True)

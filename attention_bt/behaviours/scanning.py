@@ -16,14 +16,19 @@ import numpy as np
 import numpy.typing as npt
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, CameraFrame, Diagnostics, FaceFrame, GazeGoal
-from .blackboard import Status as AttentionStatus
-from .checks import engaged_face
-from .config import AttentionConfig, CameraSpec
-from .geometry import HeadAngles, head_to_base, pixel_to_head_array
-from .memory import AttentionMemory
-from .saliency import SpectralResidual, raise_faces, scale_to_image, winner_take_all
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.checks import engaged_face
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, Diagnostics, GazeGoal
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_base, pixel_to_head_array
+from attention_bt.model.memory import AttentionMemory
+from attention_bt.model.percepts import CameraFrame, FaceFrame
+from attention_bt.model.saliency import (
+    SpectralResidual,
+    raise_faces,
+    scale_to_image,
+    winner_take_all,
+)
 
 EDGE_CELLS = 2  # small-map cells at each border that never win (DFT wrap-around)
 DISCOVERY_HOLD_S = 1.0  # scanning/2 stays up this long after the person is last seen

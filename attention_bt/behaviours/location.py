@@ -12,12 +12,12 @@ import math
 
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, GazeGoal, ModeRequest
-from .blackboard import Status as AttentionStatus
-from .config import AttentionConfig
-from .geometry import HeadAngles, Pose2D
-from .kinematics import AimSolution, aim_at_point
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D
+from attention_bt.model.kinematics import AimSolution, aim_at_point
+from attention_bt.model.modes import ModeRequest
 
 
 class LocationState:

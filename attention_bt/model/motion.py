@@ -24,8 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from attention_bt.geometry import FloatArray, HeadAngles
-from attention_bt.limits import PEPPER_HEAD, JointLimits, clamp_head
+from attention_bt.model.geometry import FloatArray, HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD, JointLimits, clamp_head
 
 JOINT_NAMES: tuple[str, str] = ("HeadPitch", "HeadYaw")
 

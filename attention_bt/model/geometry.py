@@ -38,8 +38,6 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.config import CameraSpec
-
 FloatArray = npt.NDArray[np.float64]
 
 _TWO_PI = 2.0 * math.pi
@@ -68,12 +66,23 @@ def wrap_angle_array(a: npt.ArrayLike) -> FloatArray:
 
 
 @dataclass(frozen=True)
+class CameraSpec:
+    """A camera's image size and field of view (radians, horizontal and vertical)."""
+
+    name: str
+    width: int
+    height: int
+    hfov: float
+    vfov: float
+
+
+@dataclass(frozen=True)
 class HeadAngles:
     """A head pose or gaze direction: yaw (positive LEFT) and pitch (positive DOWN), rad.
 
     Used for joint angles and for base-frame ("absolute") gaze directions. It does not
     refuse non-finite values, so that a reading can be carried to the check that
-    rejects it (:func:`attention_bt.limits.clamp_head`).
+    rejects it (:func:`attention_bt.model.limits.clamp_head`).
     """
 
     yaw: float

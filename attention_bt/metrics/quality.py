@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.geometry import HeadAngles, Pose2D
-from attention_bt.kinematics import aim_error, camera_transform
+from attention_bt.model.geometry import HeadAngles, Pose2D
+from attention_bt.model.kinematics import aim_error, camera_transform
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -171,7 +171,7 @@ def dense_view(trace: Trace) -> Dense:
     The base pose is interpolated from the ground truth (10 Hz); a person's position
     is their last ground-truth position (a person counts as present from the first
     truth sample that lists them to the last); the optical axis comes from the
-    head angles on ``/joint_states`` by :func:`attention_bt.kinematics.camera_transform`.
+    head angles on ``/joint_states`` by :func:`attention_bt.model.kinematics.camera_transform`.
     """
     if not trace.joints or not trace.truth:
         empty = np.zeros(0)
@@ -476,7 +476,7 @@ class LocationAim:
 
 def location_aims(trace: Trace, *, settle_window_s: float = 1.0) -> list[LocationAim]:
     """For each location request: the camera ray's angle from the point
-    (:func:`attention_bt.kinematics.aim_error`, ground-truth head and base), median
+    (:func:`attention_bt.model.kinematics.aim_error`, ground-truth head and base), median
     over the last ``settle_window_s`` before the next request (or the end)."""
     reqs = [(t, p) for t, m, p in trace.requests if m == "location"]
     out: list[LocationAim] = []

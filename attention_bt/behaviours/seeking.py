@@ -14,10 +14,10 @@ import math
 
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, FAILURE, SEARCHING, SUCCESS, ModeRequest
-from .blackboard import Status as AttentionStatus
-from .geometry import HeadAngles
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.blackboard import DEFAULT_NAMESPACE, FAILURE, SEARCHING, SUCCESS, AttentionStatus
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.modes import ModeRequest
 
 
 class SeekState:

@@ -8,9 +8,9 @@ One concept: turning what the robot senses into a single focus of attention.
 - Social saliency (D5.3 sections 3.6 and 4.5): discrete candidates (faces weighted by
   distance, the voice at full weight when it is inside the field of view) and the same
   winner-take-all over their weights times the habituation factors of
-  :mod:`attention_bt.memory`.
+  :mod:`attention_bt.model.memory`.
 
-Pixel coordinates follow :mod:`attention_bt.geometry`: continuous, (0, 0) is the
+Pixel coordinates follow :mod:`attention_bt.model.geometry`: continuous, (0, 0) is the
 top-left corner of the image, so the pixel in row ``r``, column ``c`` has its centre at
 ``(c + 0.5, r + 0.5)``. A point scales between the small map and the camera image by
 the ratio of the sizes alone, which keeps pixel centres on pixel centres.
@@ -27,8 +27,8 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.config import CameraSpec
-from attention_bt.geometry import in_image, pixel_to_head
+from attention_bt.model.geometry import CameraSpec, in_image, pixel_to_head
+from attention_bt.model.percepts import Face
 
 FloatMap = npt.NDArray[np.float32]
 BoolMap = npt.NDArray[np.bool_]
@@ -336,18 +336,6 @@ def scale_to_image(
 
 
 @dataclass(frozen=True)
-class Face:
-    """A detected face: centre (x, y) in camera pixels, depth in metres (0 = unknown)."""
-
-    index: int
-    x: float
-    y: float
-    depth: float
-    mutual_gaze: bool
-    label: str
-
-
-@dataclass(frozen=True)
 class Candidate:
     """Something to attend to, head-relative (yaw positive LEFT, pitch positive DOWN, rad).
 
@@ -414,7 +402,7 @@ def select_candidate(candidates: Sequence[Candidate], factors: Sequence[float]) 
     """Winner-take-all over ``weight * factor``; None if nothing scores above 0.
 
     ``factors`` (one per candidate, 1.0 untouched, 0.0 blocked) come from
-    :meth:`attention_bt.memory.AttentionMemory.factor_at`. Ties go to the earliest
+    :meth:`attention_bt.model.memory.AttentionMemory.factor_at`. Ties go to the earliest
     candidate in the list (faces in detector order, then the voice): deterministic.
     """
     if len(candidates) != len(factors):

@@ -5,7 +5,7 @@ ROS-free. The panorama is built once at start from scikit-image's bundled photog
 band below (floor), tiled around 360° of yaw. A frame is the window of the panorama the
 camera sees at its world yaw and pitch, resized to the image size, with each visible
 person's face drawn in. The panorama's scale is linear in angle, like the controller's
-pixel model (:func:`attention_bt.geometry.head_to_pixel`), so the background and the
+pixel model (:func:`attention_bt.model.geometry.head_to_pixel`), so the background and the
 faces agree with the face detections.
 
 Panorama layout: ``px_per_degree`` pixels a degree both ways; column 0 is world yaw
@@ -27,8 +27,8 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.config import CameraSpec
-from ros_adapter.sim.world import PersonView
+from attention_bt.model.geometry import CameraSpec
+from attention_bt.sim.world import PersonView
 
 Image = npt.NDArray[np.uint8]
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from attention_bt.geometry import HeadAngles
+from attention_bt.model.geometry import HeadAngles
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """Checks: behaviours that answer at once, SUCCESS or FAILURE, and never move anything.
 
-Each reads fresh inputs that :class:`~attention_bt.inputs.Inputs2BB` put on the
+Each reads fresh inputs that :class:`~attention_bt.behaviours.inputs.Inputs2BB` put on the
 blackboard; stale data is already ``None`` there.
 """
 
@@ -10,9 +10,10 @@ import math
 
 from py_trees.common import Status
 
-from .behaviour import AttentionBehaviour
-from .blackboard import DEFAULT_NAMESPACE, FaceFrame, ModeRequest, VoiceReading
-from .saliency import Face
+from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.blackboard import DEFAULT_NAMESPACE
+from attention_bt.model.modes import ModeRequest
+from attention_bt.model.percepts import Face, FaceFrame, VoiceReading
 
 
 def face_distance(face: Face, unknown_depth_m: float) -> tuple[float, bool]:

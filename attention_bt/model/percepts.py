@@ -1,0 +1,65 @@
+"""What the robot perceives, as the core carries it: faces, voices, frames, readings.
+
+One concept: a stimulus with the time it was sensed and the head pose it was sensed
+with. Pure data (no py_trees, no ROS); the ROS adapter fills these from messages
+(:mod:`ros_adapter.conversions`) and the tree reads them from the blackboard.
+Angles in radians, pixels as in :mod:`attention_bt.model.geometry`, stamps in seconds
+of the injected clock.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from attention_bt.model.geometry import HeadAngles, Pose2D
+
+
+@dataclass(frozen=True)
+class Face:
+    """A detected face: centre (x, y) in camera pixels, depth in metres (0 = unknown)."""
+
+    index: int
+    x: float
+    y: float
+    depth: float
+    mutual_gaze: bool
+    label: str
+
+
+@dataclass(frozen=True)
+class FaceFrame:
+    """The faces of one detector message, and the head pose when its image was taken."""
+
+    faces: tuple[Face, ...]
+    stamp: float  # seconds, clock time of arrival
+    head: HeadAngles | None = None  # joint angles at image time (None: unknown)
+
+
+@dataclass(frozen=True)
+class VoiceReading:
+    """Direction of arrival of speech, head-relative yaw in radians (positive left)."""
+
+    yaw: float
+    stamp: float
+    head: HeadAngles | None = None  # joint angles when it was heard
+
+
+@dataclass(frozen=True)
+class CameraFrame:
+    """One camera image (H x W x 3 rgb8 or H x W mono8) and the head pose at its time."""
+
+    pixels: npt.NDArray[np.uint8]
+    stamp: float
+    seq: int
+    head: HeadAngles | None = None
+
+
+@dataclass(frozen=True)
+class Stamped:
+    """A joint or pose reading with its arrival time."""
+
+    value: HeadAngles | Pose2D
+    stamp: float
