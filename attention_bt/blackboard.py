@@ -1,9 +1,13 @@
-"""The blackboard schema: every key the attention tree uses, its type, unit and owner.
+"""The blackboard schema: every key the attention tree uses, its type, unit, writers
+and readers.
 
 All keys live under one namespace (default ``/attention``), so a behaviour controller
-that embeds the tree can share its blackboard without clashes. Behaviours register
-exactly the keys they use, with the access they need (``READ``, ``WRITE``, or
-``EXCLUSIVE_WRITE`` for single-owner keys such as ``mode``).
+that embeds the tree can share its blackboard without clashes. Behaviours declare the
+keys they use as class attributes (``READS``, ``WRITES``, ``EXCLUSIVE`` for
+single-owner keys such as ``mode``) and register exactly those
+(:class:`~attention_bt.behaviours.base.AttentionBehaviour`). The state a mode keeps
+between ticks lives here too (``social_state``, ...), so the live tree and an
+embedding controller can see it; each mode's ``Begin`` step makes it fresh.
 
 Threading contract: only the tick thread writes the blackboard. The ROS adapter's
 callbacks cache the newest message in a :class:`~attention_bt.ports.SensorSource`;
@@ -56,34 +60,185 @@ FAILURE = 3  # seeking: whole circle without mutual gaze
 
 @dataclass(frozen=True)
 class Key:
+    """One schema entry: the key, its type and unit, who writes and reads it, and why.
+
+    ``writers`` and ``readers`` name the behaviour classes that declare the key in
+    their ``WRITES``/``EXCLUSIVE`` and ``READS`` (a test keeps them in step); outside
+    the tree, the node, the snapshot and the verbose images read some keys too.
+    """
+
     name: str
     type: str
     unit: str
-    owner: str
+    writers: tuple[str, ...]
+    readers: tuple[str, ...]
     doc: str
 
 
+_INPUTS = ("Inputs2BB",)
+
 KEYS: tuple[Key, ...] = (
-    Key("tick", "int", "ticks", "Inputs2BB", "ticks since start (a frame counter for memory)"),
-    Key("now", "float", "s", "Inputs2BB", "clock time of this tick"),
-    Key("faces", "FaceFrame | None", "px, m", "Inputs2BB", "fresh faces, else None"),
-    Key("voice", "VoiceReading | None", "rad", "Inputs2BB", "fresh voice direction, else None"),
-    Key("joints", "HeadAngles | None", "rad", "Inputs2BB", "fresh head joint angles"),
-    Key("pose", "Pose2D | None", "m, rad", "Inputs2BB", "fresh robot pose in the world"),
-    Key("image", "CameraFrame | None", "px", "Inputs2BB", "fresh camera frame"),
-    Key("input_ages", "dict[str, float | None]", "s", "Inputs2BB", "age of each input's newest"),
-    Key("mode", "ModeRequest", "-", "ModeRequests2BB (exclusive)", "the active mode request"),
+    Key("tick", "int", "ticks", _INPUTS, ("ChooseSocialTarget",), "ticks since start"),
+    Key("now", "float", "s", _INPUTS, (), "clock time of this tick"),
+    Key(
+        "faces",
+        "FaceFrame | None",
+        "px, m",
+        _INPUTS,
+        (
+            "CheckFacesVisible",
+            "CheckMutualGaze",
+            "ChooseSocialTarget",
+            "ReportDiscovery",
+            "ReportEngagement",
+            "UpdateSaliency",
+        ),
+        "fresh faces, else None",
+    ),
+    Key(
+        "voice",
+        "VoiceReading | None",
+        "rad",
+        _INPUTS,
+        ("CheckVoiceHeard", "ChooseSocialTarget"),
+        "fresh voice direction, else None",
+    ),
+    Key(
+        "joints",
+        "HeadAngles | None",
+        "rad",
+        _INPUTS,
+        ("ChooseSocialTarget", "LatchSeekOutcome", "LookAt", "UpdateSaliency"),
+        "fresh head joint angles, else None",
+    ),
+    Key(
+        "pose",
+        "Pose2D | None",
+        "m, rad",
+        _INPUTS,
+        ("HoldLocation", "PlanLocationAim", "RotateBase", "TurnBaseForAim"),
+        "the newest robot pose in the world (kept whatever its age)",
+    ),
+    Key("image", "CameraFrame | None", "px", _INPUTS, ("UpdateSaliency",), "fresh camera frame"),
+    Key(
+        "input_ages",
+        "dict[str, float | None]",
+        "s",
+        _INPUTS,
+        (),
+        "age of each input's newest reading (the live tree shows it)",
+    ),
+    Key(
+        "mode",
+        "ModeRequest",
+        "-",
+        ("ModeRequests2BB", "SetMode"),
+        (
+            "CheckModeIs",
+            "HoldLocation",
+            "NoModeRan",
+            "PlanLocationAim",
+            "ReportStatus",
+            "SetMode",
+            "SwitchMode",
+        ),
+        "the newest mode request (ModeRequests2BB owns it when the tree takes requests)",
+    ),
+    Key(
+        "running",
+        "ModeRequest | None",
+        "-",
+        ("SwitchMode",),
+        ("NoModeRan", "SwitchMode"),
+        "the request the mode subtrees run (their guards read it); None for the one "
+        "tick in which a repeated request restarts its mode",
+    ),
     Key(
         "status",
-        "Status",
+        "AttentionStatus",
         "-",
-        "mode subtrees; reset by a new request",
+        (
+            "HoldLocation",
+            "LatchSeekOutcome",
+            "PlanLocationAim",
+            "ReportDiscovery",
+            "ReportEngagement",
+            "ReportStatus",
+            "SetMode",
+            "SetStatus",
+            "SwitchMode",
+        ),
+        ("ReportStatus",),
         "what /overtAttention/mode publishes",
     ),
-    Key("goal", "GazeGoal | None", "rad", "target selectors", "where the head should look"),
-    Key("head_busy", "bool", "-", "LookAt", "a head move (or realignment) is under way"),
-    Key("diagnostics", "Diagnostics", "-", "SelectScanTarget", "maps and winner for verbose"),
+    Key(
+        "goal",
+        "GazeGoal | None",
+        "rad",
+        (
+            "BeginLocation",
+            "BeginScanning",
+            "BeginSeeking",
+            "BeginSocial",
+            "ChooseSocialTarget",
+            "ClearGoal",
+            "NothingToAttend",
+            "PlanLocationAim",
+            "SelectScanTarget",
+        ),
+        ("LookAt",),
+        "where the head should look",
+    ),
+    Key("head_busy", "bool", "-", ("LookAt",), (), "a head move (or realignment) is under way"),
+    Key(
+        "diagnostics",
+        "Diagnostics | None",
+        "-",
+        ("BeginScanning", "SelectScanTarget"),
+        (),
+        "saliency map, mask and winner for the verbose images",
+    ),
+    Key(
+        "social_state",
+        "SocialState",
+        "-",
+        ("BeginSocial", "ChooseSocialTarget", "NothingToAttend"),
+        ("ChooseSocialTarget", "NothingToAttend"),
+        "social mode between ticks: fixation, habituation memory",
+    ),
+    Key(
+        "scan_state",
+        "ScanState",
+        "-",
+        ("BeginScanning", "ReportDiscovery", "SelectScanTarget", "UpdateSaliency"),
+        ("ReportDiscovery", "SelectScanTarget", "UpdateSaliency"),
+        "scanning between ticks: newest map, memory, when someone was last seen",
+    ),
+    Key(
+        "seek_state",
+        "SeekState",
+        "-",
+        ("BeginSeeking", "LatchSeekOutcome"),
+        ("CheckSearchOver", "HoldSearchOutcome", "LatchSeekOutcome"),
+        "seeking between ticks: the search's outcome",
+    ),
+    Key(
+        "location_state",
+        "LocationState",
+        "-",
+        ("BeginLocation", "PlanLocationAim"),
+        ("HoldLocation", "PlanLocationAim", "TurnBaseForAim"),
+        "location between ticks: the planned aim",
+    ),
 )
+
+MODE_STATE_KEYS = {
+    "social": "social_state",
+    "scanning": "scan_state",
+    "seeking": "seek_state",
+    "location": "location_state",
+}
+"""The key under which each mode keeps its state between ticks (disabled keeps none)."""
 
 KEY_NAMES = tuple(k.name for k in KEYS)
 

@@ -16,7 +16,13 @@ import py_trees
 from py_trees.common import Status
 
 from attention_bt.behaviours.actions import describe
-from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal, key
+from attention_bt.blackboard import (
+    DEFAULT_NAMESPACE,
+    MODE_STATE_KEYS,
+    AttentionStatus,
+    GazeGoal,
+    key,
+)
 from attention_bt.model.modes import ModeRequest
 
 SYMBOLS = {"SUCCESS": "✓", "FAILURE": "✕", "RUNNING": "*", "INVALID": "-"}
@@ -74,6 +80,7 @@ def snapshot(
     goal: GazeGoal | None = _read("goal", namespace)
     ages: dict[str, float | None] = _read("input_ages", namespace) or {}
     return {
+        "mode_state": _mode_state(mode, _read("now", namespace), namespace),
         "tick": _read("tick", namespace),
         "time": _read("now", namespace),
         "mode": None
@@ -88,6 +95,14 @@ def snapshot(
         },
         "tree": nodes,
     }
+
+
+def _mode_state(mode: ModeRequest | None, now: float | None, namespace: str) -> str | None:
+    """The running mode's state between ticks, in one line (None: disabled, or none)."""
+    name = MODE_STATE_KEYS.get(mode.state) if mode is not None else None
+    state = _read(name, namespace) if name is not None else None
+    summary = getattr(state, "summary", None)
+    return str(summary(now or 0.0)) if callable(summary) else None
 
 
 def render(snap: dict[str, Any], colour: bool = False) -> str:
@@ -114,6 +129,8 @@ def render(snap: dict[str, Any], colour: bool = False) -> str:
         )
     else:
         lines.append("target: none")
+    if snap.get("mode_state"):
+        lines.append(f"state: {snap['mode_state']}")
     ages = snap.get("input_ages") or {}
     lines.append(
         "inputs: "

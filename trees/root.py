@@ -6,6 +6,7 @@
       Topics2BB (sequence)
         Inputs2BB            fresh faces, voice, image, joints, pose; stale -> None
         ModeRequests2BB      newest validated /overtAttention/set_mode request
+        Switch mode          which request runs; a repeated request restarts its mode
       Modes (selector)
         Social?    (eternal guard) -> Social
         Scanning?  (eternal guard) -> Scanning
@@ -17,7 +18,7 @@
 
 A mode switch fails the running subtree's guard on the very next tick, which
 invalidates it: its head goal is cancelled and, when the mode comes back (or the same
-mode is asked for again), it starts afresh.
+mode is asked for again), it starts afresh from its ``Begin <mode>`` step.
 """
 
 from __future__ import annotations
@@ -25,14 +26,13 @@ from __future__ import annotations
 import random
 
 import py_trees
-from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
-from attention_bt.behaviours.checks import ModeIs
+from attention_bt.behaviours.dispatch import NoModeRan, ReportStatus, RunningModeIs, SwitchMode
 from attention_bt.behaviours.inputs import Inputs2BB, ModeRequests2BB
-from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, key
+from attention_bt.blackboard import DEFAULT_NAMESPACE, key
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.modes import MODES, ModeRequest
+from attention_bt.model.modes import MODES
 from attention_bt.ports import Ports
 
 from .disabled import create_disabled
@@ -42,53 +42,10 @@ from .seeking import create_seeking
 from .social import create_social
 
 
-class ReportStatus(AttentionBehaviour):
-    """Makes sure the status names the active mode. Reads ``mode``; writes ``status``.
-
-    A subtree that has not reported yet this mode gets ``<mode>/1``. Always SUCCESS.
-    """
-
-    def __init__(self, name: str = "Report status", namespace: str = DEFAULT_NAMESPACE) -> None:
-        super().__init__(name, namespace)
-        self.reads("mode")
-        self.writes("status")
-
-    def update(self) -> Status:
-        mode: ModeRequest | None = self.get("mode")
-        status: AttentionStatus | None = self.get("status")
-        if mode is None:
-            return self.says(Status.SUCCESS, "no mode yet: nothing to report")
-        if status is None or status.state != mode.state:
-            status = AttentionStatus(mode.state, 1)
-            self.set("status", status)
-        return self.says(Status.SUCCESS, f"{status.state}/{status.value}")
-
-
-class NoModeRan(AttentionBehaviour):
-    """The dispatcher's last child: no mode subtree ran this tick. Issues no command.
-
-    Reads ``mode``. Always SUCCESS; says why: no mode yet, or the mode's subtree
-    failed (its own feedback says why) or is restarting for a fresh request.
-    """
-
-    def __init__(self, name: str = "No mode", namespace: str = DEFAULT_NAMESPACE) -> None:
-        super().__init__(name, namespace)
-        self.reads("mode")
-
-    def update(self) -> Status:
-        mode: ModeRequest | None = self.get("mode")
-        if mode is None:
-            return self.says(Status.SUCCESS, "no mode requested yet")
-        return self.says(
-            Status.SUCCESS,
-            f"{mode.state} did not run this tick: its subtree failed, or it restarts "
-            f"for request #{mode.seq}",
-        )
-
-
 def create_mode_dispatcher(
     config: AttentionConfig, namespace: str = DEFAULT_NAMESPACE, rng: random.Random | None = None
 ) -> py_trees.composites.Selector:
+    """One eternal guard per mode (on ``running``), then "No mode"."""
     subtrees = {
         "social": create_social(config, namespace, rng),
         "scanning": create_scanning(config, namespace),
@@ -97,13 +54,13 @@ def create_mode_dispatcher(
         "disabled": create_disabled(config, namespace),
     }
     assert tuple(subtrees) == MODES
-    mode_key = key(namespace, "mode")
+    running_key = key(namespace, "running")
     guards: list[py_trees.behaviour.Behaviour] = [
         py_trees.decorators.EternalGuard(
             name=f"{mode.capitalize()}?",
             child=subtree,
-            condition=ModeIs(mode, mode_key),
-            blackboard_keys=[mode_key],
+            condition=RunningModeIs(mode, running_key),
+            blackboard_keys=[running_key],
         )
         for mode, subtree in subtrees.items()
     ]
@@ -127,6 +84,7 @@ def create_attention_tree(
     topics: list[py_trees.behaviour.Behaviour] = [Inputs2BB(config, namespace=namespace)]
     if ports.modes is not None:
         topics.append(ModeRequests2BB(config.initial_mode, namespace=namespace))
+    topics.append(SwitchMode(namespace=namespace))
     root = py_trees.composites.Parallel(
         "Attention",
         policy=py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=False),

@@ -5,9 +5,10 @@ from __future__ import annotations
 import py_trees
 
 from attention_bt.behaviours.actions import Dwell, LookAt
+from attention_bt.behaviours.decorators import KeepRunning
 from attention_bt.behaviours.scanning import (
+    BeginScanning,
     ReportDiscovery,
-    ScanState,
     SelectScanTarget,
     UpdateSaliency,
 )
@@ -20,31 +21,38 @@ def create_scanning(
 ) -> py_trees.behaviour.Behaviour:
     """Scanning mode (D5.3 4.3)::
 
-    Scanning (sequence)
-      Report discovery      scanning/2 while someone with mutual gaze is seen
-      Update saliency       each new frame -> spectral residual map, faces raised
-      Fixation (sequence with memory)
-        Select scan target  habituation + IOR + range mask -> winner-take-all
-        Look at goal
-        Dwell               scanningFixationTime
+    Scanning (sequence with memory)
+      Begin scanning          no map, nothing remembered (once per request)
+      Scan (always running)
+        Scan once (sequence)
+          Report discovery      scanning/2 while someone with mutual gaze is seen
+          Update saliency       each new frame -> spectral residual map, faces raised
+          Fixation (sequence with memory)
+            Select scan target  habituation + IOR + range mask -> winner-take-all
+            Look at goal
+            Dwell               scanningFixationTime
     """
     ns = namespace
-    state = ScanState(config)
     fixation = py_trees.composites.Sequence(
         "Fixation",
         memory=True,
         children=[
-            SelectScanTarget(config, state, namespace=ns),
+            SelectScanTarget(config, namespace=ns),
             LookAt(config, namespace=ns, realign=False),
             Dwell(config.scan_fixation_s, name="Fixate", namespace=ns),
         ],
     )
-    return py_trees.composites.Sequence(
-        "Scanning",
+    scan = py_trees.composites.Sequence(
+        "Scan once",
         memory=False,
         children=[
             ReportDiscovery(config, namespace=ns),
-            UpdateSaliency(config, state, namespace=ns),
+            UpdateSaliency(config, namespace=ns),
             fixation,
         ],
+    )
+    return py_trees.composites.Sequence(
+        "Scanning",
+        memory=True,
+        children=[BeginScanning(config, namespace=ns), KeepRunning("Scan", scan)],
     )

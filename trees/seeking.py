@@ -8,7 +8,13 @@ import py_trees
 
 from attention_bt.behaviours.actions import Dwell, LookAt, RotateBase
 from attention_bt.behaviours.checks import CheckMutualGaze
-from attention_bt.behaviours.seeking import LatchSeekOutcome, SeekOutcome, SeekState
+from attention_bt.behaviours.decorators import KeepRunning
+from attention_bt.behaviours.seeking import (
+    BeginSeeking,
+    CheckSearchOver,
+    HoldSearchOutcome,
+    LatchSeekOutcome,
+)
 from attention_bt.blackboard import DEFAULT_NAMESPACE, FAILURE, SUCCESS
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, wrap_angle
@@ -19,19 +25,20 @@ def create_seeking(
 ) -> py_trees.behaviour.Behaviour:
     """Seeking mode (D5.3 4.6)::
 
-    Seeking (selector)
-      Search over?                  latched seeking/2 or /3: hold still
-      Gaze now (sequence)           at any moment, not only after a dwell
-        Mutual gaze?  -> Found: hold
-      Search (sequence with memory)
-        Heading 1: look -40, dwell, look 0, dwell, look 40, dwell, look 0, dwell
-        Turn base 90
-        ... (seekingRotations sweeps and turns in all)
-        Back to start heading        a no-op when the turns make whole circles
-        Not found                   seeking/3
+    Seeking (sequence with memory)
+      Begin seeking                 a new search (once per request)
+      Seek (always running)
+        Search or hold (selector)
+          Over: search over? -> hold still    latched seeking/2 or /3
+          Gaze now: mutual gaze? -> found     at any moment, not only after a dwell
+          Search (sequence with memory)
+            Heading 1: look -40, dwell, look 0, dwell, look 40, dwell, look 0, dwell
+            Turn base 90
+            ... (seekingRotations sweeps and turns in all)
+            Back to start heading        a no-op when the turns make whole circles
+            Not found                    seeking/3
     """
     ns = namespace
-    state = SeekState()
     steps: list[py_trees.behaviour.Behaviour] = []
     # Sweep, turn, sweep, turn ...: after the last of seekingRotations turns the robot
     # faces its start heading again (4 x 90 deg); a final turn squares any remainder.
@@ -53,22 +60,28 @@ def create_seeking(
     steps.append(
         RotateBase(config, wrap_angle(-turned), name="Back to start heading", namespace=ns)
     )
-    steps.append(LatchSeekOutcome(state, FAILURE, namespace=ns))
-    return py_trees.composites.Selector(
-        "Seeking",
+    steps.append(LatchSeekOutcome(FAILURE, namespace=ns))
+
+    def sequence(
+        name: str, *children: py_trees.behaviour.Behaviour
+    ) -> py_trees.composites.Sequence:
+        return py_trees.composites.Sequence(name, memory=False, children=list(children))
+
+    search_or_hold = py_trees.composites.Selector(
+        "Search or hold",
         memory=False,
         children=[
-            SeekOutcome(state, namespace=ns),
-            py_trees.composites.Sequence(
+            sequence("Over", CheckSearchOver(namespace=ns), HoldSearchOutcome(namespace=ns)),
+            sequence(
                 "Gaze now",
-                memory=False,
-                children=[
-                    CheckMutualGaze(
-                        config.engagement_distance_m, config.unknown_depth_m, namespace=ns
-                    ),
-                    LatchSeekOutcome(state, SUCCESS, namespace=ns),
-                ],
+                CheckMutualGaze(config.engagement_distance_m, config.unknown_depth_m, namespace=ns),
+                LatchSeekOutcome(SUCCESS, namespace=ns),
             ),
             py_trees.composites.Sequence("Search", memory=True, children=steps),
         ],
+    )
+    return py_trees.composites.Sequence(
+        "Seeking",
+        memory=True,
+        children=[BeginSeeking(namespace=ns), KeepRunning("Seek", search_or_hold)],
     )

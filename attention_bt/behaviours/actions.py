@@ -7,6 +7,7 @@ Nothing here sleeps: each ``update()`` looks at the clock and the ports and retu
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 from py_trees.common import Status
 
@@ -41,9 +42,11 @@ class LookAt(AttentionBehaviour):
     tolerance, or the controller reports success), FAILURE if the move fails or times
     out. With ``realign``, an arrival beyond the realignment threshold turns the base
     while the head counter-rotates, and SUCCESS comes when that is done too. Cancels
-    the move in ``terminate()`` when preempted. Reads ``goal``, ``joints``; writes
-    ``head_busy``.
+    the move in ``terminate()`` when preempted.
     """
+
+    READS = ("goal", "joints")
+    WRITES = ("head_busy",)
 
     def __init__(
         self,
@@ -57,8 +60,6 @@ class LookAt(AttentionBehaviour):
         self.config = config
         self.fixed = target
         self.realign = realign
-        self.reads("goal", "joints")
-        self.writes("head_busy")
         self._sent: HeadAngles | None = None
         self._sent_at = 0.0
         self._deadline = 0.0
@@ -176,9 +177,12 @@ class RotateBase(AttentionBehaviour):
     follow in time. Waiting for rest matters to whoever plans from the pose next
     (location aims the head from it): a base still braking 3 degrees short would leave
     that aim off by as much.
-    ``angle`` may be a number or a callable returning one at ``initialise()``. Stops
-    the base in ``terminate()`` when preempted. Reads ``pose``.
+    The angle is ``angle``, or what :meth:`turn` returns at ``initialise()`` (a
+    subclass overrides it to turn by a planned angle). Stops the base in
+    ``terminate()`` when preempted.
     """
+
+    READS: ClassVar[tuple[str, ...]] = ("pose",)
 
     TOLERANCE = math.radians(3.0)
     STILL = math.radians(0.1)  # turning less than this over STILL_S: at rest
@@ -191,13 +195,10 @@ class RotateBase(AttentionBehaviour):
         angle: float | None = None,
         name: str = "Rotate base",
         namespace: str = DEFAULT_NAMESPACE,
-        angle_from: object = None,
     ) -> None:
         super().__init__(name, namespace)
         self.config = config
         self.angle = angle
-        self.angle_from = angle_from  # callable () -> float, read at initialise()
-        self.reads("pose")
         self._target = 0.0
         self._start: Pose2D | None = None
         self._started = 0.0
@@ -206,11 +207,12 @@ class RotateBase(AttentionBehaviour):
         self._rest: tuple[float, float] | None = None  # (since, turned) while not moving
         self._near_since: float | None = None
 
+    def turn(self) -> float:
+        """The relative turn (rad) to make, read when the behaviour starts."""
+        return float(self.angle or 0.0)
+
     def initialise(self) -> None:
-        angle = self.angle
-        if callable(self.angle_from):
-            angle = float(self.angle_from())
-        self._target = float(angle or 0.0)
+        self._target = self.turn()
         self._start = self.get("pose")
         self._started = self.now()
         self._expected = abs(self._target) / self.config.base_angular_velocity
@@ -303,11 +305,12 @@ class HoldStill(AttentionBehaviour):
 class SetStatus(AttentionBehaviour):
     """Writes the status ``/overtAttention/mode`` will publish. Always SUCCESS."""
 
+    WRITES = ("status",)
+
     def __init__(
         self, state: str, value: int, name: str | None = None, namespace: str = DEFAULT_NAMESPACE
     ) -> None:
         super().__init__(name or f"Status {state}/{value}", namespace)
-        self.writes("status")
         self.status_value = AttentionStatus(state, value)
 
     def update(self) -> Status:
@@ -320,11 +323,12 @@ class SetStatus(AttentionBehaviour):
 class ClearGoal(AttentionBehaviour):
     """Removes the gaze goal so the head stays where it is. Always SUCCESS."""
 
+    WRITES = ("goal",)
+
     def __init__(
         self, why: str, name: str = "Clear goal", namespace: str = DEFAULT_NAMESPACE
     ) -> None:
         super().__init__(name, namespace)
-        self.writes("goal")
         self.why = why
 
     def update(self) -> Status:

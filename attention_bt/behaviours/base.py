@@ -1,14 +1,21 @@
-"""The base class of every attention behaviour: a namespaced blackboard client, the
-ports handed over in ``setup()``, and a one-line way to return a status with its reason.
+"""The base class of every attention behaviour: blackboard keys declared once, as class
+attributes, the ports handed over in ``setup()``, and a one-line way to return a status
+with its reason.
 
 Lifecycle (py_trees): ``__init__`` takes configuration only; ``setup(ports=...)`` gets
 the outside handles once and raises, naming what is missing; ``initialise()`` sets
 just-in-time state; ``update()`` decides and never blocks; ``terminate()`` cleans up.
+
+Keys: a subclass names the schema keys (:mod:`attention_bt.blackboard`) it reads in
+``READS``, those it writes in ``WRITES`` and those it alone may write in ``EXCLUSIVE``.
+``__init__`` registers exactly those with the matching access right, so the class
+declaration is the single statement of what a behaviour touches; a test checks the
+schema's reader and writer columns against it.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import py_trees
 from py_trees.common import Access, Status
@@ -20,21 +27,23 @@ from attention_bt.ports import Ports
 class AttentionBehaviour(py_trees.behaviour.Behaviour):
     """A behaviour with declared blackboard keys under the attention namespace."""
 
+    READS: ClassVar[tuple[str, ...]] = ()
+    WRITES: ClassVar[tuple[str, ...]] = ()
+    EXCLUSIVE: ClassVar[tuple[str, ...]] = ()
+
     def __init__(self, name: str, namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name=name)
         self.namespace = namespace
         self.bb = self.attach_blackboard_client(name=name, namespace=namespace)
+        for access, names in (
+            (Access.READ, self.READS),
+            (Access.WRITE, self.WRITES),
+            (Access.EXCLUSIVE_WRITE, self.EXCLUSIVE),
+        ):
+            for short in names:
+                self.bb.register_key(key=key(namespace, short), access=access)
         self._ports: Ports | None = None
         self._bound: Ports | None = None
-
-    def reads(self, *names: str) -> None:
-        for name in names:
-            self.bb.register_key(key=key(self.namespace, name), access=Access.READ)
-
-    def writes(self, *names: str, exclusive: bool = False) -> None:
-        access = Access.EXCLUSIVE_WRITE if exclusive else Access.WRITE
-        for name in names:
-            self.bb.register_key(key=key(self.namespace, name), access=access)
 
     def get(self, name: str, default: Any = None) -> Any:
         """The value of a registered key, or ``default`` if nobody has written it yet."""

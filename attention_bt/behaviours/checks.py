@@ -13,38 +13,16 @@ from py_trees.common import Status
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE
 from attention_bt.model.modes import ModeRequest
-from attention_bt.model.percepts import Face, FaceFrame, VoiceReading
-
-
-def face_distance(face: Face, unknown_depth_m: float) -> tuple[float, bool]:
-    """The face's depth in metres, and whether it was measured (0 means unknown)."""
-    if math.isfinite(face.depth) and face.depth > 0.0:
-        return face.depth, True
-    return unknown_depth_m, False
-
-
-def engaged_face(
-    frame: FaceFrame | None, within_m: float, unknown_depth_m: float, mutual_gaze: bool
-) -> tuple[Face, float] | None:
-    """The nearest face within ``within_m`` (with mutual gaze, if asked), or None."""
-    if frame is None:
-        return None
-    best: tuple[Face, float] | None = None
-    for face in frame.faces:
-        if mutual_gaze and not face.mutual_gaze:
-            continue
-        distance, _ = face_distance(face, unknown_depth_m)
-        if distance <= within_m and (best is None or distance < best[1]):
-            best = (face, distance)
-    return best
+from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face
 
 
 class CheckFacesVisible(AttentionBehaviour):
-    """SUCCESS if the face detector reports at least one fresh face. Reads ``faces``."""
+    """SUCCESS if the face detector reports at least one fresh face."""
+
+    READS = ("faces",)
 
     def __init__(self, name: str = "Faces visible?", namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name, namespace)
-        self.reads("faces")
 
     def update(self) -> Status:
         frame: FaceFrame | None = self.get("faces")
@@ -57,11 +35,13 @@ class CheckFacesVisible(AttentionBehaviour):
 
 
 class CheckVoiceHeard(AttentionBehaviour):
-    """SUCCESS if a voice direction arrived within the staleness budget. Reads ``voice``.
+    """SUCCESS if a voice direction arrived within the staleness budget.
 
     With ``in_view_of`` (a horizontal field of view, radians) it also requires the
     voice to come from inside the camera's view.
     """
+
+    READS = ("voice",)
 
     def __init__(
         self,
@@ -70,7 +50,6 @@ class CheckVoiceHeard(AttentionBehaviour):
         in_view_of: float | None = None,
     ) -> None:
         super().__init__(name, namespace)
-        self.reads("voice")
         self.hfov = in_view_of
 
     def update(self) -> Status:
@@ -86,8 +65,10 @@ class CheckVoiceHeard(AttentionBehaviour):
 class CheckMutualGaze(AttentionBehaviour):
     """SUCCESS if a fresh face with mutual gaze is within the engagement distance.
 
-    A face of unknown depth counts as ``unknown_depth_m`` away. Reads ``faces``.
+    A face of unknown depth counts as ``unknown_depth_m`` away.
     """
+
+    READS = ("faces",)
 
     def __init__(
         self,
@@ -97,7 +78,6 @@ class CheckMutualGaze(AttentionBehaviour):
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
-        self.reads("faces")
         self.within = engagement_distance_m
         self.unknown = unknown_depth_m
 
@@ -113,13 +93,14 @@ class CheckMutualGaze(AttentionBehaviour):
 
 
 class CheckModeIs(AttentionBehaviour):
-    """SUCCESS if the active mode is ``state``. Reads ``mode``."""
+    """SUCCESS if the active mode is ``state``."""
+
+    READS = ("mode",)
 
     def __init__(
         self, state: str, name: str | None = None, namespace: str = DEFAULT_NAMESPACE
     ) -> None:
         super().__init__(name or f"Mode is {state}?", namespace)
-        self.reads("mode")
         self.state = state
 
     def update(self) -> Status:
@@ -129,30 +110,3 @@ class CheckModeIs(AttentionBehaviour):
         if mode.state != self.state:
             return self.says(Status.FAILURE, f"mode is {mode.state}")
         return self.says(Status.SUCCESS, f"mode is {self.state}")
-
-
-class ModeIs:
-    """The condition of a mode subtree's eternal guard: the mode is ``state``.
-
-    It also returns False once when a *new* request for the same mode arrives, so the
-    guard invalidates the subtree (cancelling its head move) and it starts afresh.
-    """
-
-    def __init__(self, state: str, mode_key: str) -> None:
-        self.state = state
-        self.mode_key = mode_key
-        self._seq: int | None = None
-
-    def __call__(self, blackboard: object) -> bool:
-        try:
-            mode = blackboard.get(self.mode_key)  # type: ignore[attr-defined]
-        except KeyError:
-            return False
-        if not isinstance(mode, ModeRequest) or mode.state != self.state:
-            self._seq = None
-            return False
-        if self._seq is not None and mode.seq != self._seq:
-            self._seq = mode.seq
-            return False  # a fresh request for the running mode: restart it
-        self._seq = mode.seq
-        return True

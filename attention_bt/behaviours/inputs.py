@@ -14,7 +14,7 @@ from py_trees.common import Status
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, SEARCHING, AttentionStatus
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.modes import ModeRequest
+from attention_bt.model.modes import ModeRejected, ModeRequest, validate
 
 
 def _age(now: float, stamp: float) -> float:
@@ -24,18 +24,16 @@ def _age(now: float, stamp: float) -> float:
 class Inputs2BB(AttentionBehaviour):
     """Copies the newest sensor readings to the blackboard, fresh ones only.
 
-    Writes ``tick``, ``now``, ``faces``, ``voice``, ``joints``, ``pose``, ``image``.
     Always SUCCESS; the feedback lists what is missing or stale.
     """
+
+    EXCLUSIVE = ("tick", "now", "faces", "voice", "joints", "pose", "image", "input_ages")
 
     def __init__(
         self, config: AttentionConfig, name: str = "Inputs2BB", namespace: str = DEFAULT_NAMESPACE
     ) -> None:
         super().__init__(name, namespace)
         self.budget = config.staleness_s
-        self.writes(
-            "tick", "now", "faces", "voice", "joints", "pose", "image", "input_ages", exclusive=True
-        )
         self._tick = 0
 
     def update(self) -> Status:
@@ -86,10 +84,10 @@ def _stamp(reading: object) -> float | None:
 class ModeRequests2BB(AttentionBehaviour):
     """Takes the newest validated mode request from the ports and owns the ``mode`` key.
 
-    Writes ``mode`` (exclusive: the single owner) and, on a new request, resets
-    ``status`` to ``<mode>/1`` so an old outcome is never reported for it. The first
-    mode is ``initial_mode``. Always SUCCESS.
+    The first mode is ``initial_mode``. Always SUCCESS.
     """
+
+    EXCLUSIVE = ("mode",)
 
     def __init__(
         self,
@@ -98,8 +96,6 @@ class ModeRequests2BB(AttentionBehaviour):
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
-        self.writes("mode", exclusive=True)
-        self.writes("status")
         self._mode = ModeRequest(initial_mode, 0)
 
     def update(self) -> Status:
@@ -108,7 +104,6 @@ class ModeRequests2BB(AttentionBehaviour):
         if request is not None:
             self._mode = request
             self.set("mode", request)
-            self.set("status", AttentionStatus(request.state, SEARCHING))
             return self.says(Status.SUCCESS, f"new request #{request.seq}: {request.state}")
         self.set("mode", self._mode)
         return self.says(Status.SUCCESS, f"mode {self._mode.state} (request #{self._mode.seq})")
@@ -117,10 +112,15 @@ class ModeRequests2BB(AttentionBehaviour):
 class SetMode(AttentionBehaviour):
     """For a behaviour controller that embeds the tree: asks for an attention mode.
 
-    Writes ``mode`` (the controller owns it when the tree has no mode source). Each
-    time it runs it makes a new request, so asking again restarts the mode. SUCCESS,
-    or FAILURE with the reason for an unknown state or a non-finite location.
+    Writes ``mode`` (the controller owns it when the tree has no mode source), and
+    resets ``status`` so the controller never reads an old outcome for the new
+    request. Each time it runs it makes a new request, so asking again restarts the
+    mode. SUCCESS, or FAILURE with the reason for an unknown state or a non-finite
+    location.
     """
+
+    READS = ("mode",)
+    WRITES = ("mode", "status")
 
     def __init__(
         self,
@@ -132,16 +132,12 @@ class SetMode(AttentionBehaviour):
         super().__init__(name or f"Set mode {state}", namespace)
         self.state = state
         self.location = location
-        self.reads("mode")
-        self.writes("mode", "status")
 
     def setup(self, **kwargs: Any) -> None:
         """Nothing to get: SetMode only writes the blackboard, so a controller's tree
         can call ``setup()`` without handing over the attention ports."""
 
     def update(self) -> Status:
-        from attention_bt.model.modes import ModeRejected, validate
-
         try:
             mode, location = validate(self.state, *self.location)
         except ModeRejected as err:

@@ -9,9 +9,11 @@ head then holds the point, re-aiming if the robot moves.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from py_trees.common import Status
 
+from attention_bt.behaviours.actions import RotateBase
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
@@ -20,14 +22,33 @@ from attention_bt.model.kinematics import AimSolution, aim_at_point
 from attention_bt.model.modes import ModeRequest
 
 
+@dataclass
 class LocationState:
-    """The current aim, shared by the location behaviours."""
+    """What location mode keeps (``location_state``): the current aim, if any."""
 
-    def __init__(self) -> None:
-        self.solution: AimSolution | None = None
+    solution: AimSolution | None = None
 
-    def base_rotation(self) -> float:
-        return self.solution.base_rotation if self.solution else 0.0
+    def summary(self, now: float) -> str:
+        return "no aim yet" if self.solution is None else self.solution.reason
+
+
+def _location_state(behaviour: AttentionBehaviour) -> LocationState | None:
+    state = behaviour.get("location_state")
+    return state if isinstance(state, LocationState) else None
+
+
+class BeginLocation(AttentionBehaviour):
+    """Starts location mode from a clean state: no aim, no goal. Always SUCCESS."""
+
+    WRITES = ("location_state", "goal")
+
+    def __init__(self, name: str = "Begin location", namespace: str = DEFAULT_NAMESPACE) -> None:
+        super().__init__(name, namespace)
+
+    def update(self) -> Status:
+        self.set("location_state", LocationState())
+        self.set("goal", None)
+        return self.says(Status.SUCCESS, "location: no aim yet")
 
 
 def _aim(mode: ModeRequest | None, pose: Pose2D | None) -> AimSolution | str:
@@ -45,26 +66,27 @@ def _aim(mode: ModeRequest | None, pose: Pose2D | None) -> AimSolution | str:
 class PlanLocationAim(AttentionBehaviour):
     """Computes the head angles (and base turn) for the requested point.
 
-    Reads ``mode``, ``pose``; writes ``goal``, ``status`` (location/1). FAILURE when
-    there is no pose yet or the point cannot be aimed at.
+    Status location/1. FAILURE when there is no pose yet or the point cannot be aimed
+    at.
     """
 
-    def __init__(
-        self, state: LocationState, name: str = "Plan aim", namespace: str = DEFAULT_NAMESPACE
-    ) -> None:
+    READS = ("mode", "pose", "location_state")
+    WRITES = ("goal", "status", "location_state")
+
+    def __init__(self, name: str = "Plan aim", namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name, namespace)
-        self.state = state
-        self.reads("mode", "pose")
-        self.writes("goal", "status")
 
     def update(self) -> Status:
+        state = _location_state(self)
+        if state is None:
+            return self.says(Status.FAILURE, "location has not begun: no location_state")
         self.set("status", AttentionStatus("location", 1))
         solution = _aim(self.get("mode"), self.get("pose"))
         if isinstance(solution, str):
-            self.state.solution = None
+            state.solution = None
             self.set("goal", None)
             return self.says(Status.FAILURE, solution)
-        self.state.solution = solution
+        state.solution = solution
         self.set("goal", GazeGoal(HeadAngles(solution.yaw, solution.pitch), solution.reason))
         return self.says(Status.SUCCESS, solution.reason)
 
@@ -72,24 +94,23 @@ class PlanLocationAim(AttentionBehaviour):
 class HoldLocation(AttentionBehaviour):
     """Keeps looking at the point: RUNNING while the aim holds (status location/2);
     SUCCESS when the robot has moved enough that the aim must be planned again.
-    Reads ``mode``, ``pose``; writes ``status``.
     """
+
+    READS = ("mode", "pose", "location_state")
+    WRITES = ("status",)
 
     def __init__(
         self,
         config: AttentionConfig,
-        state: LocationState,
         name: str = "Hold the point",
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
         self.tolerance = config.arrival_tolerance
-        self.state = state
-        self.reads("mode", "pose")
-        self.writes("status")
 
     def update(self) -> Status:
-        held = self.state.solution
+        state = _location_state(self)
+        held = state.solution if state is not None else None
         solution = _aim(self.get("mode"), self.get("pose"))
         if held is None or isinstance(solution, str):
             return self.says(Status.SUCCESS, "aim lost: planning again")
@@ -102,3 +123,22 @@ class HoldLocation(AttentionBehaviour):
             )
         self.set("status", AttentionStatus("location", 2))
         return self.says(Status.RUNNING, f"location/2: holding the point ({held.reason})")
+
+
+class TurnBaseForAim(RotateBase):
+    """Turns the base by what the planned aim needs (0: no turn) before the head moves."""
+
+    READS = ("pose", "location_state")
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Turn base first",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(config, name=name, namespace=namespace)
+
+    def turn(self) -> float:
+        state = _location_state(self)
+        solution = state.solution if state is not None else None
+        return solution.base_rotation if solution is not None else 0.0

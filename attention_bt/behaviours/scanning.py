@@ -17,12 +17,11 @@ import numpy.typing as npt
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
-from attention_bt.behaviours.checks import engaged_face
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, Diagnostics, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_base, pixel_to_head_array
 from attention_bt.model.memory import AttentionMemory
-from attention_bt.model.percepts import CameraFrame, FaceFrame
+from attention_bt.model.percepts import CameraFrame, FaceFrame, engaged_face
 from attention_bt.model.saliency import (
     SpectralResidual,
     raise_faces,
@@ -46,52 +45,85 @@ class ScanMap:
 
 
 class ScanState:
-    """What the scanning behaviours share: the saliency computer, memory, newest map."""
+    """What scanning keeps between ticks (``scan_state``): memory, the newest map, when
+    someone was last seen. Made fresh by :class:`BeginScanning` each time the mode
+    starts."""
 
     def __init__(self, config: AttentionConfig) -> None:
-        self.saliency = SpectralResidual()
         self.memory = AttentionMemory.for_scanning(config)
         self.latest: ScanMap | None = None
         self.frames = 0
         self.last_winner: tuple[float, float] | None = None  # image pixels, diagnostics
+        self.seen_at: float | None = None  # clock time of the last mutual gaze
 
-    def reset(self) -> None:
-        self.memory.forget_all()
-        self.latest = None
+    def summary(self, now: float) -> str:
+        """One line for the live tree: frames mapped and places remembered."""
+        mapped = "no frame mapped yet" if self.latest is None else f"{self.frames} frames mapped"
+        return f"{mapped}; {len(self.memory)} places habituated or inhibited"
+
+
+class BeginScanning(AttentionBehaviour):
+    """Starts scanning from a clean state: no map, no memory, no goal. Always SUCCESS."""
+
+    WRITES = ("scan_state", "goal", "diagnostics")
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Begin scanning",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+
+    def update(self) -> Status:
+        self.set("scan_state", ScanState(self.config))
+        self.set("goal", None)
+        self.set("diagnostics", None)
+        return self.says(Status.SUCCESS, "scanning: no map, nothing remembered")
+
+
+def _scan_state(behaviour: AttentionBehaviour) -> ScanState | None:
+    state = behaviour.get("scan_state")
+    return state if isinstance(state, ScanState) else None
 
 
 class UpdateSaliency(AttentionBehaviour):
     """Turns each new camera frame into a saliency map with faces raised.
 
-    Reads ``image``, ``faces``, ``joints``. Always SUCCESS (scanning goes on with the
-    last map, or waits for the first image in :class:`SelectScanTarget`).
+    Always SUCCESS (scanning goes on with the last map, or waits for the first image
+    in :class:`SelectScanTarget`).
     """
+
+    READS = ("image", "faces", "joints", "scan_state")
+    WRITES = ("scan_state",)
 
     def __init__(
         self,
         config: AttentionConfig,
-        state: ScanState,
         name: str = "Update saliency",
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
         self.config = config
         self.camera = config.camera_spec()
-        self.state = state
-        self.reads("image", "faces", "joints")
+        self.saliency = SpectralResidual()  # reusable buffers, not state
 
     def update(self) -> Status:
+        state = _scan_state(self)
+        if state is None:
+            return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
         image: CameraFrame | None = self.get("image")
         if image is None:
             return self.says(Status.SUCCESS, "no fresh camera frame")
-        latest = self.state.latest
+        latest = state.latest
         if latest is not None and latest.seq == image.seq:
             return self.says(Status.SUCCESS, f"frame {image.seq} already mapped")
         head = image.head or self.get("joints")
         if head is None:
             return self.says(Status.SUCCESS, "no joint angles for this frame: skipped")
         try:
-            small = self.state.saliency.small(image.pixels)
+            small = self.saliency.small(image.pixels)
         except ValueError as err:
             return self.says(Status.SUCCESS, f"frame {image.seq} refused: {err}")
         h, w = image.pixels.shape[:2]
@@ -102,29 +134,30 @@ class UpdateSaliency(AttentionBehaviour):
             xy = np.array([(f.x, f.y) for f in faces.faces], dtype=np.float64)
             small = raise_faces(small, xy, (h, w), self.config.face_saliency_boost)
             n_faces = len(faces.faces)
-        self.state.frames += 1
-        self.state.latest = ScanMap(small, camera, head, self.state.frames, image.seq)
+        state.frames += 1
+        state.latest = ScanMap(small, camera, head, state.frames, image.seq)
         return self.says(Status.SUCCESS, f"frame {image.seq} mapped, {n_faces} faces raised")
 
 
 class SelectScanTarget(AttentionBehaviour):
     """Picks the most salient place within the scanning range that memory allows.
 
-    Writes ``goal`` and remembers the winner. FAILURE before the first camera frame
+    Writes the goal and remembers the winner. FAILURE before the first camera frame
     (the original aborted there) or when everything in range is inhibited.
     """
+
+    READS = ("scan_state",)
+    WRITES = ("goal", "diagnostics", "scan_state")
 
     def __init__(
         self,
         config: AttentionConfig,
-        state: ScanState,
         name: str = "Select scan target",
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
         self.config = config
-        self.state = state
-        self.writes("goal", "diagnostics")
+        self._state: ScanState | None = None
         self._range_cache: dict[tuple[int, int, float, float, int, int], npt.NDArray[np.bool_]] = {}
 
     def _out_of_range(self, scan: ScanMap) -> npt.NDArray[np.bool_]:
@@ -170,7 +203,15 @@ class SelectScanTarget(AttentionBehaviour):
         self._range_cache[key] = mask
         return mask
 
+    @property
+    def state(self) -> ScanState:
+        assert self._state is not None, "update() sets the state before using it"
+        return self._state
+
     def update(self) -> Status:
+        self._state = _scan_state(self)
+        if self._state is None:
+            return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
         scan = self.state.latest
         if scan is None:
             return self.says(Status.FAILURE, "waiting for the first camera frame")
@@ -245,9 +286,12 @@ class SelectScanTarget(AttentionBehaviour):
 class ReportDiscovery(AttentionBehaviour):
     """Status scanning/2 while a person with mutual gaze is seen (and a moment after).
 
-    behaviorController's ``IsVisitorDiscovered`` waits for ``scanning/2``. Reads
-    ``faces``; writes ``status``. Always SUCCESS.
+    behaviorController's ``IsVisitorDiscovered`` waits for ``scanning/2``. Always
+    SUCCESS.
     """
+
+    READS = ("faces", "scan_state")
+    WRITES = ("status", "scan_state")
 
     def __init__(
         self,
@@ -258,22 +302,22 @@ class ReportDiscovery(AttentionBehaviour):
         super().__init__(name, namespace)
         self.within = config.engagement_distance_m
         self.unknown = config.unknown_depth_m
-        self.reads("faces")
-        self.writes("status")
-        self._seen_at: float | None = None
 
     def update(self) -> Status:
         now = self.now()
+        state = _scan_state(self)
+        seen_at = state.seen_at if state is not None else None
         found = engaged_face(self.get("faces"), self.within, self.unknown, mutual_gaze=True)
         if found is not None:
-            self._seen_at = now
+            if state is not None:
+                state.seen_at = now
             face, distance = found
             self.set("status", AttentionStatus("scanning", 2))
             return self.says(
                 Status.SUCCESS,
                 f"scanning/2: mutual gaze with face {face.index} at {distance:.1f} m",
             )
-        if self._seen_at is not None and now - self._seen_at <= DISCOVERY_HOLD_S:
+        if seen_at is not None and now - seen_at <= DISCOVERY_HOLD_S:
             self.set("status", AttentionStatus("scanning", 2))
             return self.says(Status.SUCCESS, "scanning/2: a person was just seen")
         self.set("status", AttentionStatus("scanning", 1))

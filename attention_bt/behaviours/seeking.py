@@ -4,69 +4,104 @@ The search visits the head angles (default -40, 0, 40, 0 degrees) at each base
 heading, turning the base 90 degrees between headings, at most four times. Mutual gaze
 with a face within the engagement distance, at any moment (not only at the end of a
 dwell), ends the search: the head holds that pose and the status is seeking/2. A whole
-circle without it ends at the start heading with seeking/3. Both outcomes are latched
-until a new mode request arrives; while searching the status is seeking/1.
+circle without it ends at the start heading with seeking/3. Both outcomes hold until a
+new mode request arrives (which starts a new search); while searching the status is
+seeking/1.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
-from attention_bt.blackboard import DEFAULT_NAMESPACE, FAILURE, SEARCHING, SUCCESS, AttentionStatus
+from attention_bt.blackboard import DEFAULT_NAMESPACE, FAILURE, SUCCESS, AttentionStatus
 from attention_bt.model.geometry import HeadAngles
-from attention_bt.model.modes import ModeRequest
 
 
+@dataclass
 class SeekState:
-    """The outcome of the current seeking request (None while searching)."""
+    """What seeking keeps (``seek_state``): the outcome of this request's search.
 
-    def __init__(self) -> None:
-        self.outcome: int | None = None
-        self.seq: int | None = None
-        self.where: HeadAngles | None = None
-
-
-class SeekOutcome(AttentionBehaviour):
-    """SUCCESS if this request's search has ended (found or not), else FAILURE.
-
-    Starts afresh when a new request arrives. Reads ``mode``, ``joints``; writes
-    ``status`` (seeking/1 while searching, the latched 2 or 3 after).
+    ``outcome`` is None while searching, then 2 (found) or 3 (not found); ``where`` the
+    head angles when it ended.
     """
 
-    def __init__(
-        self, state: SeekState, name: str = "Search over?", namespace: str = DEFAULT_NAMESPACE
-    ) -> None:
+    outcome: int | None = None
+    where: HeadAngles | None = None
+
+    def summary(self, now: float) -> str:
+        if self.outcome is None:
+            return "searching"
+        if self.outcome == SUCCESS:
+            at = f" at yaw {math.degrees(self.where.yaw):+.0f} deg" if self.where else ""
+            return f"mutual gaze found{at}"
+        return "whole circle without mutual gaze"
+
+
+def _seek_state(behaviour: AttentionBehaviour) -> SeekState | None:
+    state = behaviour.get("seek_state")
+    return state if isinstance(state, SeekState) else None
+
+
+class BeginSeeking(AttentionBehaviour):
+    """Starts a new search: no outcome yet, no goal. Always SUCCESS."""
+
+    WRITES = ("seek_state", "goal")
+
+    def __init__(self, name: str = "Begin seeking", namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name, namespace)
-        self.state = state
-        self.reads("mode")
-        self.writes("status")
 
     def update(self) -> Status:
-        mode: ModeRequest | None = self.get("mode")
-        seq = mode.seq if mode is not None else None
-        if seq != self.state.seq:
-            self.state.outcome, self.state.seq, self.state.where = None, seq, None
-        outcome = self.state.outcome
-        if outcome is None:
-            self.set("status", AttentionStatus("seeking", SEARCHING))
+        self.set("seek_state", SeekState())
+        self.set("goal", None)
+        return self.says(Status.SUCCESS, "seeking: a new search")
+
+
+class CheckSearchOver(AttentionBehaviour):
+    """SUCCESS if this request's search has ended (found or not), else FAILURE."""
+
+    READS = ("seek_state",)
+
+    def __init__(self, name: str = "Search over?", namespace: str = DEFAULT_NAMESPACE) -> None:
+        super().__init__(name, namespace)
+
+    def update(self) -> Status:
+        state = _seek_state(self)
+        if state is None or state.outcome is None:
             return self.says(Status.FAILURE, "seeking/1: still searching")
-        self.set("status", AttentionStatus("seeking", outcome))
-        if outcome == SUCCESS:
-            where = self.state.where
-            at = f" at yaw {math.degrees(where.yaw):+.0f} deg" if where else ""
-            return self.says(Status.SUCCESS, f"seeking/2: mutual gaze found{at}; holding still")
-        return self.says(Status.SUCCESS, "seeking/3: whole circle without mutual gaze; holding")
+        return self.says(Status.SUCCESS, f"search over: {state.summary(self.now())}")
+
+
+class HoldSearchOutcome(AttentionBehaviour):
+    """Issues no command once the search is over: RUNNING, saying where it ended."""
+
+    READS = ("seek_state",)
+
+    def __init__(
+        self, name: str = "Hold the outcome", namespace: str = DEFAULT_NAMESPACE
+    ) -> None:
+        super().__init__(name, namespace)
+
+    def update(self) -> Status:
+        state = _seek_state(self)
+        if state is None or state.outcome is None:
+            return self.says(Status.FAILURE, "no outcome to hold")
+        return self.says(
+            Status.RUNNING, f"seeking/{state.outcome}: {state.summary(self.now())}; holding still"
+        )
 
 
 class LatchSeekOutcome(AttentionBehaviour):
-    """Records the search's outcome (2 found, 3 not found). Reads ``joints``. SUCCESS."""
+    """Records the search's outcome (2 found, 3 not found) and its status. SUCCESS."""
+
+    READS = ("joints", "seek_state")
+    WRITES = ("seek_state", "status")
 
     def __init__(
         self,
-        state: SeekState,
         outcome: int,
         name: str | None = None,
         namespace: str = DEFAULT_NAMESPACE,
@@ -74,14 +109,14 @@ class LatchSeekOutcome(AttentionBehaviour):
         if outcome not in (SUCCESS, FAILURE):
             raise ValueError(f"LatchSeekOutcome: outcome {outcome} is not 2 or 3")
         super().__init__(name or ("Found: hold" if outcome == SUCCESS else "Not found"), namespace)
-        self.state = state
         self.outcome = outcome
-        self.reads("joints")
-        self.writes("status")
 
     def update(self) -> Status:
-        self.state.outcome = self.outcome
-        self.state.where = self.get("joints")
+        state = _seek_state(self)
+        if state is None:
+            return self.says(Status.FAILURE, "seeking has not begun: no seek_state")
+        state.outcome = self.outcome
+        state.where = self.get("joints")
         self.set("status", AttentionStatus("seeking", self.outcome))
         word = "mutual gaze found" if self.outcome == SUCCESS else "nobody found"
         return self.says(Status.SUCCESS, f"seeking/{self.outcome}: {word}")

@@ -24,12 +24,11 @@ from dataclasses import dataclass
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
-from attention_bt.behaviours.checks import engaged_face
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, head_to_base, wrap_angle
 from attention_bt.model.memory import AttentionMemory
-from attention_bt.model.percepts import FaceFrame, VoiceReading
+from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
 
 CASES = ("faces and voice", "faces only", "voice only")
@@ -54,7 +53,10 @@ class Fixation:
 
 
 class SocialState:
-    """What the social behaviours share between ticks: fixation, memory, randomness."""
+    """What social mode keeps between ticks (``social_state``): fixation, memory, rng.
+
+    Made fresh by :class:`BeginSocial` each time the mode starts.
+    """
 
     def __init__(self, config: AttentionConfig, rng: random.Random | None = None) -> None:
         self.memory = AttentionMemory.for_social(config)
@@ -62,9 +64,45 @@ class SocialState:
         self.fixation: Fixation | None = None
         self.rng = rng or random.Random(0)
 
-    def reset(self) -> None:
-        self.memory.forget_all()
-        self.fixation = None
+    def summary(self, now: float) -> str:
+        """One line for the live tree: the fixation and what memory holds."""
+        n = len(self.memory)
+        remembered = f"{n} recent choice{'' if n == 1 else 's'} habituated"
+        fix = self.fixation
+        if fix is None or now >= fix.until:
+            return f"no fixation; {remembered}"
+        who = fix.target.label or f"{fix.target.kind} {fix.target.index}"
+        return f"fixating {who} for {fix.until - now:.1f} s more; {remembered}"
+
+
+class BeginSocial(AttentionBehaviour):
+    """Starts social mode from a clean state: no fixation, nothing habituated, no goal.
+
+    ``rng`` (for the random strategy) is shared across restarts. Always SUCCESS.
+    """
+
+    WRITES = ("social_state", "goal")
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        rng: random.Random | None = None,
+        name: str = "Begin social",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.rng = rng or random.Random(0)
+
+    def update(self) -> Status:
+        self.set("social_state", SocialState(self.config, self.rng))
+        self.set("goal", None)
+        return self.says(Status.SUCCESS, "social: no fixation, nothing habituated")
+
+
+def _social_state(behaviour: AttentionBehaviour) -> SocialState | None:
+    state = behaviour.get("social_state")
+    return state if isinstance(state, SocialState) else None
 
 
 def _same_place(a: HeadAngles, b: HeadAngles, within: float) -> bool:
@@ -74,15 +112,17 @@ def _same_place(a: HeadAngles, b: HeadAngles, within: float) -> bool:
 class ChooseSocialTarget(AttentionBehaviour):
     """Chooses the person (or voice) to look at for one of the social cases.
 
-    ``case`` is one of :data:`CASES`. Writes ``goal``; reads ``faces``, ``voice``,
-    ``joints``, ``tick``. SUCCESS with the choice and its reason in the feedback
-    ("3 faces; face 2 at 1.4 m wins"); FAILURE only if the inputs it needs are gone.
+    ``case`` is one of :data:`CASES`. SUCCESS with the choice and its reason in the
+    feedback ("3 faces; face 2 at 1.4 m wins"); FAILURE only if the inputs it needs
+    are gone.
     """
+
+    READS = ("faces", "voice", "joints", "tick", "social_state")
+    WRITES = ("goal", "social_state")
 
     def __init__(
         self,
         config: AttentionConfig,
-        state: SocialState,
         case: str,
         name: str | None = None,
         namespace: str = DEFAULT_NAMESPACE,
@@ -92,11 +132,14 @@ class ChooseSocialTarget(AttentionBehaviour):
         super().__init__(name or f"Choose: {case}", namespace)
         self.config = config
         self.camera = config.camera_spec()
-        self.state = state
         self.case = case
         self.strategy = config.social_attention_mode
-        self.reads("faces", "voice", "joints", "tick")
-        self.writes("goal")
+        self._state: SocialState | None = None
+
+    @property
+    def state(self) -> SocialState:
+        assert self._state is not None, "update() sets the state before using it"
+        return self._state
 
     # -- candidates -----------------------------------------------------------------
 
@@ -142,6 +185,9 @@ class ChooseSocialTarget(AttentionBehaviour):
     # -- the decision ---------------------------------------------------------------
 
     def update(self) -> Status:
+        self._state = _social_state(self)
+        if self._state is None:
+            return self.says(Status.FAILURE, "social mode has not begun: no social_state")
         now = self.now()
         tick = int(self.get("tick", 0))
         targets, voice = self._targets()
@@ -255,20 +301,22 @@ class ChooseSocialTarget(AttentionBehaviour):
 
 
 class NothingToAttend(AttentionBehaviour):
-    """Case 4: no face, no voice. The head stays where it is. Writes ``goal`` (None)."""
+    """Case 4: no face, no voice. The head stays where it is (the goal is None)."""
+
+    READS = ("social_state",)
+    WRITES = ("goal", "social_state")
 
     def __init__(
         self,
-        state: SocialState,
         name: str = "Nothing: stay still",
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
-        self.state = state
-        self.writes("goal")
 
     def update(self) -> Status:
-        self.state.fixation = None
+        state = _social_state(self)
+        if state is not None:
+            state.fixation = None
         self.set("goal", None)
         return self.says(Status.SUCCESS, "no faces and no voice: the head stays still")
 
@@ -276,9 +324,11 @@ class NothingToAttend(AttentionBehaviour):
 class ReportEngagement(AttentionBehaviour):
     """Status social/2 while a person's face is within the engaged distance, else 1.
 
-    behaviorController's ``IsVisitorPresent`` waits for ``social/2``. Reads ``faces``;
-    writes ``status``. Always SUCCESS.
+    behaviorController's ``IsVisitorPresent`` waits for ``social/2``. Always SUCCESS.
     """
+
+    READS = ("faces",)
+    WRITES = ("status",)
 
     def __init__(
         self,
@@ -289,8 +339,6 @@ class ReportEngagement(AttentionBehaviour):
         super().__init__(name, namespace)
         self.within = config.social_engaged_distance_m
         self.unknown = config.unknown_depth_m
-        self.reads("faces")
-        self.writes("status")
 
     def update(self) -> Status:
         found = engaged_face(self.get("faces"), self.within, self.unknown, mutual_gaze=False)

@@ -9,6 +9,7 @@ of the injected clock.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,3 +64,26 @@ class Stamped:
 
     value: HeadAngles | Pose2D
     stamp: float
+
+
+def face_distance(face: Face, unknown_depth_m: float) -> tuple[float, bool]:
+    """The face's depth in metres, and whether it was measured (0 means unknown)."""
+    if math.isfinite(face.depth) and face.depth > 0.0:
+        return face.depth, True
+    return unknown_depth_m, False
+
+
+def engaged_face(
+    frame: FaceFrame | None, within_m: float, unknown_depth_m: float, mutual_gaze: bool
+) -> tuple[Face, float] | None:
+    """The nearest face within ``within_m`` (with mutual gaze, if asked), or None."""
+    if frame is None:
+        return None
+    best: tuple[Face, float] | None = None
+    for face in frame.faces:
+        if mutual_gaze and not face.mutual_gaze:
+            continue
+        distance, _ = face_distance(face, unknown_depth_m)
+        if distance <= within_m and (best is None or distance < best[1]):
+            best = (face, distance)
+    return best

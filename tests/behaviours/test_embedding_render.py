@@ -122,12 +122,13 @@ def test_the_rendering_shows_statuses_feedback_mode_target_and_input_ages() -> N
     lines = text.splitlines()
     assert lines[0] == "mode: social (request #1)   status: social/2   tick: 20"
     assert lines[1].startswith("target: yaw +15 pitch +0 deg (staying with face 1 'ada'")
-    assert lines[2] == (
+    assert lines[2] == "state: fixating ada for 1.0 s more; 1 recent choice habituated"
+    assert lines[3] == (
         "inputs: faces 0.0 s ago, voice never, image never, joints 0.0 s ago, pose 0.0 s ago"
     )
     assert "--> Report engagement [✓] -- social/2: engaged with face 1 at 1.0 m" in text
     assert "--> Voice heard? [✕] -- no voice heard recently" in text
-    assert "-^- Social? [✓]" in text
+    assert "-^- Social? [*]" in text
 
 
 def test_the_rendering_folds_subtrees_that_did_not_run() -> None:

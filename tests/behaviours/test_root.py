@@ -203,3 +203,55 @@ def test_the_runs_reach_every_behaviour_of_the_tree() -> None:
     missing = {n for n in in_tree - reached if not n.startswith(("h2 ", "h3 ", "h4 "))}
     missing -= {"Turn base 2", "Turn base 3", "Turn base 4", "No mode"}
     assert not missing, f"never ran: {sorted(missing)}"
+
+
+# ----------------------------------------------------------------------------------
+# a mode starts from a clean state, every time
+# ----------------------------------------------------------------------------------
+
+
+def test_a_repeated_request_restarts_the_mode_after_one_tick_of_no_mode() -> None:
+    rig = Rig.attention(CONFIG)
+    rig.world.add_person(30.0, depth=1.0)
+    rig.request("social")
+    rig.tick(3)  # mid-move
+    rig.request("social")
+    rig.tick()
+    assert rig.read("running") is None
+    assert rig.node("No mode").feedback_message == "social restarts for request #2"
+    assert rig.commands("cancel"), "the move under way is cancelled"
+    rig.tick()
+    assert rig.read("running").seq == 2
+    assert rig.node("Begin social").status == Status.SUCCESS
+
+
+def test_scanning_again_with_the_camera_gone_sends_nothing_from_its_old_map() -> None:
+    rig = Rig.attention(CONFIG)
+    panorama = Panorama(CONFIG.camera_spec(), 160.0, 90.0)
+    for yaw in (-25.0, 0.0, 25.0):
+        panorama.add_blob(rad(yaw), rad(-8.0))
+    rig.world.show(panorama)
+    rig.request("scanning")
+    rig.tick(100)
+    assert rig.commands("send"), "scanning looked around while it could see"
+    rig.request("disabled")
+    rig.tick(40)
+    rig.world.show(None)  # the camera stops publishing
+    rig.robot.sensors.image = None
+    sent = len(rig.commands("send"))
+    rig.request("scanning")
+    rig.tick(100)  # five seconds
+    assert len(rig.commands("send")) == sent
+    assert rig.node("Select scan target").feedback_message == "waiting for the first camera frame"
+
+
+def test_social_again_forgets_the_fixation() -> None:
+    rig = Rig.attention(CONFIG)
+    rig.world.add_person(20.0, depth=1.0, label="ada")
+    rig.request("social")
+    rig.tick(10)
+    assert rig.read("social_state").fixation is not None
+    rig.request("social")
+    rig.tick(2)
+    state = rig.read("social_state")
+    assert state.selections == 1  # chosen afresh once, not carried over

@@ -142,7 +142,10 @@ def test_scanning_before_the_first_image_fails_with_a_reason_and_no_command() ->
     assert rig.node("Update saliency").feedback_message == "no fresh camera frame"
     assert rig.log == []
     assert rig.status_pair() == ("scanning", 1)
-    assert rig.node("No mode").feedback_message.startswith("scanning did not run this tick")
+    # scanning keeps running (it waits, it does not give up): no other mode takes over
+    assert rig.node("Scan").status == Status.RUNNING
+    assert rig.node("Scan").feedback_message == "Scan once: failure"
+    assert rig.node("No mode").status == Status.INVALID
     rig.world.show(spots())  # the first frame arrives: scanning starts
     rig.tick()
     assert select.feedback_message.startswith("salience ")

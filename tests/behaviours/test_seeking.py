@@ -50,7 +50,7 @@ def test_seek_finds_gaze_at_the_third_angle_after_one_rotation() -> None:
     assert len(rig.log) == commands
     assert rig.head() == head
     assert rig.status_pair() == ("seeking", 2)
-    assert rig.node("Search over?").feedback_message == (
+    assert rig.node("Hold the outcome").feedback_message == (
         f"seeking/2: mutual gaze found at yaw {deg(head.yaw):+.0f} deg; holding still"
     )
 
@@ -68,8 +68,8 @@ def test_seek_finding_none_turns_four_times_and_ends_at_the_start_heading() -> N
     assert rig.node("Not found").feedback_message == "seeking/3: nobody found"
     commands = len(rig.log)
     rig.tick(200)
-    assert rig.node("Search over?").feedback_message == (
-        "seeking/3: whole circle without mutual gaze; holding"
+    assert rig.node("Hold the outcome").feedback_message == (
+        "seeking/3: whole circle without mutual gaze; holding still"
     )
     assert len(rig.log) == commands
     assert rig.status_pair() == ("seeking", 3)

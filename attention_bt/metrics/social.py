@@ -1,0 +1,251 @@
+"""Social mode: orienting to a voice, time on faces, each person's share, dwells.
+
+Onsets come from the script (or the ground truth's ``speaking`` flags); orienting is
+timed at joint rate on the :class:`~attention_bt.metrics.trace.Dense` view; shares and
+dwells count ground-truth samples aimed at a face.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from attention_bt.metrics.trace import (
+    ON_FACE_WITHIN_DEG,
+    WARMUP_S,
+    Dense,
+    Trace,
+    aimed_at,
+    dense_view,
+)
+
+ORIENT_WITHIN_DEG = 10.0  # the optical axis this close to a speaker: oriented
+DWELL_MIN_S = 0.2  # a shorter run on a face is a sweep across it, not a dwell
+
+
+@dataclass(frozen=True)
+class Onset:
+    time: float
+    person: str
+    end: float  # end of that speech interval (wall time)
+
+
+def speech_onsets(trace: Trace) -> list[Onset]:
+    """Each start of a person's speech: from the script when the trace has it, else
+    the first ground-truth sample whose ``speaking`` list names them."""
+    onsets: list[Onset] = []
+    if trace.speech:
+        for pid, intervals in trace.speech.items():
+            onsets.extend(Onset(s, pid, e) for s, e in intervals)
+        return sorted(onsets, key=lambda o: o.time)
+    prev: set[str] = set()
+    started: dict[str, float] = {}
+    for r in trace.truth:
+        now = {str(p) for p in r.get("speaking", [])}
+        for pid in now - prev:
+            started[pid] = r["wall"]
+        for pid in prev - now:
+            onsets.append(Onset(started.pop(pid), pid, r["wall"]))
+        prev = now
+    for pid, s in started.items():
+        onsets.append(Onset(s, pid, trace.end))
+    return sorted(onsets, key=lambda o: o.time)
+
+
+@dataclass(frozen=True)
+class OrientEvent:
+    """A voice onset and how long the camera took to come within 10 deg of the speaker.
+
+    ``latency`` is None if it did not before the speech ended (plus ``grace``).
+    ``in_view``: the speaker's face was inside the camera's horizontal view at onset.
+    ``face_in_view``: another person's face was in view at onset (the spec ignores an
+    out-of-view voice then). ``reaction``: onset to the first joint sample from which
+    the off-axis angle to the speaker only falls, by 2 deg or more, until the
+    camera is within 10 deg (the move that got there started): what is left of
+    ``latency`` is the head's travel.
+    """
+
+    onset: float
+    person: str
+    latency: float | None
+    start_off_deg: float
+    in_view: bool
+    face_in_view: bool
+    reaction: float | None = None  # onset -> the head starts closing on the speaker
+
+
+def orient_events(
+    trace: Trace,
+    dense: Dense | None = None,
+    *,
+    within_deg: float = ORIENT_WITHIN_DEG,
+    warmup_s: float = WARMUP_S,
+    half_hfov_deg: float = 34.75,
+    grace_s: float = 1.0,
+) -> list[OrientEvent]:
+    """Time from each voice onset to the optical axis within ``within_deg`` of the
+    speaker's face, at joint rate. Onsets in the first ``warmup_s`` of the run, and
+    those where the camera is already within ``within_deg``, are left out."""
+    dense = dense or dense_view(trace)
+    events: list[OrientEvent] = []
+    if len(dense.t) == 0:
+        return events
+    for onset in speech_onsets(trace):
+        if onset.time < trace.start + warmup_s or onset.time >= trace.end:
+            continue
+        off = dense.off_axis.get(onset.person)
+        if off is None:
+            continue
+        k0 = int(np.searchsorted(dense.t, onset.time))
+        if k0 >= len(dense.t) or not np.isfinite(off[k0]):
+            continue
+        start_off = float(off[k0])
+        if start_off <= within_deg:
+            continue
+        rec = _truth_at(trace, onset.time)
+        in_view = False
+        others = False
+        for p in rec.get("people", []) if rec else []:
+            inside = abs(float(p["camera_yaw_deg"])) <= half_hfov_deg and bool(p.get("visible"))
+            if str(p["id"]) == onset.person:
+                in_view = inside
+            elif inside:
+                others = True
+        deadline = min(onset.end + grace_s, trace.end)
+        latency: float | None = None
+        for k in range(k0, len(dense.t)):
+            if dense.t[k] > deadline:
+                break
+            if np.isfinite(off[k]) and off[k] <= within_deg:
+                latency = float(dense.t[k] - onset.time)
+                break
+        if latency is None and onset.end + grace_s > trace.end:
+            continue  # the recording ended first: not known
+        reaction = None
+        if latency is not None:
+            k1 = int(np.searchsorted(dense.t, onset.time + latency))
+            j = k1
+            while j > k0 and off[j - 1] > off[j] + 1e-6:
+                j -= 1  # back along the final approach to where it began
+            if off[j] - off[k1] >= 2.0:
+                reaction = float(dense.t[j] - onset.time)
+        events.append(
+            OrientEvent(onset.time, onset.person, latency, start_off, in_view, others, reaction)
+        )
+    return events
+
+
+def _truth_at(trace: Trace, t: float) -> dict[str, Any] | None:
+    best = None
+    for r in trace.truth:
+        if r["wall"] <= t + 0.05:
+            best = r
+        else:
+            break
+    return best
+
+
+@dataclass(frozen=True)
+class Shares:
+    """Social time (s) with someone present, time on some face, and per person."""
+
+    social_s: float
+    on_face_s: float
+    per_person_s: dict[str, float]
+    off_moving_s: float = 0.0  # off every face while the head or base turns
+    off_still_s: float = 0.0  # off every face with head and base at rest
+
+    @property
+    def on_face(self) -> float:
+        return self.on_face_s / self.social_s if self.social_s > 0 else float("nan")
+
+    def share(self, pid: str) -> float:
+        return self.per_person_s.get(pid, 0.0) / self.social_s if self.social_s else float("nan")
+
+
+def _sample_period(records: Sequence[Mapping[str, Any]]) -> float:
+    if len(records) < 2:
+        return 0.1
+    return float(np.median(np.diff([r["wall"] for r in records])))
+
+
+def social_shares(
+    trace: Trace,
+    *,
+    within_deg: float = ON_FACE_WITHIN_DEG,
+    warmup_s: float = WARMUP_S,
+    stimulus_only: bool = True,
+) -> Shares:
+    """Ground-truth samples after the warm-up in which there is someone to attend (a
+    face visible to the camera, or someone speaking; with ``stimulus_only=False``:
+    anyone present, perceivable or not): the share in which the optical axis is
+    within ``within_deg`` of some face, and of each person's face. Each sample stands
+    for one truth period. Time off every face is split into moving (the camera's world
+    direction changed by more than 0.3 deg, 3 deg/s, since the previous sample) and
+    still."""
+    records = trace.truth_in(trace.start + warmup_s, trace.end)
+    dt = _sample_period(records)
+    social = on = moving = still = 0.0
+    per: dict[str, float] = {}
+    prev: Mapping[str, Any] | None = None
+    for r in records:
+        last, prev = prev, r
+        people = r.get("people", [])
+        if not people:
+            continue
+        if stimulus_only and not any(p.get("visible") or p.get("speaking") for p in people):
+            continue
+        social += dt
+        who = aimed_at(r, within_deg)
+        if who is not None:
+            on += dt
+            per[who] = per.get(who, 0.0) + dt
+        elif last is not None and _turned_deg(last, r) > 0.3:
+            moving += dt
+        else:
+            still += dt
+    for r in records:
+        for p in r.get("people", []):
+            per.setdefault(str(p["id"]), 0.0)
+    return Shares(social, on, per, moving, still)
+
+
+def _turned_deg(a: Mapping[str, Any], b: Mapping[str, Any]) -> float:
+    dyaw = (b["camera"]["world_yaw_deg"] - a["camera"]["world_yaw_deg"] + 180.0) % 360.0 - 180.0
+    return math.hypot(dyaw, b["camera"]["pitch_deg"] - a["camera"]["pitch_deg"])
+
+
+@dataclass(frozen=True)
+class Dwell:
+    person: str
+    start: float
+    seconds: float
+
+
+def dwells(
+    trace: Trace,
+    *,
+    within_deg: float = ON_FACE_WITHIN_DEG,
+    warmup_s: float = WARMUP_S,
+    min_s: float = DWELL_MIN_S,
+) -> list[Dwell]:
+    """Maximal runs of ground-truth samples aimed within ``within_deg`` of the same
+    person, of at least ``min_s`` (shorter: the head sweeping across a face on its way
+    elsewhere). A run cut by the start or the end of the recording is left out (its
+    true length is unknown). Duration = samples x truth period."""
+    records = trace.truth_in(trace.start + warmup_s, trace.end)
+    dt = _sample_period(records)
+    out: list[Dwell] = []
+    current: str | None = None
+    first = 0
+    for k, r in enumerate(records):
+        who = aimed_at(r, within_deg)
+        if who != current:
+            if current is not None and first > 0 and (k - first) * dt >= min_s - 1e-9:
+                out.append(Dwell(current, records[first]["wall"], (k - first) * dt))
+            current, first = who, k
+    return out

@@ -1,0 +1,453 @@
+"""The report: every metric over the runs that feed it, against its target, as rows of
+a table (:func:`format_table`) and one JSON object (:func:`summarise`).
+
+The only module here that imports the others; none imports it.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from attention_bt.metrics.motion import counter_delta, head_motion, run_minutes
+from attention_bt.metrics.scanning import (
+    distinct_directions,
+    first_fixation_on,
+    fixations,
+    revisits,
+)
+from attention_bt.metrics.search import location_aims, seek_result
+from attention_bt.metrics.social import OrientEvent, dwells, orient_events, social_shares
+from attention_bt.metrics.trace import WARMUP_S, Trace, dense_view
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of the report: a metric, its measured value, its target, how it fares."""
+
+    key: str
+    label: str
+    value: float | None
+    unit: str
+    target: str
+    ok: bool | None  # None: no target
+    miss: str = ""
+    detail: str = ""
+
+
+def _fmt(value: float | None, unit: str) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a" if value is None else "inf"
+    if unit == "%":
+        return f"{100.0 * value:.1f} %"
+    if unit in ("s", "deg"):
+        return f"{value:.2f} {unit}"
+    if unit == "":
+        return f"{value:g}"
+    return f"{value:.1f} {unit}"
+
+
+def _limit(limit: float, unit: str) -> str:
+    """A target's bound as the table shows it (a share in percent)."""
+    return f"{100.0 * limit:g} %" if unit == "%" else f"{limit:g} {unit}"
+
+
+def _at_most(
+    key: str, label: str, value: float | None, limit: float, unit: str, detail: str
+) -> Row:
+    """The row of a metric whose target is ``value <= limit`` (infinite: "never")."""
+    ok, miss = True, ""
+    if value is None or not math.isfinite(value):
+        ok, miss = False, "not measured / never happened"
+    elif value > limit:
+        ok, miss = False, f"{_fmt(value - limit, unit)} over"
+    return Row(key, label, value, unit, f"<= {_limit(limit, unit)}", ok, miss, detail)
+
+
+def _at_least(
+    key: str,
+    label: str,
+    value: float | None,
+    limit: float,
+    unit: str,
+    detail: str,
+    *,
+    suffix: str = "",
+) -> Row:
+    """The row of a metric whose target is ``value >= limit``; ``suffix`` follows the
+    target in the table (" each")."""
+    ok, miss = True, ""
+    if value is None or not math.isfinite(value):
+        ok, miss = False, "not measured"
+    elif value < limit:
+        gap = f"{100.0 * (limit - value):.1f} points" if unit == "%" else _fmt(limit - value, unit)
+        ok, miss = False, f"{gap} short"
+    target = f">= {_limit(limit, unit)}{suffix}"
+    return Row(key, label, value, unit, target, ok, miss, detail)
+
+
+def _median(values: Iterable[float]) -> float | None:
+    vals = list(values)
+    return float(statistics.median(vals)) if vals else None
+
+
+def _p(values: Sequence[float], q: float) -> float | None:
+    """Nearest-rank percentile (infinite values allowed: "never")."""
+    if not len(values):
+        return None
+    ranked = sorted(values)
+    k = min(len(ranked) - 1, max(0, math.ceil(q / 100.0 * len(ranked)) - 1))
+    return float(ranked[k])
+
+
+@dataclass
+class Summary:
+    rows: list[Row]
+    json: dict[str, float | int | None]
+    details: dict[str, Any]
+
+
+def summarise(
+    traces: Sequence[Trace],
+    *,
+    inhibition_window_s: float = 10.0,
+    half_hfov_deg: float = 34.75,
+) -> Summary:
+    """Every metric over the runs that feed it, the report rows and the JSON object."""
+    rows: list[Row] = []
+    details: dict[str, Any] = {}
+    dense_cache = {id(tr): dense_view(tr) for tr in traces}
+
+    def by_role(role: str) -> list[Trace]:
+        return [tr for tr in traces if role in tr.roles]
+
+    # -- orienting to a voice
+    events: list[OrientEvent] = []
+    for tr in by_role("orient"):
+        events.extend(orient_events(tr, dense_cache[id(tr)], half_hfov_deg=half_hfov_deg))
+    lat = [e.latency if e.latency is not None else math.inf for e in events]
+    orient = _median(lat) if lat else None
+    inview = [x for x, e in zip(lat, events, strict=True) if e.in_view]
+    outview = [x for x, e in zip(lat, events, strict=True) if not e.in_view]
+    blocked = [x for x, e in zip(lat, events, strict=True) if not e.in_view and e.face_in_view]
+    missed = sum(1 for x in lat if not math.isfinite(x))
+    react = [e.reaction for e in events if e.in_view and e.reaction is not None]
+    travel = [
+        e.latency - e.reaction
+        for e in events
+        if e.in_view and e.reaction is not None and e.latency is not None
+    ]
+    detail = (
+        f"{len(events)} onsets; p90 {_fmt(_p(lat, 90), 's')}; {missed} never oriented; "
+        f"in view median {_fmt(_median(inview), 's')} (n={len(inview)}: reaction "
+        f"{_fmt(_median(react), 's')} + travel {_fmt(_median(travel), 's')}), "
+        f"out of view {_fmt(_median(outview), 's')} (n={len(outview)}, "
+        f"{len(blocked)} with another face in view)"
+    )
+    rows.append(
+        _at_most(
+            "orient_voice_s", "time to orient to a new voice (median)", orient, 0.8, "s", detail
+        )
+    )
+    details["orient_events"] = [e.__dict__ for e in events]
+
+    # -- time on faces, shares, dwells
+    social = by_role("social")
+    total = on = off_moving = off_still = present = present_on = 0.0
+    per_run: list[str] = []
+    for tr in social:
+        s = social_shares(tr)
+        total += s.social_s
+        on += s.on_face_s
+        off_moving += s.off_moving_s
+        off_still += s.off_still_s
+        per_run.append(f"{tr.name} {100 * s.on_face:.0f} %")
+        anyone = social_shares(tr, stimulus_only=False)
+        present += anyone.social_s
+        present_on += anyone.on_face_s
+    share = on / total if total > 0 else None
+    present_share = present_on / present if present > 0 else None
+    rows.append(
+        _at_least(
+            "social_on_face_share",
+            "social time aimed within 5 deg of a face",
+            share,
+            0.90,
+            "%",
+            f"{total:.0f} s with someone to attend (with anyone present, perceivable "
+            f"or not: {present:.0f} s, {_fmt(present_share, '%')} on a face); "
+            f"off a face {off_moving:.1f} s turning, "
+            f"{off_still:.1f} s at rest; " + ", ".join(per_run),
+        )
+    )
+
+    persons = by_role("persons")
+    pooled: dict[str, float] = {}
+    ptotal = 0.0
+    for tr in persons:
+        s = social_shares(tr)
+        ptotal += s.social_s
+        for pid, sec in s.per_person_s.items():
+            pooled[pid] = pooled.get(pid, 0.0) + sec
+    per = {pid: sec / ptotal for pid, sec in sorted(pooled.items())} if ptotal > 0 else {}
+    min_share = min(per.values()) if per else None
+    rows.append(
+        _at_least(
+            "min_person_share",
+            "least-attended of three people (share of social time)",
+            min_share,
+            0.15,
+            "%",
+            ", ".join(f"person {k}: {100 * v:.0f} %" for k, v in per.items()),
+            suffix=" each",
+        )
+    )
+    details["person_shares"] = per
+    all_dwells = [d for tr in persons for d in dwells(tr)]
+    secs = [d.seconds for d in all_dwells]
+    med = _median(secs)
+    ok = med is not None and 1.0 <= med <= 4.0
+    miss = ""
+    if med is not None and med < 1.0:
+        miss = f"{1.0 - med:.2f} s under"
+    elif med is not None and med > 4.0:
+        miss = f"{med - 4.0:.2f} s over"
+    elif med is None:
+        miss = "no complete dwell"
+    rows.append(
+        Row(
+            "median_dwell_s",
+            "median dwell on a face (three people)",
+            med,
+            "s",
+            "1-4 s",
+            ok,
+            miss,
+            f"{len(secs)} dwells; p10 {_fmt(_p(secs, 10), 's')}, p90 {_fmt(_p(secs, 90), 's')}",
+        )
+    )
+    details["dwells"] = [d.__dict__ for d in all_dwells]
+
+    # -- seeking
+    found = [seek_result(tr) for tr in by_role("seek_found")]
+    good = [r for r in found if r.outcome == 2 and r.confirmed]
+    rate = len(good) / len(found) if found else None
+    ok = rate is not None and rate >= 1.0
+    gaze_s = [r.seconds for r in good if r.seconds is not None]
+    rows.append(
+        Row(
+            "seek_success_rate",
+            "seek success, someone looking at the robot",
+            rate,
+            "%",
+            "100 %",
+            ok,
+            "" if ok else f"{len(found) - len(good)} of {len(found)} failed",
+            f"time to mutual gaze median {_fmt(_median(gaze_s), 's')}, "
+            f"max {_fmt(max(gaze_s) if gaze_s else None, 's')}",
+        )
+    )
+    details["seek_found"] = [r.__dict__ for r in found]
+    none = [seek_result(tr) for tr in by_role("seek_none")]
+    fail_times = [
+        r.seconds if (r.outcome == 3 and r.seconds is not None) else math.inf for r in none
+    ]
+    worst = max(fail_times) if fail_times else None
+    rows.append(
+        _at_most(
+            "seek_fail_report_s",
+            "time to report failure, nobody there (worst)",
+            worst,
+            90.0,
+            "s",
+            f"{len(none)} runs; false 'found': {sum(1 for r in none if r.outcome == 2)}",
+        )
+    )
+    details["seek_none"] = [r.__dict__ for r in none]
+
+    # -- location
+    aims = [a for tr in by_role("location") for a in location_aims(tr)]
+    errs = [a.error_deg for a in aims if math.isfinite(a.error_deg)]
+    worst_err = max(errs) if errs else None
+    rows.append(
+        _at_most(
+            "location_error_deg",
+            "location aim error, settled (worst point)",
+            worst_err,
+            1.0,
+            "deg",
+            f"{len(aims)} points; median {_fmt(_median(errs), 'deg')}; settle median "
+            f"{_fmt(_median(a.settle_s for a in aims if a.settle_s is not None), 's')}",
+        )
+    )
+    details["location"] = [a.__dict__ for a in aims]
+
+    # -- scanning
+    rates: list[float] = []
+    n_rev = 0
+    n_fix = 0
+    fix_s: list[float] = []
+    for tr in by_role("scan"):
+        d = dense_cache[id(tr)]
+        lo, hi = tr.window or (tr.start + WARMUP_S, tr.end)
+        lo = max(lo, tr.start + WARMUP_S)
+        sel = (d.t >= lo) & (d.t <= hi)
+        fx = fixations(d.t[sel], d.world_yaw_deg[sel], d.world_pitch_deg[sel])
+        n_fix += len(fx)
+        fix_s.extend(f.seconds for f in fx)
+        rates.append(distinct_directions(fx) / max((hi - lo) / 60.0, 1e-9))
+        n_rev += len(revisits(fx, window_s=inhibition_window_s))
+    scan_rate = _median(rates)
+    rows.append(
+        _at_least(
+            "scan_directions_per_min",
+            "scanning: distinct directions a minute",
+            scan_rate,
+            8.0,
+            "/min",
+            f"{n_fix} fixations, median {_fmt(_median(fix_s), 's')}",
+        )
+    )
+    ok = n_rev == 0 if rates else False
+    rows.append(
+        Row(
+            "scan_revisits",
+            f"scanning: revisits inside {inhibition_window_s:g} s",
+            float(n_rev) if rates else None,
+            "",
+            "0",
+            ok,
+            "" if ok else f"{n_rev} revisits",
+        )
+    )
+    appear: list[float] = []
+    never = 0
+    for tr in by_role("face_appears"):
+        d = dense_cache[id(tr)]
+        lo, hi = tr.window or (tr.start, tr.end)
+        sel = d.t >= hi - 0.5
+        fx = fixations(d.t[sel], d.world_yaw_deg[sel], d.world_pitch_deg[sel])
+        for pid, when in tr.appear.items():
+            if when < hi - 0.5:
+                continue
+            got = first_fixation_on(d, fx, pid, when)
+            if got is None:
+                never += 1
+            else:
+                appear.append(got)
+    rows.append(
+        Row(
+            "scan_first_face_s",
+            "scanning: time to first fixate a face that appears",
+            _median(appear),
+            "s",
+            "(none)",
+            None,
+            "",
+            f"{len(appear)} faces; max {_fmt(max(appear) if appear else None, 's')}; "
+            f"{never} never fixated",
+        )
+    )
+
+    # -- head motion, violations, base
+    motions = [head_motion(tr.joints) for tr in traces]
+    peak_v = max((m.peak_velocity_deg_s for m in motions), default=None)
+    peak_j = max((m.peak_jerk_deg_s3 for m in motions), default=None)
+    p99_j = _median(m.p99_jerk_deg_s3 for m in motions)
+    rows.append(
+        Row(
+            "head_peak_velocity_deg_s",
+            "head peak velocity (any joint, any run)",
+            peak_v,
+            "deg/s",
+            "(none; setting 200, joint limit 420)",
+            None,
+        )
+    )
+    rows.append(
+        Row(
+            "head_peak_jerk_deg_s3",
+            "head peak jerk (any joint, any run)",
+            peak_j,
+            "deg/s^3",
+            "(none)",
+            None,
+            "",
+            f"p99 while moving, median over runs {_fmt(p99_j, 'deg/s^3')}",
+        )
+    )
+    lim = sum(counter_delta(tr, "head_goals", "limit_violations") for tr in traces)
+    vel = sum(counter_delta(tr, "head_goals", "velocity_violations") for tr in traces)
+    goals = sum(counter_delta(tr, "head_goals", "goals") for tr in traces)
+    rows.append(
+        Row(
+            "limit_violations",
+            "joint-limit + velocity-limit violations (all runs)",
+            float(lim + vel),
+            "",
+            "0",
+            lim + vel == 0,
+            "" if lim + vel == 0 else f"{lim + vel} violations",
+            f"joint-limit {lim}, velocity-limit {vel}, of {goals} head goals",
+        )
+    )
+    base_rates: dict[str, list[float]] = {}
+    for tr in traces:
+        n = counter_delta(tr, "base_commands", "commands")
+        base_rates.setdefault(tr.mode, []).append(n / run_minutes(tr))
+    social_base = _median(base_rates.get("social", []))
+    rows.append(
+        Row(
+            "base_rotations_per_min",
+            "base rotations a minute (social)",
+            social_base,
+            "/min",
+            "(none)",
+            None,
+            "",
+            ", ".join(f"{m} {_fmt(_median(v), '/min')}" for m, v in sorted(base_rates.items())),
+        )
+    )
+
+    json_keys = (
+        "orient_voice_s",
+        "social_on_face_share",
+        "min_person_share",
+        "median_dwell_s",
+        "seek_success_rate",
+        "seek_fail_report_s",
+        "location_error_deg",
+        "scan_directions_per_min",
+        "scan_revisits",
+        "limit_violations",
+    )
+    values = {r.key: r.value for r in rows}
+    out: dict[str, float | int | None] = {}
+    for k in json_keys:
+        v = values.get(k)
+        if v is None or not math.isfinite(v):
+            out[k] = None
+        elif k in ("scan_revisits", "limit_violations"):
+            out[k] = int(v)
+        else:
+            out[k] = round(float(v), 4)
+    return Summary(rows, out, details)
+
+
+def format_table(rows: Sequence[Row]) -> str:
+    """The report as an aligned text (and Markdown) table."""
+    head = ("metric", "measured", "target", "verdict")
+    lines = [head]
+    for r in rows:
+        verdict = "-" if r.ok is None else ("ok" if r.ok else f"MISS ({r.miss})")
+        lines.append((r.label, _fmt(r.value, r.unit), r.target, verdict))
+    widths = [max(len(x[i]) for x in lines) for i in range(4)]
+    out = [
+        "| " + " | ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)) + " |"
+        for line in lines
+    ]
+    out.insert(1, "|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    return "\n".join(out)
