@@ -174,20 +174,8 @@ class SelectScanTarget(AttentionBehaviour):
         cached = self._range_cache.get(key)
         if cached is not None:
             return cached
-        cols = (np.arange(w) + 0.5) * (scan.camera.width / w)
-        rows = (np.arange(h) + 0.5) * (scan.camera.height / h)
-        dyaw, _ = pixel_to_head_array(
-            cols,
-            np.full_like(cols, scan.camera.height / 2),
-            scan.camera,
-            self.config.x_offset_to_head_yaw,
-        )
-        _, dpitch = pixel_to_head_array(
-            np.full_like(rows, scan.camera.width / 2),
-            rows,
-            scan.camera,
-            0.0,
-            self.config.y_offset_to_head_pitch,
+        dyaw, dpitch = scan.camera.cell_directions(
+            (h, w), self.config.x_offset_to_head_yaw, self.config.y_offset_to_head_pitch
         )
         yaw = scan.head.yaw + dyaw
         pitch = scan.head.pitch + dpitch

@@ -34,11 +34,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
+_N = TypeVar("_N", float, FloatArray)  # a number or an array of them
 
 _TWO_PI = 2.0 * math.pi
 
@@ -74,6 +76,34 @@ class CameraSpec:
     height: int
     hfov: float
     vfov: float
+
+    # D5.3's linear model, each direction written once; works on floats and arrays.
+
+    def yaw_of(self, x: _N) -> _N:
+        """Yaw (rad, positive LEFT) from the optical axis of image column ``x``."""
+        return -(x - self.width / 2.0) / self.width * self.hfov
+
+    def pitch_of(self, y: _N) -> _N:
+        """Pitch (rad, positive DOWN) from the optical axis of image row ``y``."""
+        return (y - self.height / 2.0) / self.height * self.vfov
+
+    def column_of(self, dyaw: _N) -> _N:
+        """Image column seen at yaw ``dyaw`` from the optical axis: inverse of yaw_of."""
+        return self.width / 2.0 - dyaw / self.hfov * self.width
+
+    def row_of(self, dpitch: _N) -> _N:
+        """Image row seen at pitch ``dpitch`` from the optical axis: inverse of pitch_of."""
+        return self.height / 2.0 + dpitch / self.vfov * self.height
+
+    def cell_directions(
+        self, shape: tuple[int, int], yaw_offset: float = 0.0, pitch_offset: float = 0.0
+    ) -> tuple[FloatArray, FloatArray]:
+        """Head-relative yaw of each column and pitch of each row of the cells' centres
+        of an ``(h, w)`` map of this camera's image (a saliency map, a mask)."""
+        h, w = shape
+        cols = (np.arange(w, dtype=np.float64) + 0.5) * (self.width / w)
+        rows = (np.arange(h, dtype=np.float64) + 0.5) * (self.height / h)
+        return self.yaw_of(cols) + yaw_offset, self.pitch_of(rows) + pitch_offset
 
 
 @dataclass(frozen=True)
@@ -139,10 +169,7 @@ def pixel_to_head(
     law (use :func:`in_image` to refuse them); non-finite input raises ValueError.
     """
     _require_finite("pixel_to_head", x=x, y=y, yaw_offset=yaw_offset, pitch_offset=pitch_offset)
-    w, h = camera.width, camera.height
-    dyaw = -(x - w / 2.0) / w * camera.hfov + yaw_offset
-    dpitch = (y - h / 2.0) / h * camera.vfov + pitch_offset
-    return dyaw, dpitch
+    return camera.yaw_of(float(x)) + yaw_offset, camera.pitch_of(float(y)) + pitch_offset
 
 
 def head_to_pixel(
@@ -159,10 +186,7 @@ def head_to_pixel(
     _require_finite(
         "head_to_pixel", dyaw=dyaw, dpitch=dpitch, yaw_offset=yaw_offset, pitch_offset=pitch_offset
     )
-    w, h = camera.width, camera.height
-    x = w / 2.0 - (dyaw - yaw_offset) / camera.hfov * w
-    y = h / 2.0 + (dpitch - pitch_offset) / camera.vfov * h
-    return x, y
+    return camera.column_of(float(dyaw - yaw_offset)), camera.row_of(float(dpitch - pitch_offset))
 
 
 def pixel_to_head_array(
@@ -175,10 +199,7 @@ def pixel_to_head_array(
     """Vectorised :func:`pixel_to_head`: arrays of pixels to ``(dyaw, dpitch)`` arrays."""
     xs = np.asarray(x, dtype=np.float64)
     ys = np.asarray(y, dtype=np.float64)
-    w, h = camera.width, camera.height
-    dyaw = -(xs - w / 2.0) / w * camera.hfov + yaw_offset
-    dpitch = (ys - h / 2.0) / h * camera.vfov + pitch_offset
-    return dyaw, dpitch
+    return camera.yaw_of(xs) + yaw_offset, camera.pitch_of(ys) + pitch_offset
 
 
 def head_to_pixel_array(
@@ -194,10 +215,7 @@ def head_to_pixel_array(
     """
     dy = np.asarray(dyaw, dtype=np.float64)
     dp = np.asarray(dpitch, dtype=np.float64)
-    w, h = camera.width, camera.height
-    x = w / 2.0 - (dy - yaw_offset) / camera.hfov * w
-    y = h / 2.0 + (dp - pitch_offset) / camera.vfov * h
-    return x, y
+    return camera.column_of(dy - yaw_offset), camera.row_of(dp - pitch_offset)
 
 
 def base_to_pixel_array(

@@ -5,7 +5,7 @@ stored in base-frame ("absolute") angles, head-relative angle plus the joint ang
 image time, so a remembered location stays put in the world while the head moves,
 and each frame they are brought back into the current image (D5.3 section 4.3): a
 map cell is covered by an entry when the direction of the cell's centre, through
-:func:`attention_bt.model.geometry.pixel_to_head_array` and the joint angles of the current
+:meth:`attention_bt.model.geometry.CameraSpec.cell_directions` and the joint angles of the current
 image, lies within ``radius`` of it. That is the paper's projection done from the
 pixel side, which keeps the disc round in angles whatever the pixel model.
 
@@ -40,7 +40,7 @@ import numpy as np
 import numpy.typing as npt
 
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import CameraSpec, HeadAngles, pixel_to_head_array, wrap_angle
+from attention_bt.model.geometry import CameraSpec, HeadAngles, wrap_angle
 
 FloatMap = npt.NDArray[np.float32]
 BoolMap = npt.NDArray[np.bool_]
@@ -245,9 +245,10 @@ class AttentionMemory:
 
         A cell is covered by an entry when the direction at the cell's centre, seen
         from ``head_at_image``, is within ``radius`` of the entry. The directions of
-        the cell centres come once from :func:`attention_bt.model.geometry.pixel_to_head_array`
-        (cached, see :meth:`_basis`); per frame only the entries move, and the squared
-        angular distances of all (entry, cell) pairs are one small matrix product.
+        the cell centres come once from
+        :meth:`~attention_bt.model.geometry.CameraSpec.cell_directions` (cached, see
+        :meth:`_basis`); per frame only the entries move, and the squared angular
+        distances of all (entry, cell) pairs are one small matrix product.
         """
         if full_shape is not None and tuple(full_shape) != (camera.height, camera.width):
             raise ValueError(
@@ -287,11 +288,9 @@ class AttentionMemory:
         of each cell centre of an h x w map in units of ``radius``. Cached per key."""
         key = (h, w, camera, yaw_offset, pitch_offset)
         if self._basis_key != key:
-            cols = (np.arange(w, dtype=np.float64) + 0.5) * (camera.width / w)
-            rows = (np.arange(h, dtype=np.float64) + 0.5) * (camera.height / h)
-            gx, gy = np.meshgrid(cols, rows)  # camera pixels of the cell centres
-            ay, ap = pixel_to_head_array(gx.ravel(), gy.ravel(), camera, yaw_offset, pitch_offset)
-            ay, ap = ay / self.radius, ap / self.radius
+            yaws, pitches = camera.cell_directions((h, w), yaw_offset, pitch_offset)
+            gy, gp = np.meshgrid(yaws, pitches)  # directions of the cell centres
+            ay, ap = gy.ravel() / self.radius, gp.ravel() / self.radius
             basis = np.stack([ay * ay + ap * ap, ay, ap, np.ones(h * w)])
             self._basis_cache = basis.astype(np.float32)
             self._basis_key = key
