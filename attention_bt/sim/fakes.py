@@ -1,21 +1,30 @@
-"""Recording ports and a kinematic head, for tests, benchmarks and examples (no ROS).
+"""Recording ports on the simulator's own models, for tests, benchmarks and examples.
 
-:class:`FakeRobot` bundles a head that follows the trajectories it is sent over an
-injected :class:`~attention_bt.ports.ManualClock`, a base that turns by what it is
-told, and scripted sensors; every command is recorded so a test can assert on it.
+:class:`FakeRobot` bundles the head and the base of the simulated Pepper
+(:class:`~attention_bt.sim.head.HeadModel`, :class:`~attention_bt.sim.base.BaseModel`:
+the same models ``attention-sim`` runs behind its action server and Twist topic),
+stepped on an injected :class:`~attention_bt.ports.ManualClock`, and scripted sensors.
+Every command is recorded so a test can assert on it. So a behaviour test sees the
+robot the simulator shows: the base ramps up and brakes, the head is rate-limited.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.geometry import HeadAngles, Pose2D
 from attention_bt.model.modes import ModeInbox, ModeRequest
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.percepts import CameraFrame, FaceFrame, Stamped, VoiceReading
 from attention_bt.ports import ManualClock, MoveStatus, Ports, SensorSnapshot
+from attention_bt.sim.base import BaseModel
+from attention_bt.sim.head import HeadModel, goal_from_trajectory
 
 CENTRE = HeadAngles(0.0, 0.0)
+
+STEP_S = 0.01
+"""Longest model step when the clock has moved: the simulator's own loop runs at 50 Hz
+or faster, so ten milliseconds keeps the models as fine as it is."""
 
 
 @dataclass
@@ -28,86 +37,102 @@ class Command:
     angle: float = 0.0
 
 
-class FakeHead:
-    """A head that follows sent trajectories exactly, on the injected clock.
+class _Stepped:
+    """Steps a model up to the clock's time whenever it is looked at."""
+
+    def __init__(self, clock: ManualClock) -> None:
+        self.clock = clock
+        self._last = clock.now()
+
+    def sync(self) -> None:
+        now = self.clock.now()
+        while self._last < now - 1e-12:
+            dt = min(STEP_S, now - self._last)
+            self.advance(dt)
+            self._last += dt
+        self._last = now
+
+    def advance(self, dt: float) -> None:
+        raise NotImplementedError
+
+
+class FakeHead(_Stepped):
+    """The simulator's head model behind the head port, on the injected clock.
 
     ``fail_next`` makes the next move fail (a rejected goal). ``frozen`` keeps the head
     from moving (a controller that accepts goals and does nothing).
     """
 
     def __init__(self, clock: ManualClock, log: list[Command], start: HeadAngles = CENTRE) -> None:
-        self.clock = clock
+        super().__init__(clock)
         self.log = log
-        self._held = start
-        self._traj: HeadTrajectory | None = None
-        self._started = 0.0
+        self.model = HeadModel(yaw=start.yaw, pitch=start.pitch)
         self._status = MoveStatus.IDLE
         self.fail_next = False
         self.frozen = False
 
+    def advance(self, dt: float) -> None:
+        if self.frozen:
+            return
+        if self.model.step(dt) and self._status is MoveStatus.ACTIVE:
+            self._status = MoveStatus.SUCCEEDED
+
     def send(self, trajectory: HeadTrajectory) -> None:
-        self._held = self.position()
+        self.sync()
         self.log.append(Command("send", self.clock.now(), trajectory))
         if self.fail_next:
             self.fail_next = False
-            self._traj, self._status = None, MoveStatus.FAILED
+            self.model.stop()
+            self._status = MoveStatus.FAILED
             return
-        self._traj, self._started, self._status = trajectory, self.clock.now(), MoveStatus.ACTIVE
+        check = self.model.start(goal_from_trajectory(trajectory))
+        self._status = MoveStatus.ACTIVE if check.ok else MoveStatus.FAILED
 
     def cancel(self) -> None:
+        self.sync()
         self.log.append(Command("cancel", self.clock.now()))
-        self._held = self.position()
-        self._traj = None
+        self.model.stop()
         if self._status is MoveStatus.ACTIVE:
             self._status = MoveStatus.IDLE
 
     def position(self) -> HeadAngles:
-        if self._traj is None or self.frozen:
-            return self._held
-        return self._traj.at(self.clock.now() - self._started)
+        self.sync()
+        return self.model.angles
 
     def status(self) -> MoveStatus:
-        traj = self._traj
-        if (
-            traj is not None
-            and not self.frozen
-            and self.clock.now() - self._started >= traj.duration
-        ):
-            self._held, self._traj, self._status = traj.target, None, MoveStatus.SUCCEEDED
+        self.sync()
         return self._status
 
 
-class FakeBase:
-    """A base that turns at ``rate`` rad/s toward where it was told, on the clock."""
+class FakeBase(_Stepped):
+    """The simulator's base model (moveto: a relative turn, ramped) behind the base port.
 
-    def __init__(self, clock: ManualClock, log: list[Command], rate: float = 1.0) -> None:
-        self.clock = clock
+    ``blocked`` holds the wheels (the base does not turn, whatever it is told).
+    """
+
+    def __init__(self, clock: ManualClock, log: list[Command]) -> None:
+        super().__init__(clock)
         self.log = log
-        self.rate = rate
-        self._theta = 0.0
-        self._goal = 0.0
-        self._last = clock.now()
+        self.model = BaseModel(semantics="moveto")
+        self.blocked = False
+
+    def advance(self, dt: float) -> None:
+        if not self.blocked:
+            self.model.step(dt)
 
     def rotate(self, angle: float) -> None:
-        self._advance()
+        self.sync()
         self.log.append(Command("rotate", self.clock.now(), angle=angle))
-        self._goal = self._theta + angle
+        self.model.command(angle)
 
     def stop(self) -> None:
-        self._advance()
+        self.sync()
         self.log.append(Command("stop", self.clock.now()))
-        self._goal = self._theta
-
-    def _advance(self) -> None:
-        now = self.clock.now()
-        step = self.rate * (now - self._last)
-        self._last = now
-        diff = self._goal - self._theta
-        self._theta += max(-step, min(step, diff))
+        self.model.command(0.0)
 
     def theta(self) -> float:
-        self._advance()
-        return self._theta
+        self.sync()
+        return self.model.theta
 
 
 @dataclass
@@ -126,11 +151,7 @@ class ScriptedSensors:
     def snapshot(self) -> SensorSnapshot:
         now = self.clock.now()
         joints = Stamped(self.head.position(), now) if self.publish_joints else None
-        pose = (
-            Stamped(Pose2D(0.0, 0.0, wrap_angle(self.base.theta())), now)
-            if self.publish_pose
-            else None
-        )
+        pose = Stamped(Pose2D(0.0, 0.0, self.base.theta()), now) if self.publish_pose else None
         return SensorSnapshot(self.faces, self.voice, joints, pose, self.image)
 
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.limits import PEPPER_HEAD, JointLimits
+from attention_bt.model.motion import HeadTrajectory
 
 JOINTS: tuple[str, str] = ("HeadYaw", "HeadPitch")
 """The joints the model has, in the order it reports them."""
@@ -288,3 +289,16 @@ def _approach(current: float, target: float, max_step: float) -> tuple[float, bo
     if abs(delta) <= max_step + 1e-12:
         return target, False
     return current + math.copysign(max_step, delta), True
+
+
+def goal_from_trajectory(trajectory: HeadTrajectory) -> TrajectoryGoal:
+    """What the controller's FollowJointTrajectory goal carries, in model form."""
+    points = tuple(
+        TrajectoryPoint(
+            time_from_start=float(t),
+            positions=tuple(float(q) for q in trajectory.positions[k]),
+            velocities=tuple(float(v) for v in trajectory.velocities[k]),
+        )
+        for k, t in enumerate(trajectory.times)
+    )
+    return TrajectoryGoal(tuple(trajectory.joint_names), points)

@@ -1,18 +1,21 @@
 """A test rig for the attention behaviours: fake robot, scripted world, fake time.
 
-- :class:`World` holds people (and a voice, and optionally a panorama) at fixed
-  *world* angles and turns them into what the sensors would report from the fake
-  head's pose at that moment: face pixels through
-  :func:`attention_bt.model.geometry.head_to_pixel`, a head-relative voice direction, a
-  VGA camera view. Every reading carries the head angles at "image time".
-- :class:`Rig` builds the whole tree, one subtree or a single behaviour on
-  :class:`attention_bt.sim.fakes.FakeRobot` ports, and ticks it: the world publishes,
-  the tree ticks, the :class:`~attention_bt.ports.ManualClock` moves 50 ms. Time moves
-  only that way; nothing sleeps.
+- :class:`World` places people (and a voice, and optionally a panorama of lamps)
+  around a :class:`~attention_bt.sim.fakes.FakeRobot` and reports what its sensors see
+  through the simulator's own models (:mod:`attention_bt.sim.world` projects each face
+  from its 3-D position through Pepper's head kinematics and the camera;
+  :mod:`attention_bt.sim.camera` renders the frames). Every reading carries the head
+  angles at "image time".
+- :class:`Rig` builds the whole tree, one subtree or a single behaviour on the fake
+  robot's ports, and ticks it: the world publishes, the tree ticks, the
+  :class:`~attention_bt.ports.ManualClock` moves 50 ms. Time moves only that way;
+  nothing sleeps.
 
 Angles given to the helpers are DEGREES (tests read better); everything stored is
-radians, as in the core. World yaw is counter-clockwise from the robot's start
-heading, so while the base has not turned it equals the base-frame ("absolute") yaw.
+radians, as in the core. A person is placed where the camera looks with the head at
+(yaw, pitch) from the start pose, ``depth`` metres away, so looking at them needs
+about those head angles (exactly those from the start pose; the camera sits 0.18 m
+from the head's pivot, so from elsewhere they appear a degree or so off).
 """
 
 from __future__ import annotations
@@ -24,7 +27,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 import py_trees
 from py_trees.common import Status
 
@@ -32,9 +34,12 @@ from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.behaviours.inputs import Inputs2BB
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, key
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_pixel, in_image, wrap_angle
+from attention_bt.model.geometry import CameraSpec, HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.kinematics import camera_ray
 from attention_bt.model.modes import ModeRequest
 from attention_bt.model.percepts import CameraFrame, Face, FaceFrame, VoiceReading
+from attention_bt.sim import camera as sim_camera
+from attention_bt.sim import world as sim_world
 from attention_bt.sim.fakes import CENTRE, Command, FakeRobot
 from trees import create_attention_tree
 
@@ -57,66 +62,61 @@ def deg(radians: float) -> float:
 
 @dataclass
 class Person:
-    """Someone at fixed world angles (radians; pitch positive DOWN) and depth (m)."""
+    """Someone standing still where the camera looks at head angles (yaw, pitch) (rad)
+    from the start pose, ``depth`` m away (0: the detector reports unknown depth).
+
+    ``mutual_gaze``: the person looks at the robot (the detector then reports mutual
+    gaze when the face is near the image centre and close, as the simulator's does).
+    """
 
     yaw: float
     pitch: float
-    depth: float  # 0: the detector reports unknown depth
+    depth: float
     mutual_gaze: bool = False
     label: str = ""
     visible: bool = True
 
+    UNKNOWN_DEPTH_PLACED_M = 2.0  # where a person of unknown depth actually stands
 
-class Panorama:
-    """A wide rgb8 picture of the world, spaced like the camera's linear pixel model.
+    def as_simulated(self, pid: str) -> sim_world.Person:
+        distance = self.depth if self.depth > 0.0 else self.UNKNOWN_DEPTH_PLACED_M
+        origin, direction = camera_ray(HeadAngles(self.yaw, self.pitch), Pose2D(0.0, 0.0, 0.0))
+        x, y, z = (origin + distance * direction).tolist()
+        looking = ((0.0, math.inf),) if self.mutual_gaze else ()
+        return sim_world.Person(pid, (sim_world.Waypoint(0.0, x, y),), z, looking)
 
-    Column ``cx - yaw_deg * sx`` and row ``cy + pitch_deg * sy`` show world direction
-    (yaw, pitch), with ``sx = W / hfov_deg`` and ``sy = H / vfov_deg``, so that a
-    camera view is a plain crop and agrees with
-    :func:`attention_bt.model.geometry.pixel_to_head` to a pixel.
+
+class Panorama(sim_camera.Panorama):
+    """A dark room with bright lamps: the simulator's panorama, with its own picture.
+
+    Scaled like the camera (as many panorama pixels a degree as the image has across),
+    so a lamp of ``radius_px`` looks that big in the frames.
     """
 
-    def __init__(
-        self, camera: CameraSpec, yaw_span_deg: float = 200.0, pitch_span_deg: float = 110.0
-    ) -> None:
+    def __init__(self, camera: CameraSpec) -> None:
         self.camera = camera
-        self.sx = camera.width / math.degrees(camera.hfov)
-        self.sy = camera.height / math.degrees(camera.vfov)
-        self.width = int(yaw_span_deg * self.sx) + camera.width
-        self.height = int(pitch_span_deg * self.sy) + camera.height
-        self.cx = self.width / 2.0
-        self.cy = self.height / 2.0
-        self.pixels: npt.NDArray[np.uint8] = np.full((self.height, self.width, 3), 20, np.uint8)
-
-    def column(self, yaw: float) -> float:
-        return self.cx - math.degrees(yaw) * self.sx
-
-    def row(self, pitch: float) -> float:
-        return self.cy + math.degrees(pitch) * self.sy
+        ppd = camera.width / math.degrees(camera.hfov)
+        extent = 65.0
+        image = np.full((round(2 * extent * ppd), round(360.0 * ppd), 3), 20, np.uint8)
+        super().__init__(ppd, extent, image=image)
 
     def add_blob(self, yaw: float, pitch: float, radius_px: float = 12.0, value: int = 255) -> None:
         """A bright disc (a lamp, a poster) at world direction (yaw, pitch), radians."""
         c, r = self.column(yaw), self.row(pitch)
         ys, xs = np.ogrid[: self.height, : self.width]
-        disc = (xs + 0.5 - c) ** 2 + (ys + 0.5 - r) ** 2 <= radius_px**2
-        self.pixels[disc] = value
-
-    def view(self, looking: HeadAngles) -> npt.NDArray[np.uint8]:
-        """The camera image with its optical axis on world direction ``looking``."""
-        w, h = self.camera.width, self.camera.height
-        x0 = int(round(self.column(looking.yaw) - w / 2.0))
-        y0 = int(round(self.row(looking.pitch) - h / 2.0))
-        if x0 < 0 or y0 < 0 or x0 + w > self.width or y0 + h > self.height:
-            raise ValueError(f"the panorama does not reach {looking}")
-        return np.ascontiguousarray(self.pixels[y0 : y0 + h, x0 : x0 + w])
+        dx = np.minimum(np.abs(xs + 0.5 - c), self.width - np.abs(xs + 0.5 - c))
+        disc = dx**2 + (ys + 0.5 - r) ** 2 <= radius_px**2
+        self.image[disc] = value
+        self.padded[:, : self.width][disc] = value
+        self.padded[:, self.width :] = self.image[:, : self.pad]
 
 
 class World:
     """People, a voice and a picture around a :class:`FakeRobot`, seen from its head.
 
     :meth:`publish` puts consistent readings into the fake sensors, stamped now, with
-    the head angles at image time. Directions are world angles: the base turning
-    moves them in the base frame, as it should.
+    the head angles at image time. The base turning moves everything in the base
+    frame, as it should.
     """
 
     def __init__(self, robot: FakeRobot, config: AttentionConfig) -> None:
@@ -147,7 +147,7 @@ class World:
         """A voice from world yaw ``yaw_deg`` (None: silence)."""
         self.voice_yaw = None if yaw_deg is None else rad(yaw_deg)
 
-    def show(self, panorama: Panorama) -> None:
+    def show(self, panorama: Panorama | None) -> None:
         self.panorama = panorama
 
     # -- what the sensors see -------------------------------------------------------
@@ -160,26 +160,21 @@ class World:
         h = head or self.robot.head.position()
         return HeadAngles(wrap_angle(self.base_heading() + h.yaw), h.pitch)
 
-    def pixel_of(self, person: Person, head: HeadAngles) -> tuple[float, float]:
-        dyaw = wrap_angle(person.yaw - self.base_heading() - head.yaw)
-        dpitch = person.pitch - head.pitch
-        return head_to_pixel(
-            dyaw,
-            dpitch,
-            self.camera,
-            self.config.x_offset_to_head_yaw,
-            self.config.y_offset_to_head_pitch,
-        )
+    def views(self, head: HeadAngles) -> list[tuple[int, Person, sim_world.PersonView]]:
+        """Each present person, numbered from 1, as the simulator sees them now."""
+        present = [(i, p) for i, p in enumerate(self.people, start=1) if p.visible]
+        simulated = [p.as_simulated(str(i)) for i, p in present]
+        pose = Pose2D(0.0, 0.0, self.base_heading())
+        seen = sim_world.observe(simulated, 0.0, head, pose, self.camera)
+        return [(i, p, v) for (i, p), v in zip(present, seen, strict=True)]
 
     def face_frame(self, stamp: float) -> FaceFrame:
         head = self.robot.head.position()
-        faces = []
-        for index, person in enumerate(self.people, start=1):
-            if not person.visible:
-                continue
-            x, y = self.pixel_of(person, head)
-            if in_image(x, y, self.camera):
-                faces.append(Face(index, x, y, person.depth, person.mutual_gaze, person.label))
+        faces = [
+            Face(i, v.x_px, v.y_px, v.distance if p.depth > 0.0 else 0.0, v.mutual_gaze, p.label)
+            for i, p, v in self.views(head)
+            if v.visible
+        ]
         return FaceFrame(tuple(faces), stamp, head)
 
     def voice_reading(self, stamp: float) -> VoiceReading | None:
@@ -195,7 +190,11 @@ class World:
             return None
         head = self.robot.head.position()
         self.frames += 1
-        return CameraFrame(self.panorama.view(self.looking(head)), stamp, self.frames, head)
+        camera = sim_camera.SimCamera(self.camera, self.panorama)
+        looking = self.looking(head)
+        shown = [v for _, _, v in self.views(head)]
+        pixels = camera.render(looking.yaw, looking.pitch, shown)
+        return CameraFrame(pixels, stamp, self.frames, head)
 
     def publish(self) -> None:
         now = self.robot.clock.now()

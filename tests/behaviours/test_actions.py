@@ -225,7 +225,9 @@ def test_rotate_base_succeeds_when_the_pose_shows_the_turn() -> None:
     ticks = rig.tick_until(lambda: turn.status != Status.RUNNING, limit=200)
     assert turn.status == Status.SUCCESS
     assert turn.feedback_message == "base turned +90 deg"
-    assert ticks * 0.05 == pytest.approx(math.pi / 2 / CONFIG.base_angular_velocity, abs=0.15)
+    # a trapezoid: up to 1 rad/s at 0.75 rad/s^2, cruise, brake (NAOqi's defaults)
+    v, a = CONFIG.base_angular_velocity, CONFIG.base_angular_acceleration
+    assert ticks * 0.05 == pytest.approx(math.pi / 2 / v + v / a, abs=0.15)
     assert len(rig.commands("rotate")) == 1
 
 
@@ -233,7 +235,7 @@ def test_rotate_base_waits_for_the_base_to_come_to_rest() -> None:
     # a slow base (0.5 rad/s) spends two ticks within the 3 deg tolerance: the turn
     # is done only once it stops, so a plan made from the pose next is not off by them
     rig = Rig()
-    rig.robot.base.rate = 0.5
+    rig.robot.base.model.max_velocity = 0.5
     turn = rig.single(RotateBase(CONFIG, rad(20.0)))
     rig.tick_until(lambda: turn.feedback_message.endswith("coming to rest"), limit=200)
     assert turn.status == Status.RUNNING
@@ -260,7 +262,7 @@ def test_rotate_base_without_a_pose_is_timed() -> None:
 
 def test_rotate_base_fails_when_the_base_does_not_follow() -> None:
     rig = Rig()
-    rig.robot.base.rate = 0.0  # the wheels are blocked
+    rig.robot.base.blocked = True  # the wheels do not turn
     turn = rig.single(RotateBase(CONFIG, rad(90.0)))
     rig.tick_until(lambda: turn.status != Status.RUNNING, limit=400)
     assert turn.status == Status.FAILURE
@@ -277,8 +279,11 @@ def test_rotate_base_stops_the_base_when_preempted() -> None:
     assert [(c.kind, c.time) for c in rig.log] == [("rotate", 0.0), ("stop", now)]
     assert turn.feedback_message == "preempted: base stopped"
     heading = rig.robot.base.theta()
-    rig.robot.clock.advance(3.0)
-    assert rig.robot.base.theta() == heading
+    rig.robot.clock.advance(3.0)  # it brakes (at most 1 rad/s at 0.75 rad/s^2) and rests
+    rested = rig.robot.base.theta()
+    assert abs(rested - heading) < 1.0**2 / (2 * 0.75)
+    rig.robot.clock.advance(1.0)
+    assert rig.robot.base.theta() == rested
 
 
 def test_rotate_base_by_nothing_succeeds_at_once() -> None:

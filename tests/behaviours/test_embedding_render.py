@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import operator
 
 import py_trees
@@ -18,9 +19,9 @@ from trees.render import COLOURS, RESET, render, snapshot
 
 from .rig import Rig, rad
 
-# The fake base turns at a constant rate from the first instant: plan realignment for
-# that (no ramp), as the configuration of a real base would describe its own.
-CONFIG = AttentionConfig(base_angular_acceleration=1000.0)
+# The fake base is the simulator's (NAOqi's ramp, 0.75 rad/s^2): the default
+# configuration describes it, so realignment's counter-rotation follows the real base.
+CONFIG = AttentionConfig()
 NS = "/robot/attention"
 
 
@@ -55,7 +56,8 @@ def behaviour_controller(rig: Rig) -> py_trees.behaviour.Behaviour:
 
 def test_an_embedded_attention_tree_follows_the_mode_a_sibling_sets() -> None:
     rig = Rig(CONFIG, namespace=NS, with_modes=False)
-    rig.world.add_person(-60.0, depth=1.2, mutual_gaze=True)  # seen once the head turns
+    # where the search's first look goes: mutual gaze once the head gets there
+    rig.world.add_person(-40.0, math.degrees(CONFIG.seek_pitch), 1.2, mutual_gaze=True)
     controller = behaviour_controller(rig)
     rig.tree = py_trees.trees.BehaviourTree(controller)
     rig.root = controller
@@ -69,7 +71,7 @@ def test_an_embedded_attention_tree_follows_the_mode_a_sibling_sets() -> None:
     assert rig.node("Engage").status == Status.SUCCESS
     assert rig.node("Talk").status == Status.RUNNING
     assert rig.read("mode").state == "social"
-    assert abs(rig.world.looking().yaw - rad(-60.0)) < rad(3.0)  # looking at the visitor
+    assert abs(rig.world.looking().yaw - rad(-40.0)) < rad(3.0)  # looking at the visitor
     storage = py_trees.blackboard.Blackboard.storage
     assert not [k for k in storage if k.startswith("/attention/")]
     assert f"{NS}/status" in storage
@@ -106,7 +108,7 @@ def test_the_snapshot_is_plain_json() -> None:
     assert json.loads(text) == snap
     assert snap["mode"] == {"state": "social", "seq": 1, "location": None}
     assert snap["status"] == {"state": "social", "value": 2}
-    assert snap["goal"]["yaw"] == pytest.approx(rad(15.0))
+    assert snap["goal"]["yaw"] == pytest.approx(rad(15.0), abs=rad(1.5))  # parallax
     assert snap["input_ages"]["faces"] == 0.0
     assert snap["input_ages"]["voice"] is None
     assert snap["tick"] == 20

@@ -59,8 +59,11 @@ def test_a_mode_switch_mid_turn_stops_the_base() -> None:
     rig.tick()
     assert [(c.kind, c.time) for c in rig.log[-1:]] == [("stop", rig.history[-1].time)]
     heading = rig.world.base_heading()
-    rig.tick(40)
-    assert rig.world.base_heading() == heading
+    rig.tick(60)  # it brakes (NAOqi's 0.75 rad/s^2) and rests, close to where it stopped
+    rested = rig.world.base_heading()
+    assert abs(rested - heading) < rad(2.0)
+    rig.tick(20)
+    assert rig.world.base_heading() == rested
 
 
 def test_coming_back_to_seeking_searches_afresh() -> None:
@@ -144,7 +147,7 @@ def build_run(name: str) -> Run:
         )
     if name == "scanning":
         rig = Rig.attention(CONFIG)
-        panorama = Panorama(CONFIG.camera_spec(), 160.0, 90.0)
+        panorama = Panorama(CONFIG.camera_spec())
         for yaw in (-25.0, 0.0, 25.0):
             panorama.add_blob(rad(yaw), rad(-8.0))
         person = rig.world.add_person(5.0, depth=1.0, mutual_gaze=True)
@@ -155,9 +158,11 @@ def build_run(name: str) -> Run:
 
         return Run(rig, {5: lambda: rig.world.show(panorama), 100: leave})
     if name == "seeking":
-        rig = Rig.attention(AttentionConfig(seek_rotations=1, seek_dwell_s=0.2))
+        config = AttentionConfig(seek_rotations=1, seek_dwell_s=0.2)
+        rig = Rig.attention(config)
         rig.request("seeking")
-        person = rig.world.add_person(0.0, depth=1.0, mutual_gaze=False)
+        eye_level = math.degrees(config.seek_pitch)
+        person = rig.world.add_person(0.0, eye_level, depth=1.0, mutual_gaze=False)
 
         def again_and_look() -> None:
             rig.request("seeking")
@@ -227,7 +232,7 @@ def test_a_repeated_request_restarts_the_mode_after_one_tick_of_no_mode() -> Non
 
 def test_scanning_again_with_the_camera_gone_sends_nothing_from_its_old_map() -> None:
     rig = Rig.attention(CONFIG)
-    panorama = Panorama(CONFIG.camera_spec(), 160.0, 90.0)
+    panorama = Panorama(CONFIG.camera_spec())
     for yaw in (-25.0, 0.0, 25.0):
         panorama.add_blob(rad(yaw), rad(-8.0))
     rig.world.show(panorama)

@@ -19,7 +19,7 @@ CONFIG = AttentionConfig()
 
 def spots() -> Panorama:
     """Fourteen lamps of different sizes across the scanning range."""
-    panorama = Panorama(CONFIG.camera_spec(), yaw_span_deg=160.0, pitch_span_deg=90.0)
+    panorama = Panorama(CONFIG.camera_spec())
     sizes = itertools.cycle((6.0, 9.0, 12.0, 15.0))
     for yaw in (-30.0, -20.0, -10.0, 0.0, 10.0, 20.0, 30.0):
         for pitch in (-14.0, -4.0):
@@ -97,7 +97,7 @@ def test_scanning_stays_within_its_yaw_and_pitch_range() -> None:
 
 
 def test_scanning_looks_at_a_face_on_a_plain_wall() -> None:
-    rig = scanning(Panorama(CONFIG.camera_spec(), 160.0, 90.0))  # nothing salient at all
+    rig = scanning(Panorama(CONFIG.camera_spec()))  # nothing salient at all
     rig.world.add_person(20.0, pitch_deg=-8.0, depth=3.0)
     rig.tick()
     assert rig.node("Update saliency").feedback_message == "frame 1 mapped, 1 faces raised"
@@ -113,7 +113,8 @@ def test_scanning_status_is_2_when_a_mutual_gaze_face_is_seen() -> None:
     assert rig.node("Report discovery").feedback_message == (
         "scanning/1: nobody with mutual gaze in view"
     )
-    person = rig.world.add_person(0.0, pitch_deg=-5.0, depth=1.5, mutual_gaze=True)
+    camera = rig.world.looking()  # someone right where the camera points looks back
+    person = rig.world.add_person(deg(camera.yaw), deg(camera.pitch), 1.5, mutual_gaze=True)
     rig.tick()
     assert rig.status_pair() == ("scanning", 2)
     assert rig.node("Report discovery").feedback_message == (
@@ -153,7 +154,7 @@ def test_scanning_before_the_first_image_fails_with_a_reason_and_no_command() ->
 
 
 def test_scanning_goal_is_where_the_winner_is_in_the_world() -> None:
-    panorama = Panorama(CONFIG.camera_spec(), 160.0, 90.0)
+    panorama = Panorama(CONFIG.camera_spec())
     panorama.add_blob(rad(-18.0), rad(-9.0), radius_px=14.0)  # a single lamp
     rig = scanning(panorama)
     rig.tick()

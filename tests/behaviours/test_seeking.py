@@ -15,6 +15,9 @@ from .rig import Rig, deg, rad
 CONFIG = AttentionConfig()
 HALF_VIEW = deg(CONFIG.camera_spec().hfov) / 2.0  # 34.75 deg
 LIMIT = 3000  # ticks: a whole circle takes about 40 s (800 ticks)
+EYE_LEVEL = deg(CONFIG.seek_pitch)  # where the search holds the head's pitch
+# The simulated detector reports mutual gaze for a face that looks at the robot within
+# 10 deg of the optical axis and 3 m (attention_bt.sim.world.MUTUAL_GAZE_CONE).
 
 
 def seeking() -> Rig:
@@ -32,17 +35,19 @@ def running_leaves(rig: Rig, index: int) -> list[str]:
 
 def test_seek_finds_gaze_at_the_third_angle_after_one_rotation() -> None:
     rig = seeking()
-    # At heading 2 (base +90) the third head angle is +40: the view then reaches
-    # 90 + 40 + 34.75 deg. Nothing before that sees further than 90 + 34.75 deg.
-    rig.world.add_person(150.0, depth=1.5, mutual_gaze=True)
+    # At heading 2 (base +90) the third head angle is +40: the camera then points at
+    # 130 deg. Nothing before that comes within 10 deg of it.
+    rig.world.add_person(130.0, EYE_LEVEL, depth=1.5, mutual_gaze=True)
     rig.tick_until(lambda: rig.status_pair() == ("seeking", 2), limit=LIMIT, what="seeking/2")
     assert running_leaves(rig, -2) == ["h2 look +40"]
     [rotate] = rig.commands("rotate")
     assert rotate.angle == pytest.approx(rad(90.0))
     assert deg(rig.world.base_heading()) == pytest.approx(90.0, abs=3.0)
-    assert rig.head().yaw > rad(150.0 - 90.0 - HALF_VIEW)
+    assert rig.head().yaw > rad(130.0 - 90.0 - 10.0)
     assert rig.node("Found: hold").feedback_message == "seeking/2: mutual gaze found"
-    assert rig.node("Mutual gaze?").feedback_message == "mutual gaze with face 1 at 1.5 m"
+    said = rig.node("Mutual gaze?").feedback_message
+    assert said.startswith("mutual gaze with face 1 at ")  # 1.5 m from where it aims
+    assert float(said.split(" at ")[1].removesuffix(" m")) == pytest.approx(1.5, abs=0.15)
     # then the head stays still: the move under way is cancelled, nothing else is sent
     assert rig.log[-1].kind == "cancel"
     commands, head = len(rig.log), rig.head()
@@ -87,8 +92,8 @@ def test_seek_status_is_1_while_searching() -> None:
 
 def test_seek_gaze_at_any_moment_ends_the_search_not_only_after_a_dwell() -> None:
     rig = seeking()
-    person = rig.world.add_person(-40.0, depth=1.0, mutual_gaze=False)
-    rig.tick(5)  # moving toward -40 deg
+    person = rig.world.add_person(-40.0, EYE_LEVEL, depth=1.0, mutual_gaze=False)
+    rig.tick(5)  # moving toward -40 deg, most of the way there
     person.mutual_gaze = True
     rig.tick()
     assert rig.status_pair() == ("seeking", 2)
