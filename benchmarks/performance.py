@@ -6,7 +6,8 @@ Run from the repository root as ``.venv/bin/python benchmarks/performance.py``
 Results and how to read them: ``docs/performance.md``.
 
 What runs, all against a ``rosmaster --core`` of its own on a free port
-(``tests/ros/harness.RosMaster``):
+(``ros_adapter.launcher``: whatever ends the run, SIGTERM, SIGINT and SIGHUP included,
+the master, the node and the helpers are stopped):
 
 - the node under test, ``.venv/bin/attention-node _initialMode:=disabled``, with its
   default configuration (20 Hz tick, RealSense camera 640x480, saliency strategy);
@@ -74,10 +75,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-REPO = Path(__file__).resolve().parent.parent
-if str(REPO) not in sys.path:
-    sys.path.insert(0, str(REPO))
+from ros_adapter.launcher import Launcher, Stopped, wait_for
 
+REPO = Path(__file__).resolve().parent.parent
 VENV_BIN = REPO / ".venv" / "bin"
 LOCK_PATH = "/tmp/attention-bench.lock"
 HEAD_ACTION = "/pepper_dcm/Head_controller/follow_joint_trajectory"
@@ -462,16 +462,6 @@ def log(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
-def wait_for(check: Callable[[], Any], timeout: float, what: str) -> Any:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = check()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise RuntimeError(f"timed out after {timeout:.0f} s waiting for {what}")
-
-
 def set_mode(state: str) -> None:
     import rospy
     from cssr_system.srv import setMode
@@ -552,15 +542,15 @@ def latency_trials(
     trials: list[Trial] = []
     for i in range(n):
         yaw = places[i % 2]
-        wait_for(probe.settled, 3.0, "the head to settle")
+        wait_for("the head to settle", probe.settled, 3.0)
         # a random phase relative to the node's tick (and to the 50 Hz joint states)
         time.sleep(rng.uniform(0.0, TICK_S))
         t_pub = time.monotonic()
         publish(yaw)
         end = t_pub + rng.uniform(0.45, 0.65)
         try:
-            goal = wait_for(functools.partial(probe.goals_since, t_pub), 1.0, "a head goal")[0]
-        except RuntimeError:
+            goal = wait_for("a head goal", functools.partial(probe.goals_since, t_pub), 1.0)[0]
+        except TimeoutError:
             trials.append(Trial(kind, None, False, 0))
             continue
         latency = (goal[0] - t_pub) * 1000.0
@@ -617,147 +607,115 @@ def stream_faces(
 # ====================================================================================
 
 
-class Processes:
-    """The node and the helpers, each in its own process group, logs in the ROS home."""
+def helper(launcher: Launcher, name: str, *args: str) -> subprocess.Popen[str]:
+    """Start this file as helper ``name`` and wait until it says it is ready."""
+    proc = launcher.start(
+        [sys.executable, str(Path(__file__).resolve()), "--helper", *args], log=name
+    )
+    wait_for(
+        f"helper {name}", lambda: "ready" in log_of(launcher, name) or proc.poll() is not None, 30
+    )
+    if proc.poll() is not None:
+        raise RuntimeError(f"helper {name} exited: {log_of(launcher, name)}")
+    return proc
 
-    def __init__(self, master: Any) -> None:
-        self.master = master
-        self.procs: list[tuple[str, subprocess.Popen[str]]] = []
 
-    def spawn(self, name: str, cmd: list[str]) -> subprocess.Popen[str]:
-        log = open(self.master.home / f"{name}.log", "w")  # noqa: SIM115 - lives with proc
-        proc = subprocess.Popen(
-            cmd,
-            env=self.master.env,
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-            text=True,
-        )
-        self.procs.append((name, proc))
-        return proc
-
-    def helper(self, name: str, *args: str) -> subprocess.Popen[str]:
-        proc = self.spawn(name, [sys.executable, str(Path(__file__).resolve()), "--helper", *args])
-        wait_for(
-            lambda: (
-                "ready" in (self.master.home / f"{name}.log").read_text() or proc.poll() is not None
-            ),
-            30,
-            f"helper {name}",
-        )
-        if proc.poll() is not None:
-            raise RuntimeError(f"helper {name} exited: {self.log(name)}")
-        return proc
-
-    def log(self, name: str) -> str:
-        path = self.master.home / f"{name}.log"
-        return path.read_text() if path.exists() else ""
-
-    def stop(self, proc: subprocess.Popen[str]) -> None:
-        from tests.ros.harness import RosMaster
-
-        RosMaster.stop_process(proc)
-
-    def stop_all(self) -> None:
-        for _, proc in reversed(self.procs):
-            self.stop(proc)
+def log_of(launcher: Launcher, name: str) -> str:
+    path = launcher.log_dir / f"{name}.log"
+    return path.read_text() if path.exists() else ""
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
+    """Every phase on a master of our own; the logs are kept only when the run fails."""
+    launcher = Launcher.private()
+    try:
+        with launcher:
+            launcher.start_master()
+            out = measure_node(args, launcher)
+    except BaseException:
+        print(f"--- node log (tail) ---\n{log_of(launcher, 'node')[-4000:]}", file=sys.stderr)
+        print(f"logs kept in {launcher.home}", file=sys.stderr)
+        raise
+    shutil.rmtree(launcher.home, ignore_errors=True)
+    return out
+
+
+def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]:
     from attention_bt.model.config import load_config
-    from tests.ros.harness import RosMaster
 
     config = load_config(REPO / "config" / "overtAttentionConfiguration.ini", {})
     camera = config.camera_spec()
     rng = random.Random(7)
-    master = RosMaster()
-    master.start()
-    procs = Processes(master)
-    keep = False
-    try:
-        for key in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
-            os.environ[key] = master.env[key]
-        os.environ.pop("ROS_HOSTNAME", None)
-        import rospy
+    for key in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
+        os.environ[key] = launcher.env[key]
+    os.environ.pop("ROS_HOSTNAME", None)
+    import rospy
 
-        rospy.init_node("attention_performance", anonymous=True, disable_signals=True)
-        probe = Probe(camera)
-        node_cmd = [str(VENV_BIN / "attention-node")]
-        if args.node_wrapper:  # e.g. a profiling wrapper that calls ros_adapter.node.main()
-            node_cmd = [sys.executable, str(Path(args.node_wrapper).resolve())]
-        node = procs.spawn("node", [*node_cmd, "_initialMode:=disabled"])
-        rospy.wait_for_service("/overtAttention/set_mode", timeout=30)
-        wait_for(lambda: probe.faces.get_num_connections() > 0, 20, "the node's face subscriber")
-        wait_for(lambda: len(probe.periods_between(0.0, math.inf)) > 20, 20, "ticks")
-        time.sleep(1.0)
-        phases: dict[str, Phase] = {}
+    rospy.init_node("attention_performance", anonymous=True, disable_signals=True)
+    probe = Probe(camera)
+    node_cmd = [str(VENV_BIN / "attention-node")]
+    if args.node_wrapper:  # e.g. a profiling wrapper that calls ros_adapter.node.main()
+        node_cmd = [sys.executable, str(Path(args.node_wrapper).resolve())]
+    node = launcher.start([*node_cmd, "_initialMode:=disabled"], log="node")
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=30)
+    wait_for("the node's face subscriber", lambda: probe.faces.get_num_connections() > 0, 20)
+    wait_for("ticks", lambda: len(probe.periods_between(0.0, math.inf)) > 20, 20)
+    time.sleep(1.0)
+    phases: dict[str, Phase] = {}
 
-        log(f"idle (disabled, no inputs): {args.load_s:.0f} s")
-        phases["idle"] = measure("idle", args.load_s, node.pid, probe, [])
+    log(f"idle (disabled, no inputs): {args.load_s:.0f} s")
+    phases["idle"] = measure("idle", args.load_s, node.pid, probe, [])
 
-        head = procs.helper("head", "head")
-        wait_for(probe.settled, 20, "joint states")
-        time.sleep(2.0)  # the disabled tree centres the head once
-        log(f"idle with joint states: {args.idle_joints_s:.0f} s")
-        phases["idle_joints"] = measure(
-            "idle+joints", args.idle_joints_s, node.pid, probe, [head.pid]
+    head = helper(launcher, "head", "head")
+    wait_for("joint states", probe.settled, 20)
+    time.sleep(2.0)  # the disabled tree centres the head once
+    log(f"idle with joint states: {args.idle_joints_s:.0f} s")
+    phases["idle_joints"] = measure("idle+joints", args.idle_joints_s, node.pid, probe, [head.pid])
+
+    set_mode("social")
+    time.sleep(0.5)
+    trials: list[Trial] = []
+
+    def latency_work(deadline: float) -> None:
+        trials.extend(
+            latency_trials(
+                probe, "face", args.face_trials, rng, (math.radians(12), math.radians(-12))
+            )
+        )
+        time.sleep(1.0)  # the face goes stale: voice only from now on
+        trials.extend(
+            latency_trials(
+                probe, "sound", args.sound_trials, rng, (math.radians(15), math.radians(-15))
+            )
         )
 
-        set_mode("social")
-        time.sleep(0.5)
-        trials: list[Trial] = []
+    log(f"latency: {args.face_trials} face and {args.sound_trials} sound trials")
+    phases["latency"] = measure("latency", 0.0, node.pid, probe, [head.pid], latency_work)
 
-        def latency_work(deadline: float) -> None:
-            trials.extend(
-                latency_trials(
-                    probe, "face", args.face_trials, rng, (math.radians(12), math.radians(-12))
-                )
-            )
-            time.sleep(1.0)  # the face goes stale: voice only from now on
-            trials.extend(
-                latency_trials(
-                    probe, "sound", args.sound_trials, rng, (math.radians(15), math.radians(-15))
-                )
-            )
+    people = social_people(rng)
+    warm = stream_faces(probe, people, 10.0)
+    warm(time.monotonic() + 2.0)
+    log(f"social: 10 faces at 10 Hz, {args.load_s:.0f} s")
+    in_view: list[int] = []
+    phases["social"] = measure(
+        "social",
+        args.load_s,
+        node.pid,
+        probe,
+        [head.pid],
+        stream_faces(probe, people, 10.0, in_view),
+    )
 
-        log(f"latency: {args.face_trials} face and {args.sound_trials} sound trials")
-        phases["latency"] = measure("latency", 0.0, node.pid, probe, [head.pid], latency_work)
-
-        people = social_people(rng)
-        warm = stream_faces(probe, people, 10.0)
-        warm(time.monotonic() + 2.0)
-        log(f"social: 10 faces at 10 Hz, {args.load_s:.0f} s")
-        in_view: list[int] = []
-        phases["social"] = measure(
-            "social",
-            args.load_s,
-            node.pid,
-            probe,
-            [head.pid],
-            stream_faces(probe, people, 10.0, in_view),
-        )
-
-        set_mode("scanning")
-        cam = procs.helper("camera", "camera", "--rate", "30")
-        wait_for(lambda: probe.goals_since(time.monotonic() - 1.0), 20, "scanning goals")
-        time.sleep(2.0)
-        log(f"scanning: 640x480 rgb8 at 30 Hz, {args.load_s:.0f} s")
-        phases["scanning"] = measure("scanning", args.load_s, node.pid, probe, [head.pid, cam.pid])
-        if node.poll() is not None:
-            raise RuntimeError(f"the node exited: {procs.log('node')[-3000:]}")
-        extras = {"social_faces_in_view_mean": round(sum(in_view) / max(len(in_view), 1), 2)}
-        return report(phases, trials, extras)
-    except BaseException:
-        print(f"--- node log (tail) ---\n{procs.log('node')[-4000:]}", file=sys.stderr)
-        print(f"logs kept in {master.home}", file=sys.stderr)
-        keep = True
-        raise
-    finally:
-        procs.stop_all()
-        master.stop()
-        if not keep:
-            shutil.rmtree(master.home, ignore_errors=True)
+    set_mode("scanning")
+    cam = helper(launcher, "camera", "camera", "--rate", "30")
+    wait_for("scanning goals", lambda: probe.goals_since(time.monotonic() - 1.0), 20)
+    time.sleep(2.0)
+    log(f"scanning: 640x480 rgb8 at 30 Hz, {args.load_s:.0f} s")
+    phases["scanning"] = measure("scanning", args.load_s, node.pid, probe, [head.pid, cam.pid])
+    if node.poll() is not None:
+        raise RuntimeError(f"the node exited: {log_of(launcher, 'node')[-3000:]}")
+    extras = {"social_faces_in_view_mean": round(sum(in_view) / max(len(in_view), 1), 2)}
+    return report(phases, trials, extras)
 
 
 def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]) -> dict[str, Any]:
@@ -876,12 +834,13 @@ def main() -> None:
     if args.helper == "camera":
         helper_camera(args.rate)
         return
-    # a timeout's SIGTERM unwinds like Ctrl-C, so that the master, the node and the
-    # helpers are always stopped
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     if args.quick:
         args.load_s, args.idle_joints_s, args.face_trials, args.sound_trials = 6.0, 4.0, 30, 16
-    out = run(args)
+    try:
+        out = run(args)
+    except Stopped as stop:
+        log(f"stopped by {stop}: every process it started is stopped")
+        sys.exit(stop.exit_code)
     print(json.dumps(out))
 
 

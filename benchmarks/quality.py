@@ -8,7 +8,9 @@ simulator (``attention-sim --scenario ... --seed N``), asks for the mode through
 ``/overtAttention/set_mode``, and records the simulator's ground truth (10 Hz),
 ``/joint_states`` (50 Hz) and ``/overtAttention/mode``. Each run is measured under an
 exclusive lock on ``/tmp/attention-bench.lock`` (other benchmarks on this machine take
-it too), held from the node's start to the end of the recording.
+it too), held from the node's start to the end of the recording. Every process it
+starts is stopped when it ends, fails, or gets SIGTERM, SIGINT or SIGHUP (a ``timeout``,
+Ctrl-C, a closed terminal: ``ros_adapter.launcher``); it prints its master's URI early.
 
 Runs (seeds 1..N each):
 
@@ -21,7 +23,7 @@ Runs (seeds 1..N each):
 - ``seek_none``: scenarios/nobody.yaml: nobody there, the failure must be reported;
 - ``location``: scenarios/nobody.yaml, four points (one behind the robot).
 
-The metrics and their definitions are in ``benchmarks/attention_bt.metrics.quality.py`` and
+The metrics and their definitions are in ``attention_bt/metrics/`` and
 ``docs/metrics.md``. Prints a table (each metric against its target, by how much it
 misses), writes plots to ``--out`` (default docs/img; build/quality-img for a
 ``--quick`` or ``--only`` run), then ONE JSON object as the
@@ -39,7 +41,6 @@ import gzip
 import json
 import math
 import os
-import signal
 import subprocess
 import sys
 import tempfile
@@ -48,21 +49,21 @@ import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
-REPO = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
-SCENARIOS = REPO / "scenarios"
-LOCK = "/tmp/attention-bench.lock"
-sys.path.insert(0, str(REPO))
-
-from attention_bt.metrics import (  # noqa: E402
+from attention_bt.metrics import (
     Summary,
     Trace,
     format_table,
     summarise,
     truth_offset,
 )
+from ros_adapter.launcher import Launcher, Stopped, wait_for
+
+REPO = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+SCENARIOS = REPO / "scenarios"
+LOCK = "/tmp/attention-bench.lock"
 
 LOCATION_POINTS: tuple[tuple[float, float, float], ...] = (
     (1.5, 1.0, 0.8),  # ahead-left, table height (the demo's point)
@@ -175,43 +176,6 @@ def bench_lock(enabled: bool) -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-class Launcher:
-    """Processes started against our master, each in its own group, logged to files."""
-
-    def __init__(self, env: dict[str, str], log_dir: Path) -> None:
-        self.env = env
-        self.log_dir = log_dir
-        self.procs: list[subprocess.Popen[bytes]] = []
-
-    def start(self, name: str, cmd: Sequence[str]) -> subprocess.Popen[bytes]:
-        log: IO[bytes] = open(self.log_dir / f"{name}.log", "ab")  # noqa: SIM115
-        proc = subprocess.Popen(
-            list(cmd),
-            env=self.env,
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL,
-            start_new_session=True,
-        )
-        log.close()
-        self.procs.append(proc)
-        return proc
-
-    def stop(self, proc: subprocess.Popen[bytes]) -> None:
-        for sig, wait in ((signal.SIGINT, 8.0), (signal.SIGKILL, 3.0)):
-            if proc.poll() is not None:
-                break
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, sig)
-            with contextlib.suppress(subprocess.TimeoutExpired):
-                proc.wait(wait)
-        self.procs = [p for p in self.procs if p is not proc]
-
-    def stop_all(self) -> None:
-        for proc in reversed(list(self.procs)):
-            self.stop(proc)
-
-
 # ----------------------------------------------------------------------------------
 # Recording
 # ----------------------------------------------------------------------------------
@@ -294,16 +258,16 @@ def set_mode(mode: str, point: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> 
     return sent
 
 
-def _wait(what: str, ok: Any, timeout: float, procs: Sequence[subprocess.Popen[bytes]]) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if ok():
-            return
+def _wait(what: str, ok: Any, timeout: float, procs: Sequence[subprocess.Popen[str]]) -> None:
+    """Wait for ``ok()``, but fail at once if one of ``procs`` exits meanwhile."""
+
+    def probe() -> bool:
         for p in procs:
             if p.poll() is not None:
                 raise RuntimeError(f"{what}: a process exited with {p.returncode} (see its log)")
-        time.sleep(0.05)
-    raise RuntimeError(f"timed out waiting for {what}")
+        return bool(ok())
+
+    wait_for(what, probe, timeout)
 
 
 def scripted(
@@ -336,15 +300,15 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
     with bench_lock(lock):
         rec.reset()
         node = launcher.start(
-            f"{run.name}-{seed}-node",
             [str(BIN / "attention-node"), "_platform:=simulator", *run.node_params],
+            log=f"{run.name}-{seed}-node",
         )
         sim = None
         try:
             _wait("the node's status", lambda: rec.latest_status() is not None, 30.0, [node])
             sim = launcher.start(
-                f"{run.name}-{seed}-sim",
                 [str(BIN / "attention-sim"), "--scenario", str(scenario), "--seed", str(seed)],
+                log=f"{run.name}-{seed}-sim",
             )
             _wait("the simulator's ground truth", rec.has_truth, 30.0, [node, sim])
             requests: list[tuple[float, str, tuple[float, float, float]]] = []
@@ -407,34 +371,32 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
 def record_all(
     runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: Path, tree: bool = False
 ) -> list[Trace]:
-    from tests.ros.harness import RosMaster
-
-    master = RosMaster()
-    master.start()
-    for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
-        os.environ[k] = master.env[k]
-    launcher = Launcher(master.env, log_dir)
+    """Every run on a master of our own; whatever ends it (the last run, an error,
+    SIGTERM, SIGINT or SIGHUP), the master, the node and the simulator are stopped."""
     traces: list[Trace] = []
-    try:
-        rec = Recorder(tree)
-        for seed in seeds:
-            for run in runs:
-                t0 = time.monotonic()
-                trace = measure(run, seed, rec, launcher, lock)
-                traces.append(trace)
-                print(
-                    f"# {trace.name}: {len(trace.truth)} truth, {len(trace.joints)} joint "
-                    f"samples, {time.monotonic() - t0:.0f} s",
-                    file=sys.stderr,
-                    flush=True,
-                )
-    finally:
-        launcher.stop_all()
-        with contextlib.suppress(Exception):
-            import rospy
+    with Launcher.private(log_dir) as launcher:
+        launcher.start_master()
+        print(f"# ROS master at {launcher.uri}", file=sys.stderr, flush=True)
+        for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
+            os.environ[k] = launcher.env[k]
+        try:
+            rec = Recorder(tree)
+            for seed in seeds:
+                for run in runs:
+                    t0 = time.monotonic()
+                    trace = measure(run, seed, rec, launcher, lock)
+                    traces.append(trace)
+                    print(
+                        f"# {trace.name}: {len(trace.truth)} truth, {len(trace.joints)} joint "
+                        f"samples, {time.monotonic() - t0:.0f} s",
+                        file=sys.stderr,
+                        flush=True,
+                    )
+        finally:
+            with contextlib.suppress(Exception):
+                import rospy
 
-            rospy.signal_shutdown("quality benchmark done")
-        master.stop()
+                rospy.signal_shutdown("quality benchmark done")
     return traces
 
 
@@ -450,7 +412,7 @@ def plots(traces: Sequence[Trace], summary: Summary, out: Path) -> list[Path]:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from attention_bt.metrics.quality import dense_view
+    from attention_bt.metrics import dense_view
 
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
@@ -536,7 +498,7 @@ def plots(traces: Sequence[Trace], summary: Summary, out: Path) -> list[Path]:
     written.append(path)
 
     # 3. dwell times on faces (three people) and scanning fixation durations
-    from attention_bt.metrics.quality import fixations
+    from attention_bt.metrics import fixations
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.2))
     dw = summary.details.get("dwells", [])
@@ -633,7 +595,11 @@ def main(argv: list[str] | None = None) -> int:
             runs = [replace(r, node_params=(*r.node_params, *args.node_param)) for r in runs]
         log_dir = Path(tempfile.mkdtemp(prefix="attention-quality-"))
         print(f"# logs in {log_dir}", file=sys.stderr)
-        traces = record_all(runs, seeds, not args.no_lock, log_dir, args.record_tree)
+        try:
+            traces = record_all(runs, seeds, not args.no_lock, log_dir, args.record_tree)
+        except Stopped as stop:
+            print(f"# stopped by {stop}: every process it started is stopped", file=sys.stderr)
+            return stop.exit_code
         if args.save_traces:
             args.save_traces.parent.mkdir(parents=True, exist_ok=True)
             with gzip.open(args.save_traces, "wt", encoding="utf-8") as fh:

@@ -64,7 +64,6 @@ import json
 import math
 import statistics
 import subprocess
-import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -74,19 +73,18 @@ from typing import Any
 import cv2
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-
-from attention_bt.model.config import AttentionConfig  # noqa: E402
-from attention_bt.model.geometry import HeadAngles  # noqa: E402
-from attention_bt.model.memory import AttentionMemory  # noqa: E402
-from attention_bt.model.saliency import (  # noqa: E402
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.memory import AttentionMemory
+from attention_bt.model.saliency import (
     SpectralResidual,
     Winner,
     scale_to_image,
     to_small_grey,
     winner_take_all,
 )
+
+ROOT = Path(__file__).resolve().parent.parent
 
 W, H = 640, 480
 WIDTH = 64

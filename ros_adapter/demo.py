@@ -13,7 +13,8 @@ against the simulator's ground truth:
 
 Live, the terminal shows the node's tree (as ``attention-watch`` does) under the
 narration. ``--headless`` prints only the narration and a summary; ``--duration S``
-fits all phases into about S seconds. Ctrl-C stops everything the demo started.
+fits all phases into about S seconds. Ctrl-C (or SIGTERM, or SIGHUP when the terminal
+closes) stops everything the demo started, and the demo exits with 130.
 """
 
 from __future__ import annotations
@@ -22,16 +23,14 @@ import argparse
 import json
 import math
 import os
-import signal
-import subprocess
 import sys
 import threading
 import time
-import xmlrpc.client
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from ros_adapter.launcher import Launcher
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
@@ -78,52 +77,6 @@ PHASES = (
     ),
     Phase("disabled", "nobody.yaml", 5.0, "Disabled: the head centres and stays still."),
 )
-
-
-def master_answers(uri: str) -> bool:
-    try:
-        reply: Any = xmlrpc.client.ServerProxy(uri).getPid("/attention_demo")
-    except OSError:
-        return False
-    return bool(reply[0] == 1)
-
-
-class Processes:
-    """Every process the demo started, each in its own group, stopped in reverse."""
-
-    def __init__(self, log_dir: Path) -> None:
-        self.log_dir = log_dir
-        self.procs: list[tuple[str, subprocess.Popen[bytes]]] = []
-
-    def start(self, name: str, cmd: Sequence[str]) -> subprocess.Popen[bytes]:
-        log = open(self.log_dir / f"{name}.log", "ab")  # noqa: SIM115 (kept open with the proc)
-        proc = subprocess.Popen(
-            list(cmd),
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL,
-            start_new_session=True,
-        )
-        self.procs.append((name, proc))
-        return proc
-
-    def stop(self, proc: subprocess.Popen[bytes], sig: int = signal.SIGINT) -> None:
-        for signum, wait in ((sig, 8.0), (signal.SIGKILL, 3.0)):
-            if proc.poll() is not None:
-                break
-            try:
-                os.killpg(proc.pid, signum)
-            except ProcessLookupError:
-                break
-            try:
-                proc.wait(wait)
-            except subprocess.TimeoutExpired:
-                continue
-        self.procs = [(n, p) for n, p in self.procs if p is not proc]
-
-    def stop_all(self) -> None:
-        for name, proc in reversed(list(self.procs)):
-            self.stop(proc, signal.SIGTERM if name == "master" else signal.SIGINT)
 
 
 @dataclass
@@ -210,9 +163,8 @@ class Demo:
 
     # -- phases --------------------------------------------------------------------
 
-    def run_phase(self, phase: Phase, seconds: float, procs: Processes) -> None:
+    def run_phase(self, phase: Phase, seconds: float, procs: Launcher) -> None:
         sim = procs.start(
-            f"sim-{phase.mode}",
             [
                 str(BIN / "attention-sim"),
                 "--scenario",
@@ -220,6 +172,7 @@ class Demo:
                 "--seed",
                 str(self.args.seed),
             ],
+            log=f"sim-{phase.mode}",
         )
         self._wait_truth(phase.scenario)
         self.say(f"--- {phase.mode}: {phase.story}")
@@ -365,54 +318,38 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("ROS_MASTER_URI", "http://127.0.0.1:11311/")
     os.environ.setdefault("ROS_IP", "127.0.0.1")
     log_dir = Path(os.environ.get("ROS_LOG_DIR", Path.home() / ".ros" / "log")) / "attention-demo"
-    log_dir.mkdir(parents=True, exist_ok=True)
-    procs = Processes(log_dir)
     demo = Demo(args)
-    stop = threading.Event()
-
-    def interrupt(*_: object) -> None:
-        stop.set()
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGINT, interrupt)
-    signal.signal(signal.SIGTERM, interrupt)
     code = 0
-    try:
-        uri = os.environ["ROS_MASTER_URI"]
-        if not master_answers(uri):
-            port = uri.rstrip("/").rsplit(":", 1)[-1]
-            procs.start("master", ["rosmaster", "--core", "-p", port])
-            deadline = time.monotonic() + 15
-            while not master_answers(uri):
-                if time.monotonic() > deadline:
-                    raise RuntimeError(f"could not start a ROS master at {uri}")
-                time.sleep(0.1)
-            demo.say(f"started a ROS master at {uri}")
-        else:
-            demo.say(f"using the ROS master at {uri}")
-        procs.start(
-            "node", [str(BIN / "attention-node"), "_platform:=simulator", "_seekingDwellTime:=0.8"]
-        )
-        demo.connect()
-        demo.say(f"logs in {log_dir}")
-        for phase in phases:
-            demo.run_phase(phase, max(3.0, phase.seconds * scale), procs)
-        demo.say("summary: " + "; ".join(demo.summary))
-    except KeyboardInterrupt:
-        demo.say("interrupted: stopping everything the demo started")
-        code = 130
-    except Exception as err:  # report, clean up, and exit non-zero
-        demo.say(f"demo failed: {err}")
-        code = 1
-    finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        procs.stop_all()
+    # The launcher stops everything the demo started on the way out of this block, and
+    # turns SIGTERM, SIGINT and SIGHUP into a KeyboardInterrupt (Stopped) here.
+    with Launcher(os.environ, log_dir) as procs:
         try:
-            import rospy
+            if procs.ensure_master():
+                demo.say(f"started a ROS master at {procs.uri}")
+            else:
+                demo.say(f"using the ROS master at {procs.uri}")
+            procs.start(
+                [str(BIN / "attention-node"), "_platform:=simulator", "_seekingDwellTime:=0.8"],
+                log="node",
+            )
+            demo.connect()
+            demo.say(f"logs in {log_dir}")
+            for phase in phases:
+                demo.run_phase(phase, max(3.0, phase.seconds * scale), procs)
+            demo.say("summary: " + "; ".join(demo.summary))
+        except KeyboardInterrupt:
+            demo.say("interrupted: stopping everything the demo started")
+            code = 130
+        except Exception as err:  # report, clean up, and exit non-zero
+            demo.say(f"demo failed: {err}")
+            code = 1
+        finally:
+            try:
+                import rospy
 
-            rospy.signal_shutdown("demo over")
-        except Exception:
-            pass
+                rospy.signal_shutdown("demo over")
+            except Exception:
+                pass
     if not args.headless:
         print("\n".join(demo.lines[-20:]))
     return code

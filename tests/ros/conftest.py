@@ -12,10 +12,11 @@ from .harness import RosMaster
 
 @pytest.fixture(scope="session")
 def ros_master() -> Iterator[RosMaster]:
-    master = RosMaster()
-    master.start()
-    yield master
-    master.stop()
+    """The session's master; every process started on it is stopped when the session
+    ends, or when SIGTERM, SIGINT or SIGHUP stops pytest."""
+    with RosMaster.private() as master:
+        master.start_master()
+        yield master
 
 
 @pytest.fixture(scope="session")
