@@ -14,7 +14,7 @@ from typing import Protocol
 
 from attention_bt.model.modes import ModeRequest
 from attention_bt.model.motion import HeadTrajectory
-from attention_bt.model.percepts import CameraFrame, FaceFrame, Stamped, VoiceReading
+from attention_bt.model.percepts import SensorSnapshot
 
 
 class MoveStatus(enum.Enum):
@@ -31,12 +31,15 @@ class Clock(Protocol):
 
 
 class HeadPort(Protocol):
-    def send(self, trajectory: HeadTrajectory) -> None:
-        """Start a head move; a move already under way is preempted."""
+    def send(self, trajectory: HeadTrajectory) -> int:
+        """Start a head move; a move already under way is preempted. Returns the move's
+        number (each send a new one)."""
         ...
 
-    def cancel(self) -> None:
-        """Stop the move under way, if any."""
+    def cancel(self, move: int | None = None) -> None:
+        """Stop the move under way, if any; with ``move``, only if that move is still
+        the one under way (a behaviour cancels its own move, never a newer one that
+        another behaviour sent in the same tick)."""
         ...
 
     def status(self) -> MoveStatus:
@@ -52,17 +55,6 @@ class BasePort(Protocol):
     def stop(self) -> None:
         """Stop any base motion."""
         ...
-
-
-@dataclass(frozen=True)
-class SensorSnapshot:
-    """The newest of each input, whatever its age (the tree judges staleness)."""
-
-    faces: FaceFrame | None = None
-    voice: VoiceReading | None = None
-    joints: Stamped | None = None
-    pose: Stamped | None = None
-    image: CameraFrame | None = None
 
 
 class SensorSource(Protocol):

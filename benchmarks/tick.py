@@ -35,7 +35,7 @@ import py_trees
 
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_pixel, in_image, wrap_angle
-from attention_bt.model.percepts import CameraFrame, Face, FaceFrame
+from attention_bt.model.percepts import Face
 from attention_bt.sim.fakes import FakeRobot
 from trees import create_attention_tree
 
@@ -92,7 +92,7 @@ class SocialScene(Scene):
             x, y = head_to_pixel(dyaw, pitch - head.pitch, self.camera)
             if in_image(x, y, self.camera):
                 faces.append(Face(index, x, y, depth, gaze, f"p{index}"))
-        self.robot.sensors.faces = FaceFrame(tuple(faces), self.robot.clock.now(), head)
+        self.robot.sensors.put_faces(tuple(faces))
 
 
 def photograph_panorama(camera: CameraSpec) -> npt.NDArray[np.uint8]:
@@ -102,7 +102,7 @@ def photograph_panorama(camera: CameraSpec) -> npt.NDArray[np.uint8]:
     sx = camera.width / math.degrees(camera.hfov)
     sy = camera.height / math.degrees(camera.vfov)
     width, height = int(160.0 * sx) + camera.width, int(90.0 * sy) + camera.height
-    photo = np.ascontiguousarray(data.coffee())  # 400 x 600 rgb8
+    photo = np.ascontiguousarray(data.coffee())  # type: ignore[no-untyped-call]  # 400 x 600 rgb8
     return np.asarray(cv2.resize(photo, (width, height), interpolation=cv2.INTER_LINEAR))
 
 
@@ -116,7 +116,6 @@ class ScanningScene(Scene):
         self.panorama = photograph_panorama(self.camera)
         self.sx = self.camera.width / math.degrees(self.camera.hfov)
         self.sy = self.camera.height / math.degrees(self.camera.vfov)
-        self.seq = 0
 
     def before_tick(self, tick: int) -> None:
         head = self.robot.head.position()
@@ -127,10 +126,8 @@ class ScanningScene(Scene):
         x0 = min(max(x0 + tick % 3, 0), pw - w)  # a little camera noise: never equal frames
         y0 = min(max(y0, 0), ph - h)
         frame = np.ascontiguousarray(self.panorama[y0 : y0 + h, x0 : x0 + w])
-        self.seq += 1
-        now = self.robot.clock.now()
-        self.robot.sensors.image = CameraFrame(frame, now, self.seq, head)
-        self.robot.sensors.faces = FaceFrame((), now, head)
+        self.robot.sensors.put_image(frame, captured=self.robot.clock.now())
+        self.robot.sensors.put_faces(())
 
 
 class SeekingScene(Scene):
@@ -143,7 +140,7 @@ class SeekingScene(Scene):
         self.status = status
 
     def before_tick(self, tick: int) -> None:
-        self.robot.sensors.faces = FaceFrame((), self.robot.clock.now(), self.robot.head.position())
+        self.robot.sensors.put_faces(())
         if getattr(self.status(), "value", None) == 3:
             self.request()
 

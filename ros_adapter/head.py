@@ -115,6 +115,7 @@ class ActionHeadPort:
         self._watcher: threading.Thread | None = None
         self.last_reason = "no move sent yet"
         self.goals_sent = 0
+        self._moves = 0
 
     # --- lifecycle -----------------------------------------------------------------
 
@@ -162,20 +163,24 @@ class ActionHeadPort:
 
     # --- HeadPort --------------------------------------------------------------------
 
-    def send(self, trajectory: HeadTrajectory) -> None:
-        """Send ``trajectory`` as a goal, preempting one under way. Never blocks."""
+    def send(self, trajectory: HeadTrajectory) -> int:
+        """Send ``trajectory`` as a goal, preempting one under way. Never blocks.
+
+        Returns the move's number, for :meth:`cancel`."""
         problems = trajectory_limit_problems(trajectory)
         if problems:
             rospy.logwarn(
                 "head trajectory outside the limits (clamped): %s", "; ".join(problems[:3])
             )
         with self._lock:
+            self._moves += 1
+            move = self._moves
             if self._client is None:
                 self._fail("head port not started")
-                return
+                return move
             if not self._available:
                 self._fail(f"head action server {self.action} not available")
-                return
+                return move
         goal = trajectory_to_goal(trajectory)
         try:
             # No transition callback: status() reads the handle. The goal under way,
@@ -184,7 +189,7 @@ class ActionHeadPort:
         except (rospy.ROSException, OSError) as err:
             with self._lock:
                 self._fail(f"sending the head goal failed: {err}")
-            return
+            return move
         target = trajectory.target
         with self._lock:
             self._goal, self._cancelled, self._failed = handle, False, False
@@ -193,6 +198,7 @@ class ActionHeadPort:
                 f"goal sent: yaw {target.yaw:+.3f}, pitch {target.pitch:+.3f} rad "
                 f"in {trajectory.duration:.2f} s ({len(trajectory.times)} points)"
             )
+        return move
 
     def _fail(self, reason: str) -> None:
         """Record a move that never reached the server; call with the lock held."""
@@ -200,9 +206,12 @@ class ActionHeadPort:
         self.last_reason = reason
         self._goal = None  # an older goal is not ours to track any more
 
-    def cancel(self) -> None:
-        """Cancel the goal under way, if any (publishes the cancel; never blocks)."""
+    def cancel(self, move: int | None = None) -> None:
+        """Cancel the goal under way, if any (publishes the cancel; never blocks); with
+        ``move``, only if that move is still the latest one sent."""
         with self._lock:
+            if move is not None and move != self._moves:
+                return
             if self._goal is None:
                 self._failed = False
                 return

@@ -73,10 +73,55 @@ class WallRate:
 
 
 def tick_rate(hz: float) -> Any:
-    """The tick loop's rate: :class:`WallRate`, or ``rospy.Rate`` under /use_sim_time."""
+    """The tick loop's rate: :class:`WallRate`, or ``rospy.Rate`` under /use_sim_time.
+
+    Simulated time ticks at the rate of ``/clock``; ``reset=True`` makes the rate start
+    again, instead of raising, when that clock jumps backwards (a simulator reset).
+    """
     import rospy
 
-    return WallRate(hz) if rospy.rostime.is_wallclock() else rospy.Rate(hz)
+    return WallRate(hz) if rospy.rostime.is_wallclock() else rospy.Rate(hz, reset=True)
+
+
+class ClockWatch:
+    """Notices the clock jumping backwards (a simulator reset under /use_sim_time).
+
+    Everything stamped before the jump is from the future afterwards: the node then
+    forgets its cached readings and restarts the running mode with a fresh request,
+    so no timer, fixation or stamp of the old timeline is used.
+    """
+
+    TOLERANCE_S = 0.001
+
+    def __init__(self) -> None:
+        self.last: float | None = None
+
+    def jumped_back(self, now: float) -> float | None:
+        """How far the clock went back since the last call (s), or None."""
+        last, self.last = self.last, now
+        if last is not None and now < last - self.TOLERANCE_S:
+            return last - now
+        return None
+
+
+class InputGaps:
+    """Says once when joint states stop being fresh (the head holds) and when they
+    return: the log a person on the robot reads, besides the tree's feedback."""
+
+    def __init__(self, timeout_s: float) -> None:
+        self.timeout_s = timeout_s
+        self.holding = False
+
+    def check(self, joint_age: float | None, ever: bool) -> str | None:
+        stale = ever and (joint_age is None or joint_age > self.timeout_s)
+        if stale and not self.holding:
+            self.holding = True
+            age = "never" if joint_age is None else f"{joint_age:.2f} s ago"
+            return f"no fresh /joint_states (last {age}): the head holds, nothing is planned"
+        if not stale and self.holding:
+            self.holding = False
+            return "joint states are back: the head moves again"
+        return None
 
 
 def load_settings(
@@ -152,14 +197,20 @@ class AttentionNode:
         from trees.render import snapshot
 
         rate = tick_rate(self.config.tick_rate_hz)
+        clock_watch = ClockWatch()
+        gaps = InputGaps(self.config.joint_state_timeout_s)
         started = time.monotonic()
         next_beat = started + HEARTBEAT_S
         next_snapshot = 0.0
         next_waiting = started
         ticks = 0
         while not rospy.is_shutdown() and not stop.is_set():
+            back = clock_watch.jumped_back(self.clock.now())
+            if back is not None:
+                self._restart_after_clock_jump(back)
             self.tree.tick()
             ticks += 1
+            self._report_gaps(gaps)
             status = self.root_status()
             if status is not None:
                 self.status_pub.publish(status)
@@ -179,15 +230,46 @@ class AttentionNode:
             except rospy.ROSInterruptException:
                 break
 
-    def root_status(self) -> Any:
+    def _restart_after_clock_jump(self, back: float) -> None:
+        """The clock went back: forget the old timeline's readings, restart the mode."""
+        import rospy
+
+        self.sensors.forget_all()
+        mode = self._blackboard("mode")
+        state = getattr(mode, "state", None)
+        if isinstance(state, str):
+            location = getattr(mode, "location", None) or (0.0, 0.0, 0.0)
+            self.inbox.put(state, *location)
+        rospy.logwarn(
+            "%s: the clock jumped back %.2f s (simulator reset?): readings forgotten, "
+            "%s restarted",
+            NODE_NAME,
+            back,
+            state or "no mode",
+        )
+
+    def _report_gaps(self, gaps: InputGaps) -> None:
+        import rospy
+
+        ages = self._blackboard("input_ages") or {}
+        joints_topic = self.topics.get("JointStates")
+        ever = self.sensors.first_arrivals().get(joints_topic) is not None
+        said = gaps.check(ages.get("joints"), ever)
+        if said is not None:
+            (rospy.logwarn if gaps.holding else rospy.loginfo)("%s: %s", NODE_NAME, said)
+
+    def _blackboard(self, name: str) -> Any:
         import py_trees
 
         from attention_bt.blackboard import DEFAULT_NAMESPACE, key
 
         try:
-            return py_trees.blackboard.Blackboard.get(key(DEFAULT_NAMESPACE, "status"))
+            return py_trees.blackboard.Blackboard.get(key(DEFAULT_NAMESPACE, name))
         except KeyError:
             return None
+
+    def root_status(self) -> Any:
+        return self._blackboard("status")
 
     def _report_waiting(self, wall: float, next_waiting: float) -> float:
         """Every 2 s, say which inputs are still awaited (the sensors log each arrival)."""

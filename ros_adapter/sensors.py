@@ -11,9 +11,11 @@ driver's types (``cssr_system/face_detection_msg_file`` or
 ``unit_tests/faceDetection``; ``std_msgs/Float32`` or ``Float64``), and a publisher of
 a wrong type is reported instead of being dropped silently by an md5 mismatch.
 
-Every stamp is the injected clock's time at arrival (``rospy.get_time`` on the robot).
-The head pose attached to faces, voice and images is the newest joint reading at
-their arrival, if it is within the staleness budget, else None (unknown).
+Arrival times are the injected clock's (``rospy.get_time`` on the robot). Each
+stimulus is dated back to its capture and given the head and base pose of that
+instant by :class:`attention_bt.model.capture.SensorCache`: a face message by
+``faceDetectionLatency`` (it has no header), a sound direction by
+``soundLocalizationLatency``, a camera frame by its ``header.stamp``.
 
 Problems with incoming data are logged per topic at most once per ``problem_period_s``
 (with a count of what was suppressed), never once per message.
@@ -33,10 +35,10 @@ from geometry_msgs.msg import Pose2D as Pose2DMsg
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Float32, Float64
 
+from attention_bt.model.capture import SensorCache
 from attention_bt.model.config import AttentionConfig, TopicMap
-from attention_bt.model.geometry import CameraSpec, HeadAngles
-from attention_bt.model.percepts import CameraFrame, FaceFrame, Stamped, VoiceReading
-from attention_bt.ports import SensorSnapshot
+from attention_bt.model.geometry import CameraSpec
+from attention_bt.model.percepts import SensorSnapshot
 
 from . import conversions
 
@@ -105,18 +107,14 @@ class RosSensorSource:
         problem_period_s: float = 5.0,
     ) -> None:
         self._camera: CameraSpec = config.camera_spec()
-        self._staleness = config.staleness_s
         self.topic_of: dict[str, str] = {key: topics.get(key) for key in INPUT_KEYS}
         self.topic_of[config.camera] = topics.get(config.camera)
         self._camera_key = config.camera
         self._clock = clock
-        self._lock = threading.Lock()
-        self._faces: FaceFrame | None = None
-        self._voice: VoiceReading | None = None
-        self._joints: Stamped | None = None
-        self._pose: Stamped | None = None
-        self._image: CameraFrame | None = None
-        self._image_seq = 0
+        self._lock = threading.Lock()  # guards the arrival records
+        self._cache = SensorCache(
+            config.face_detection_latency_s, config.sound_localization_latency_s
+        )
         self._first: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
         self._last: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
         self._subscribers: list[Any] = []
@@ -157,14 +155,11 @@ class RosSensorSource:
     # --- SensorSource ----------------------------------------------------------------
 
     def snapshot(self) -> SensorSnapshot:
-        with self._lock:
-            return SensorSnapshot(
-                faces=self._faces,
-                voice=self._voice,
-                joints=self._joints,
-                pose=self._pose,
-                image=self._image,
-            )
+        return self._cache.snapshot()
+
+    def forget_all(self) -> None:
+        """Drop every cached reading and pose history (after the clock jumped back)."""
+        self._cache.forget()
 
     # --- start-up reporting ----------------------------------------------------------
 
@@ -200,13 +195,6 @@ class RosSensorSource:
     def _now(self) -> float:
         clock = self._clock or rospy.get_time
         return float(clock())
-
-    def _head_at(self, now: float) -> HeadAngles | None:
-        joints = self._joints
-        if joints is None or now - joints.stamp > self._staleness:
-            return None
-        value = joints.value
-        return value if isinstance(value, HeadAngles) else None
 
     def _arrived(self, topic: str, now: float) -> None:
         """Record an arrival; call with the lock held. Logs a first arrival."""
@@ -249,10 +237,10 @@ class RosSensorSource:
         now = self._now()
         with self._lock:
             self._arrived(topic, now)
-            if msg is None:
-                return
-            frame, problems = conversions.faces_from_msg(msg, self._camera, now, self._head_at(now))
-            self._faces = frame
+        if msg is None:
+            return
+        frame, problems = conversions.faces_from_msg(msg, self._camera, now, None)
+        self._cache.put_faces(frame.faces, now)
         self._problems.report(topic, problems)
 
     def _on_sound(self, raw: Any) -> None:
@@ -261,11 +249,11 @@ class RosSensorSource:
         now = self._now()
         with self._lock:
             self._arrived(topic, now)
-            if msg is None:
-                return
-            voice, problems = conversions.voice_from_msg(msg.data, now, self._head_at(now))
-            if voice is not None:
-                self._voice = voice
+        if msg is None:
+            return
+        voice, problems = conversions.voice_from_msg(msg.data, now, None)
+        if voice is not None:
+            self._cache.put_voice(voice.yaw, now)
         self._problems.report(topic, problems)
 
     def _on_joints(self, msg: Any) -> None:
@@ -274,9 +262,9 @@ class RosSensorSource:
         now = self._now()
         with self._lock:
             self._arrived(topic, now)
-            if head is not None:
-                self._joints = Stamped(head, now)
-        if head is None:
+        if head is not None:
+            self._cache.put_joints(head, now)
+        else:
             self._problems.report(topic, [conversions.joint_state_problem(msg)])
 
     def _on_pose(self, msg: Any) -> None:
@@ -285,9 +273,9 @@ class RosSensorSource:
         now = self._now()
         with self._lock:
             self._arrived(topic, now)
-            if pose is not None:
-                self._pose = Stamped(pose, now)
-        if pose is None:
+        if pose is not None:
+            self._cache.put_pose(pose, now)
+        else:
             self._problems.report(
                 topic, [f"pose ({msg.x}, {msg.y}, {msg.theta} deg) is not finite"]
             )
@@ -298,12 +286,20 @@ class RosSensorSource:
         now = self._now()
         with self._lock:
             self._arrived(topic, now)
-            if pixels is not None:
-                self._image_seq += 1
-                self._image = CameraFrame(pixels, now, self._image_seq, self._head_at(now))
+        if pixels is not None:
+            self._cache.put_image(pixels, now, _stamp_seconds(msg))
         size = conversions.image_size_problem(int(msg.width), int(msg.height), self._camera)
         if pixels is not None and size is not None:
             # A usable frame of another size: said once per size (the caller decides).
             self._problems.once(f"{topic} {msg.width}x{msg.height}", f"{topic}: {size}")
             problems = [p for p in problems if p != size]
         self._problems.report(topic, problems)
+
+
+def _stamp_seconds(msg: Any) -> float | None:
+    """The capture time in an image's header (seconds), None if it is unset or bad."""
+    try:
+        stamp = float(msg.header.stamp.to_sec())
+    except (AttributeError, TypeError, ValueError):
+        return None
+    return stamp if stamp > 0.0 else None

@@ -49,3 +49,20 @@ def test_a_missing_topic_file_is_named(tmp_path: Path) -> None:
     done = run_node("--config", str(config))
     assert done.returncode == 2
     assert "nowhere.dat" in done.stderr
+
+
+def test_a_private_parameter_out_of_range_stops_start_up_naming_the_range() -> None:
+    """A base faster than NAOqi's 2.0 rad/s used to start, then die at a realignment."""
+    done = run_node("_baseAngularVelocity:=8")
+    assert done.returncode == 2
+    assert "ROS parameter: key 'baseAngularVelocity' = '8'" in done.stderr
+    assert "[0.1, 2.0] rad/s" in done.stderr
+
+
+def test_a_file_value_out_of_range_stops_start_up_naming_the_range(tmp_path: Path) -> None:
+    config = tmp_path / "overtAttentionConfiguration.ini"
+    config.write_text("tickRate 20\npeakHeadVelocity 500\n")
+    done = run_node("--config", str(config))
+    assert done.returncode == 2
+    assert f"{config}: key 'peakHeadVelocity' = '500'" in done.stderr
+    assert "[10, 420] deg/s" in done.stderr

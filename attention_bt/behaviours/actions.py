@@ -16,7 +16,7 @@ from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.limits import PEPPER_HEAD, clamp_head
-from attention_bt.model.motion import minimum_jerk
+from attention_bt.model.motion import HeadTrajectory, minimum_jerk
 from attention_bt.model.realignment import plan_realignment
 from attention_bt.ports import MoveStatus
 
@@ -43,6 +43,13 @@ class LookAt(AttentionBehaviour):
     out. With ``realign``, an arrival beyond the realignment threshold turns the base
     while the head counter-rotates, and SUCCESS comes when that is done too. Cancels
     the move in ``terminate()`` when preempted.
+
+    A new trajectory starts where the head is commanded to be now: on the one under
+    way, if any (the controller's own plan, which the joints follow), else at the
+    joint reading (the head at rest). Without fresh joint states (``joints`` None:
+    /joint_states paused or stopped) nothing is planned from a position that may be
+    stale: the move under way is cancelled and the head holds, RUNNING and saying so,
+    until they return.
     """
 
     READS = ("goal", "joints")
@@ -61,6 +68,8 @@ class LookAt(AttentionBehaviour):
         self.fixed = target
         self.realign = realign
         self._sent: HeadAngles | None = None
+        self._move: int | None = None  # the number the head port gave our last move
+        self._trajectory: HeadTrajectory | None = None
         self._sent_at = 0.0
         self._deadline = 0.0
         self._realign_until: float | None = None
@@ -68,7 +77,34 @@ class LookAt(AttentionBehaviour):
 
     def initialise(self) -> None:
         self._sent = None
+        self._trajectory = None
         self._realign_until = None
+
+    def _commanded(self, joints: HeadAngles) -> HeadAngles:
+        """Where the head is commanded to be now: on the trajectory under way (while it
+        runs), else where the joints say it is."""
+        if self._trajectory is not None and self._sent is not None:
+            elapsed = self.now() - self._sent_at
+            if elapsed < self._trajectory.duration:
+                return self._trajectory.at(elapsed)
+        return joints
+
+    def _hold_without_joints(self) -> Status:
+        if self._sent is not None or self._realign_until is not None:
+            self.ports.head.cancel(self._move)
+            if self._realign_until is not None:
+                self.ports.base.stop()
+            self._sent = None
+            self._trajectory = None
+            self._realign_until = None
+            self.set("head_busy", False)
+            return self.says(
+                Status.RUNNING,
+                "no fresh /joint_states: move cancelled, the head holds until they return",
+            )
+        return self.says(
+            Status.RUNNING, "no fresh /joint_states: holding (nothing is planned from a stale pose)"
+        )
 
     def _goal(self) -> GazeGoal | None:
         if self.fixed is not None:
@@ -77,10 +113,12 @@ class LookAt(AttentionBehaviour):
         return goal
 
     def update(self) -> Status:
+        joints: HeadAngles | None = self.get("joints")
+        if joints is None:
+            return self._hold_without_joints()
         if self._realign_until is not None:
             return self._realigning()
         goal = self._goal()
-        joints: HeadAngles | None = self.get("joints")
         head = self.ports.head
         if goal is None:
             if self._sent is not None and head.status() is MoveStatus.ACTIVE:
@@ -93,14 +131,13 @@ class LookAt(AttentionBehaviour):
             return self.says(Status.FAILURE, f"refused a non-finite target from {goal.reason}")
         tolerance = self.config.arrival_tolerance
         if self._sent is None or _apart(target, self._sent) > tolerance:
-            if joints is None:
-                return self.says(Status.FAILURE, "no fresh /joint_states: cannot plan a move")
-            if _apart(joints, target) <= tolerance:
-                self._sent = None
+            start = self._commanded(joints)
+            if self._sent is None and _apart(joints, target) <= tolerance:
                 return self._arrived(joints, f"already at {describe(target)} ({goal.reason})")
-            trajectory = minimum_jerk(joints, target, self.config.peak_head_velocity)
-            head.send(trajectory)
+            trajectory = minimum_jerk(start, target, self.config.peak_head_velocity)
+            self._move = head.send(trajectory)
             self._sent = target
+            self._trajectory = trajectory
             self._sent_at = self.now()
             self._deadline = self._sent_at + trajectory.duration + self.config.head_move_timeout_s
             self.set("head_busy", True)
@@ -112,13 +149,10 @@ class LookAt(AttentionBehaviour):
         if state is MoveStatus.FAILED:
             self._finish()
             return self.says(Status.FAILURE, f"head move to {describe(target)} failed")
-        if state is MoveStatus.SUCCEEDED or (
-            joints is not None and _apart(joints, target) <= tolerance
-        ):
-            reached = joints if joints is not None else target
-            return self._arrived(reached, f"arrived at {describe(target)}: {goal.reason}")
+        if state is MoveStatus.SUCCEEDED or _apart(joints, target) <= tolerance:
+            return self._arrived(joints, f"arrived at {describe(target)}: {goal.reason}")
         if self.now() > self._deadline:
-            head.cancel()
+            head.cancel(self._move)
             self._finish()
             return self.says(Status.FAILURE, f"head did not reach {describe(target)} in time")
         return self.says(Status.RUNNING, f"moving to {describe(target)}: {goal.reason}")
@@ -134,7 +168,7 @@ class LookAt(AttentionBehaviour):
             )
             if plan is not None:
                 self.ports.base.rotate(plan.base_rotation)
-                self.ports.head.send(plan.head_trajectory)
+                self._move = self.ports.head.send(plan.head_trajectory)
                 self._realign_until = self.now() + plan.duration
                 self._realign_text = (
                     f"realigning: base turns {_deg(plan.base_rotation)} deg, head counter-rotates"
@@ -154,11 +188,12 @@ class LookAt(AttentionBehaviour):
 
     def _finish(self) -> None:
         self._sent = None
+        self._trajectory = None
         self.set("head_busy", False)
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and (self._sent is not None or self._realign_until):
-            self.ports.head.cancel()
+            self.ports.head.cancel(self._move)
             if self._realign_until is not None:
                 self.ports.base.stop()
             self._sent = None

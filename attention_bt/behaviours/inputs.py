@@ -17,23 +17,27 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.modes import ModeRejected, ModeRequest, validate
 
 
-def _age(now: float, stamp: float) -> float:
-    return max(0.0, now - stamp)
-
-
 class Inputs2BB(AttentionBehaviour):
     """Copies the newest sensor readings to the blackboard, fresh ones only.
 
-    Always SUCCESS; the feedback lists what is missing or stale.
+    A face, voice or image older than the staleness budget (by its capture time) is
+    None; so are joint angles older than ``jointStateTimeout`` (nothing plans a head
+    move from where the head was). A reading stamped in the future came from before a
+    clock jump backwards: not fresh either. The pose is kept whatever its age
+    (localisation may publish only when the robot moves). Always SUCCESS; the
+    feedback lists what is missing or stale.
     """
 
     EXCLUSIVE = ("tick", "now", "faces", "voice", "joints", "pose", "image", "input_ages")
+
+    FUTURE_S = 0.05  # a stamp this far ahead of the clock is from before a jump back
 
     def __init__(
         self, config: AttentionConfig, name: str = "Inputs2BB", namespace: str = DEFAULT_NAMESPACE
     ) -> None:
         super().__init__(name, namespace)
         self.budget = config.staleness_s
+        self.joint_budget = config.joint_state_timeout_s
         self._tick = 0
 
     def update(self) -> Status:
@@ -47,24 +51,29 @@ class Inputs2BB(AttentionBehaviour):
             "faces": _stamp(snap.faces),
             "voice": _stamp(snap.voice),
             "image": _stamp(snap.image),
-            "joints": snap.joints.stamp if snap.joints else None,
-            "pose": snap.pose.stamp if snap.pose else None,
+            "joints": _stamp(snap.joints),
+            "pose": _stamp(snap.pose),
         }
-        self.set("input_ages", {k: None if v is None else _age(now, v) for k, v in stamps.items()})
+        self.set("input_ages", {k: None if v is None else now - v for k, v in stamps.items()})
 
-        def fresh(name: str, stamp: float | None) -> bool:
+        def fresh(name: str, budget: float) -> bool:
+            stamp = stamps[name]
             if stamp is None:
                 missing.append(f"no {name}")
                 return False
-            if _age(now, stamp) > self.budget:
-                missing.append(f"{name} {_age(now, stamp):.1f} s old")
+            age = now - stamp
+            if age < -self.FUTURE_S:
+                missing.append(f"{name} from {-age:.1f} s in the future (the clock jumped back)")
+                return False
+            if age > budget:
+                missing.append(f"{name} {age:.1f} s old")
                 return False
             return True
 
-        self.set("faces", snap.faces if fresh("faces", _stamp(snap.faces)) else None)
-        self.set("voice", snap.voice if fresh("voice", _stamp(snap.voice)) else None)
-        self.set("image", snap.image if fresh("image", _stamp(snap.image)) else None)
-        joints = snap.joints.value if snap.joints and fresh("joints", snap.joints.stamp) else None
+        self.set("faces", snap.faces if fresh("faces", self.budget) else None)
+        self.set("voice", snap.voice if fresh("voice", self.budget) else None)
+        self.set("image", snap.image if fresh("image", self.budget) else None)
+        joints = snap.joints.value if snap.joints and fresh("joints", self.joint_budget) else None
         if snap.joints is None and "no joints" not in missing:
             missing.append("no joints")
         self.set("joints", joints)

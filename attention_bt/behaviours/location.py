@@ -18,7 +18,7 @@ from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D
-from attention_bt.model.kinematics import AimSolution, aim_at_point
+from attention_bt.model.kinematics import AimSolution, aim_at_point, aim_error
 from attention_bt.model.modes import ModeRequest
 
 
@@ -51,6 +51,11 @@ class BeginLocation(AttentionBehaviour):
         return self.says(Status.SUCCESS, "location: no aim yet")
 
 
+class Unaimable(str):
+    """Why no head pose can look at the point at all (it is inside the camera's own
+    sweep about the head pivot): location/3, not a wait."""
+
+
 def _aim(mode: ModeRequest | None, pose: Pose2D | None) -> AimSolution | str:
     if mode is None or mode.location is None:
         return "no location in the mode request"
@@ -60,14 +65,21 @@ def _aim(mode: ModeRequest | None, pose: Pose2D | None) -> AimSolution | str:
     try:
         return aim_at_point(x, y, z, pose)
     except ValueError as err:
-        return f"cannot aim at ({x:.2f}, {y:.2f}, {z:.2f}): {err}"
+        return Unaimable(f"location/3: cannot aim at ({x:.2f}, {y:.2f}, {z:.2f}): {err}")
+
+
+def residual_error(solution: AimSolution, pose: Pose2D, point: tuple[float, float, float]) -> float:
+    """How far (rad) the point stays from the optical axis with the head at the
+    solution's angles: 0 for a reachable point, the clamp's cost for one too low or
+    too high (forward kinematics, independent of the inverse that planned it)."""
+    return aim_error(HeadAngles(solution.yaw, solution.pitch), pose, point)
 
 
 class PlanLocationAim(AttentionBehaviour):
     """Computes the head angles (and base turn) for the requested point.
 
-    Status location/1. FAILURE when there is no pose yet or the point cannot be aimed
-    at.
+    Status location/1 (location/3 for a point no head pose can look at). FAILURE when
+    there is no pose yet or the point cannot be aimed at.
     """
 
     READS = ("mode", "pose", "location_state")
@@ -85,6 +97,8 @@ class PlanLocationAim(AttentionBehaviour):
         if isinstance(solution, str):
             state.solution = None
             self.set("goal", None)
+            if isinstance(solution, Unaimable):
+                self.set("status", AttentionStatus("location", 3))
             return self.says(Status.FAILURE, solution)
         state.solution = solution
         self.set("goal", GazeGoal(HeadAngles(solution.yaw, solution.pitch), solution.reason))
@@ -92,8 +106,13 @@ class PlanLocationAim(AttentionBehaviour):
 
 
 class HoldLocation(AttentionBehaviour):
-    """Keeps looking at the point: RUNNING while the aim holds (status location/2);
-    SUCCESS when the robot has moved enough that the aim must be planned again.
+    """Keeps looking at the point: RUNNING while the aim holds; SUCCESS when the robot
+    has moved enough that the aim must be planned again.
+
+    Status location/2 when the head's pose puts the point within the arrival
+    tolerance of the optical axis; location/3 when the best pose the joints allow
+    leaves it further off (a point on the floor just ahead: pitch clamped), said with
+    how far, and logged once per request by the node.
     """
 
     READS = ("mode", "pose", "location_state")
@@ -120,6 +139,17 @@ class HoldLocation(AttentionBehaviour):
         if solution.base_rotation != 0.0 or moved > self.tolerance:
             return self.says(
                 Status.SUCCESS, f"robot moved: aim off by {math.degrees(moved):.1f} deg"
+            )
+        mode: ModeRequest = self.get("mode")
+        pose: Pose2D = self.get("pose")
+        assert mode.location is not None  # _aim answered a solution
+        off = residual_error(held, pose, mode.location)
+        if off > self.tolerance:
+            self.set("status", AttentionStatus("location", 3))
+            return self.says(
+                Status.RUNNING,
+                f"location/3: out of reach, the best pose leaves the point "
+                f"{math.degrees(off):.1f} deg off ({held.reason})",
             )
         self.set("status", AttentionStatus("location", 2))
         return self.says(Status.RUNNING, f"location/2: holding the point ({held.reason})")

@@ -19,7 +19,15 @@ from py_trees.common import Status
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, Diagnostics, GazeGoal
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_base, pixel_to_head_array
+from attention_bt.model.geometry import (
+    CameraSpec,
+    HeadAngles,
+    Pose2D,
+    head_to_base,
+    pixel_to_head_array,
+    rebase,
+    to_world,
+)
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.percepts import CameraFrame, FaceFrame, engaged_face
 from attention_bt.model.saliency import (
@@ -40,8 +48,16 @@ class ScanMap:
     saliency: npt.NDArray[np.float32]
     camera: CameraSpec  # the configured camera at this frame's image size
     head: HeadAngles  # joint angles when the image was taken
+    heading: float | None  # the base's world heading then (None: no localisation)
     frame: int  # frames processed so far (the memory's clock)
     seq: int  # the camera frame's sequence number
+    stamp: float  # when the image was taken
+
+    @property
+    def gaze(self) -> HeadAngles:
+        """The camera's world (odometry-frame) direction when the image was taken: the
+        frame in which scanning remembers places."""
+        return to_world(self.head, self.heading)
 
 
 class ScanState:
@@ -95,7 +111,7 @@ class UpdateSaliency(AttentionBehaviour):
     in :class:`SelectScanTarget`).
     """
 
-    READS = ("image", "faces", "joints", "scan_state")
+    READS = ("image", "faces", "scan_state")
     WRITES = ("scan_state",)
 
     def __init__(
@@ -119,9 +135,11 @@ class UpdateSaliency(AttentionBehaviour):
         latest = state.latest
         if latest is not None and latest.seq == image.seq:
             return self.says(Status.SUCCESS, f"frame {image.seq} already mapped")
-        head = image.head or self.get("joints")
+        head = image.head
         if head is None:
-            return self.says(Status.SUCCESS, "no joint angles for this frame: skipped")
+            return self.says(
+                Status.SUCCESS, f"frame {image.seq}: head pose at its capture unknown: skipped"
+            )
         try:
             small = self.saliency.small(image.pixels)
         except ValueError as err:
@@ -135,7 +153,9 @@ class UpdateSaliency(AttentionBehaviour):
             small = raise_faces(small, xy, (h, w), self.config.face_saliency_boost)
             n_faces = len(faces.faces)
         state.frames += 1
-        state.latest = ScanMap(small, camera, head, state.frames, image.seq)
+        state.latest = ScanMap(
+            small, camera, head, image.heading, state.frames, image.seq, image.stamp
+        )
         return self.says(Status.SUCCESS, f"frame {image.seq} mapped, {n_faces} faces raised")
 
 
@@ -146,7 +166,7 @@ class SelectScanTarget(AttentionBehaviour):
     (the original aborted there) or when everything in range is inhibited.
     """
 
-    READS = ("scan_state",)
+    READS = ("pose", "scan_state")
     WRITES = ("goal", "diagnostics", "scan_state")
 
     def __init__(
@@ -203,10 +223,15 @@ class SelectScanTarget(AttentionBehaviour):
         scan = self.state.latest
         if scan is None:
             return self.says(Status.FAILURE, "waiting for the first camera frame")
+        age = self.now() - scan.stamp
+        if age > self.config.staleness_s:
+            return self.says(
+                Status.FAILURE, f"the newest saliency map is {age:.1f} s old: waiting for a frame"
+            )
         habituated = self.state.memory.apply_to_map(
             scan.saliency,
             scan.camera,
-            scan.head,
+            scan.gaze,
             scan.frame,
             yaw_offset=self.config.x_offset_to_head_yaw,
             pitch_offset=self.config.y_offset_to_head_pitch,
@@ -224,13 +249,14 @@ class SelectScanTarget(AttentionBehaviour):
             self.config.x_offset_to_head_yaw,
             self.config.y_offset_to_head_pitch,
         )
-        target = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
-        self.state.memory.remember(target, scan.frame)
+        then = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
+        self.state.memory.remember(to_world(then, scan.heading), scan.frame)
+        target = rebase(then, scan.heading, self._heading())
         self.state.last_winner = (px.x, px.y)
         remembered = self.state.memory.mask_for_map(
             (h, w),
             scan.camera,
-            scan.head,
+            scan.gaze,
             scan.frame,
             yaw_offset=self.config.x_offset_to_head_yaw,
             pitch_offset=self.config.y_offset_to_head_pitch,
@@ -245,6 +271,10 @@ class SelectScanTarget(AttentionBehaviour):
         self.set("goal", GazeGoal(target, why))
         return self.says(Status.SUCCESS, why)
 
+    def _heading(self) -> float | None:
+        pose: Pose2D | None = self.get("pose")
+        return pose.theta if pose is not None else None
+
     def _in_range(self, angles: HeadAngles) -> HeadAngles:
         c = self.config
         yaw = min(max(angles.yaw, -c.scan_yaw_limit), c.scan_yaw_limit)
@@ -258,14 +288,15 @@ class SelectScanTarget(AttentionBehaviour):
             HeadAngles(y, (c.scan_pitch_min + c.scan_pitch_max) / 2)
             for y in (-c.scan_yaw_limit, 0.0, c.scan_yaw_limit)
         ]
-        scores = [self.state.memory.factor_at(o, scan.frame) for o in options]
+        heading = self._heading()
+        scores = [self.state.memory.factor_at(to_world(o, heading), scan.frame) for o in options]
         best = max(
             range(len(options)), key=lambda i: (scores[i], abs(options[i].yaw - scan.head.yaw))
         )
         if scores[best] <= 0.0:
             return self.says(Status.FAILURE, "everything in range is inhibited: waiting")
         target = options[best]
-        self.state.memory.remember(target, scan.frame)
+        self.state.memory.remember(to_world(target, heading), scan.frame)
         why = f"nothing salient in view: turning to yaw {math.degrees(target.yaw):+.0f} deg"
         self.set("goal", GazeGoal(target, why))
         return self.says(Status.SUCCESS, why)

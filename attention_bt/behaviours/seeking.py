@@ -3,7 +3,9 @@
 The search visits the head angles (default -40, 0, 40, 0 degrees) at each base
 heading, turning the base 90 degrees between headings, at most four times. Mutual gaze
 with a face within the engagement distance, at any moment (not only at the end of a
-dwell), ends the search: the head holds that pose and the status is seeking/2. A whole
+dwell), ends the search: the head turns back to those eyes (where the image that showed
+them saw them: the head has moved on since it was taken) and holds there, and the status
+is seeking/2 once it is there, when the robot really meets them. A whole
 circle without it ends at the start heading with seeking/3. Both outcomes hold until a
 new mode request arrives (which starts a new search); while searching the status is
 seeking/1.
@@ -17,8 +19,16 @@ from dataclasses import dataclass
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
-from attention_bt.blackboard import DEFAULT_NAMESPACE, FAILURE, SUCCESS, AttentionStatus
-from attention_bt.model.geometry import HeadAngles
+from attention_bt.blackboard import (
+    DEFAULT_NAMESPACE,
+    FAILURE,
+    SUCCESS,
+    AttentionStatus,
+    GazeGoal,
+)
+from attention_bt.model.config import AttentionConfig
+from attention_bt.model.geometry import HeadAngles, Pose2D, head_to_base, pixel_to_head, rebase
+from attention_bt.model.percepts import FaceFrame, engaged_face
 
 
 @dataclass
@@ -80,9 +90,7 @@ class HoldSearchOutcome(AttentionBehaviour):
 
     READS = ("seek_state",)
 
-    def __init__(
-        self, name: str = "Hold the outcome", namespace: str = DEFAULT_NAMESPACE
-    ) -> None:
+    def __init__(self, name: str = "Hold the outcome", namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name, namespace)
 
     def update(self) -> Status:
@@ -92,6 +100,42 @@ class HoldSearchOutcome(AttentionBehaviour):
         return self.says(
             Status.RUNNING, f"seeking/{state.outcome}: {state.summary(self.now())}; holding still"
         )
+
+
+class FaceTheGaze(AttentionBehaviour):
+    """Turns the goal to the eyes that met the robot's: the nearest face with mutual
+    gaze within the engagement distance, where its image saw it (the head has moved on
+    since that image was taken). FAILURE if there is none now."""
+
+    READS = ("faces", "pose")
+    WRITES = ("goal",)
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Face the gaze",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.camera = config.camera_spec()
+
+    def update(self) -> Status:
+        c = self.config
+        frame: FaceFrame | None = self.get("faces")
+        found = engaged_face(frame, c.engagement_distance_m, c.unknown_depth_m, mutual_gaze=True)
+        if frame is None or found is None or frame.head is None:
+            return self.says(Status.FAILURE, "no mutual gaze to turn to")
+        face, distance = found
+        dyaw, dpitch = pixel_to_head(
+            face.x, face.y, self.camera, c.x_offset_to_head_yaw, c.y_offset_to_head_pitch
+        )
+        pose: Pose2D | None = self.get("pose")
+        now_heading = pose.theta if pose is not None else None
+        where = rebase(head_to_base(dyaw, dpitch, frame.head), frame.heading, now_heading)
+        why = f"face {face.index} met the robot's eyes at {distance:.1f} m"
+        self.set("goal", GazeGoal(where, why))
+        return self.says(Status.SUCCESS, f"turning to {why}")
 
 
 class LatchSeekOutcome(AttentionBehaviour):

@@ -26,7 +26,14 @@ from py_trees.common import Status
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import HeadAngles, head_to_base, wrap_angle
+from attention_bt.model.geometry import (
+    HeadAngles,
+    Pose2D,
+    head_to_base,
+    rebase,
+    to_world,
+    wrap_angle,
+)
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
@@ -48,8 +55,12 @@ class Target:
 
 @dataclass
 class Fixation:
+    """Whom the robot stays with, until when, and where they are in the world (odometry
+    frame: base turns made meanwhile, by any mode, do not move them)."""
+
     target: Target
     until: float
+    world: HeadAngles
 
 
 class SocialState:
@@ -117,7 +128,7 @@ class ChooseSocialTarget(AttentionBehaviour):
     are gone.
     """
 
-    READS = ("faces", "voice", "joints", "tick", "social_state")
+    READS = ("faces", "voice", "joints", "pose", "tick", "social_state")
     WRITES = ("goal", "social_state")
 
     def __init__(
@@ -144,16 +155,28 @@ class ChooseSocialTarget(AttentionBehaviour):
     # -- candidates -----------------------------------------------------------------
 
     def _targets(self) -> tuple[list[Target], Target | None]:
-        """Face targets (and in case 1 an in-view voice among them); the voice target."""
+        """Face targets (and in case 1 an in-view voice among them); the voice target.
+
+        Every direction comes from the head (and base) pose of its own capture: the
+        faces from their image's, the voice from the moment it was heard, and is
+        given in the base frame of now (the base may have turned since).
+        """
         frame: FaceFrame | None = self.get("faces")
         voice: VoiceReading | None = self.get("voice")
         joints: HeadAngles | None = self.get("joints")
-        current = joints or HeadAngles(self.config.neutral_yaw, self.config.neutral_pitch)
+        pose: Pose2D | None = self.get("pose")
+        now_heading = pose.theta if pose is not None else None
+        pitch = (joints or HeadAngles(self.config.neutral_yaw, self.config.neutral_pitch)).pitch
+        heard: HeadAngles | None = None  # the voice's direction, base frame of now
+        if voice is not None and voice.head is not None:
+            then = HeadAngles(wrap_angle(voice.head.yaw + voice.yaw), pitch)
+            heard = rebase(then, voice.heading, now_heading)
         faces: list[Target] = []
-        use_faces = self.case != "voice only" and frame is not None
-        voice_in_map = voice.yaw if (voice is not None and self.case == "faces and voice") else None
-        if use_faces and frame is not None:
-            head = frame.head or current
+        if self.case != "voice only" and frame is not None and frame.head is not None:
+            voice_in_map = None  # the voice as the image saw it: relative to its head
+            if self.case == "faces and voice" and heard is not None:
+                at_image = rebase(heard, now_heading, frame.heading)
+                voice_in_map = wrap_angle(at_image.yaw - frame.head.yaw)
             labels = {f.index: f.label for f in frame.faces}
             for cand in social_candidates(
                 frame.faces,
@@ -163,24 +186,22 @@ class ChooseSocialTarget(AttentionBehaviour):
                 self.config.x_offset_to_head_yaw,
                 self.config.y_offset_to_head_pitch,
             ):
-                faces.append(self._absolute(cand, head, current, labels.get(cand.index, "")))
+                if cand.kind == "voice" and heard is not None:
+                    faces.append(Target("voice", 0, "", heard, cand.why, cand.weight))
+                    continue
+                then = head_to_base(cand.yaw, cand.pitch, frame.head)
+                angles = rebase(then, frame.heading, now_heading)
+                label = labels.get(cand.index, "")
+                faces.append(Target("face", cand.index, label, angles, cand.why, cand.weight))
         voice_target = None
-        if voice is not None and self.case != "faces only":
-            head = voice.head or current
-            yaw = wrap_angle(head.yaw + voice.yaw)
-            deg = math.degrees(voice.yaw)
-            why = f"voice at {deg:+.0f} deg"
-            voice_target = Target("voice", 0, "", HeadAngles(yaw, current.pitch), why)
+        if voice is not None and heard is not None and self.case != "faces only":
+            why = f"voice at {math.degrees(voice.yaw):+.0f} deg"
+            voice_target = Target("voice", 0, "", heard, why)
         return faces, voice_target
 
-    def _absolute(
-        self, cand: Candidate, head: HeadAngles, current: HeadAngles, label: str
-    ) -> Target:
-        if cand.kind == "voice":
-            angles = HeadAngles(wrap_angle(head.yaw + cand.yaw), current.pitch)
-            return Target("voice", 0, "", angles, cand.why, cand.weight)
-        angles = head_to_base(cand.yaw, cand.pitch, head)
-        return Target("face", cand.index, label, angles, cand.why, cand.weight)
+    def _heading(self) -> float | None:
+        pose: Pose2D | None = self.get("pose")
+        return pose.theta if pose is not None else None
 
     # -- the decision ---------------------------------------------------------------
 
@@ -193,9 +214,13 @@ class ChooseSocialTarget(AttentionBehaviour):
         targets, voice = self._targets()
         faces = [t for t in targets if t.kind == "face"]
         if self.case != "voice only" and not faces:
-            return self.says(Status.FAILURE, "no usable face (outside the image or not finite)")
+            return self.says(
+                Status.FAILURE,
+                "no usable face (outside the image, not finite, or the head pose of its "
+                "image unknown)",
+            )
         if self.case != "faces only" and voice is None:
-            return self.says(Status.FAILURE, "the voice is gone")
+            return self.says(Status.FAILURE, "no usable voice (gone, or its head pose unknown)")
 
         if self.case == "voice only":
             assert voice is not None
@@ -232,7 +257,8 @@ class ChooseSocialTarget(AttentionBehaviour):
                 return None
         elif voice is not None and any(t.kind == "voice" for t in targets):
             # saliency: only a voice on the map (in view) competes; one outside is ignored
-            off = abs(wrap_angle(fixation.target.angles.yaw - voice.angles.yaw))
+            heard = to_world(voice.angles, self._heading())
+            off = abs(wrap_angle(fixation.world.yaw - heard.yaw))
             if off > self.config.voice_face_match:
                 return None  # a voice calls from elsewhere: choose again now
         match = self.config.habituation_radius * 2.0
@@ -243,7 +269,7 @@ class ChooseSocialTarget(AttentionBehaviour):
                 if target.label == fixation.target.label:
                     return target
                 continue
-            if _same_place(target.angles, fixation.target.angles, match):
+            if _same_place(to_world(target.angles, self._heading()), fixation.world, match):
                 return target
         return None
 
@@ -258,7 +284,8 @@ class ChooseSocialTarget(AttentionBehaviour):
     def _salient_choice(self, targets: list[Target], n_faces: int) -> tuple[Target, str]:
         frame = self.state.selections
         memory = self.state.memory
-        factors = [memory.factor_at(t.angles, frame) for t in targets]
+        heading = self._heading()
+        factors = [memory.factor_at(to_world(t.angles, heading), frame) for t in targets]
         cands = [
             Candidate(
                 "face" if t.kind == "face" else "voice",
@@ -290,12 +317,14 @@ class ChooseSocialTarget(AttentionBehaviour):
         return min(close, key=lambda f: abs(wrap_angle(f.angles.yaw - voice.angles.yaw)))
 
     def _commit(self, target: Target, why: str, now: float, keep: bool) -> Status:
+        world = to_world(target.angles, self._heading())
         if not keep:
-            self.state.memory.remember(target.angles, self.state.selections)
+            self.state.memory.remember(world, self.state.selections)
             self.state.selections += 1
-            self.state.fixation = Fixation(target, now + self.config.social_fixation_s)
+            self.state.fixation = Fixation(target, now + self.config.social_fixation_s, world)
         elif self.state.fixation is not None:
             self.state.fixation.target = target
+            self.state.fixation.world = world
         self.set("goal", GazeGoal(target.angles, why))
         return self.says(Status.SUCCESS, why)
 

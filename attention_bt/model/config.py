@@ -6,6 +6,12 @@ comment. Every key, its unit and its default is documented in
 text into typed values. A bad file, key or value raises :class:`ConfigError` naming the
 file, the key and the value, so start-up stops with a message a person can act on.
 
+Every number is checked against physics when it is parsed (:class:`Range`: a head angle
+within the joint's range, a velocity within the joint's or the base's limit, a fraction
+in [0, 1], a duration, rate or count positive and bounded), and the refusal names the
+allowed range; :func:`validate` makes the checks that involve two keys. So a
+configuration that parses is one the tick loop can run with.
+
 Angles are stored in radians inside the program; the file speaks degrees where the
 original did (``realignmentThreshold``) and says so for every new key.
 """
@@ -20,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from attention_bt.model.geometry import CameraSpec
+from attention_bt.model.limits import PEPPER_HEAD
 from attention_bt.model.modes import MODES
 
 CAMERA_NAMES = ("FrontCamera", "StereoCamera", "RealSenseCamera")
@@ -57,6 +64,9 @@ class AttentionConfig:
     initial_mode: str = "disabled"
     tick_rate_hz: float = 20.0
     staleness_s: float = 0.5
+    joint_state_timeout_s: float = 0.2  # an older joint reading does not plan a head move
+    face_detection_latency_s: float = 0.15  # image capture -> face message arrival
+    sound_localization_latency_s: float = 0.10  # sound -> localisation message arrival
     engagement_distance_m: float = 2.0
     peak_head_velocity: float = math.radians(200.0)  # rad/s
     base_topic_semantics: str = "moveto"
@@ -132,43 +142,111 @@ def _parse_bool(text: str) -> bool:
     raise ValueError("expected true or false")
 
 
-def _finite_float(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise ValueError("expected a finite number")
-    return value
+# Physical ranges in the file's units (degrees where the file speaks degrees), rounded
+# INWARDS to one decimal so that every value the message allows is really allowed.
+_YAW_MIN_DEG = math.ceil(math.degrees(PEPPER_HEAD.yaw_min) * 10.0) / 10.0  # -119.5
+_YAW_MAX_DEG = math.floor(math.degrees(PEPPER_HEAD.yaw_max) * 10.0) / 10.0  # +119.5
+_PITCH_MIN_DEG = math.ceil(math.degrees(PEPPER_HEAD.pitch_min) * 10.0) / 10.0  # -40.5 (up)
+_PITCH_MAX_DEG = math.floor(math.degrees(PEPPER_HEAD.pitch_max) * 10.0) / 10.0  # +36.5 (down)
+_HEAD_VELOCITY_DEG = math.floor(
+    math.degrees(min(PEPPER_HEAD.yaw_velocity, PEPPER_HEAD.pitch_velocity))
+)  # 420 deg/s: HeadYaw's 7.34 rad/s, the slower head joint
+BASE_MAX_ANGULAR_VELOCITY = 2.0
+"""rad/s: NAOqi's maximum base turn rate (MaxVelTheta), well below HeadYaw's 7.34 rad/s,
+so the head can always counter-rotate the base during a realignment."""
+
+_HEAD_YAW = f"HeadYaw's range {PEPPER_HEAD.yaw_min:+.4f} ... {PEPPER_HEAD.yaw_max:+.4f} rad"
+_HEAD_PITCH = f"HeadPitch's range {PEPPER_HEAD.pitch_min:+.4f} ... {PEPPER_HEAD.pitch_max:+.4f} rad"
 
 
-def _positive_float(text: str) -> float:
-    value = _finite_float(text)
-    if value <= 0.0:
-        raise ValueError("expected a number > 0")
-    return value
+@dataclass(frozen=True)
+class Range:
+    """The parser of a numeric key: a number in the file's unit, within its range.
+
+    ``low`` and ``high`` are in the file's unit; ``low`` is excluded when ``open_low``.
+    ``whole``: a whole number (frames, ticks, rotations). ``degrees``: the file speaks
+    degrees and the value is stored in radians. ``why`` says where the range comes from;
+    the refusal names the range, the unit and the why. The ranges are data
+    (:data:`RANGES`) so that documentation and tests can read them.
+    """
+
+    low: float
+    high: float
+    unit: str
+    why: str
+    open_low: bool = False
+    whole: bool = False
+    degrees: bool = False
+
+    @property
+    def interval(self) -> str:
+        """The range as written in the documentation, e.g. ``(0, 2.0]``."""
+        return f"{'(' if self.open_low else '['}{self.low}, {self.high}]"
+
+    @property
+    def expected(self) -> str:
+        kind = "a whole number" if self.whole else "a number"
+        unit = f" {self.unit}" if self.unit else ""
+        return f"expected {kind} in {self.interval}{unit} ({self.why})"
+
+    def contains(self, value: float) -> bool:
+        """True if ``value`` (file unit) is in the range; False for NaN."""
+        above = value > self.low if self.open_low else value >= self.low
+        return above and value <= self.high
+
+    def __call__(self, text: str) -> float:
+        try:
+            value: float = int(text) if self.whole else float(text)
+        except ValueError:
+            raise ValueError(self.expected) from None
+        if not self.contains(value):
+            raise ValueError(self.expected)
+        if not self.degrees:
+            return value
+        stored = math.radians(value)
+        if self.open_low and stored <= math.radians(self.low):  # 1e-320 deg is 0 rad
+            raise ValueError(f"{self.expected}; {text} deg rounds to {self.low} rad")
+        return stored
 
 
-def _non_negative_float(text: str) -> float:
-    value = _finite_float(text)
-    if value < 0.0:
-        raise ValueError("expected a number >= 0")
-    return value
+def _in_range(low: float, high: float, unit: str, why: str, *, open_low: bool = False) -> Range:
+    """A number in ``[low, high]`` (``(low, high]`` with ``open_low``), stored as is."""
+    return Range(low, high, unit, why, open_low=open_low)
 
 
-def _degrees(parse: Callable[[str], float]) -> Callable[[str], float]:
-    return lambda text: math.radians(parse(text))
+def _angle(low: float, high: float, why: str, *, open_low: bool = False) -> Range:
+    """An angle in degrees in the file, within ``[low, high]`` degrees; stored in radians."""
+    return Range(low, high, "deg", why, open_low=open_low, degrees=True)
 
 
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value <= 0:
-        raise ValueError("expected a whole number > 0")
-    return value
+def _count(low: int, high: int, unit: str, why: str) -> Range:
+    """A whole number in ``[low, high]``."""
+    return Range(low, high, unit, why, whole=True)
 
 
-def _non_negative_int(text: str) -> int:
-    value = int(text)
-    if value < 0:
-        raise ValueError("expected a whole number >= 0")
-    return value
+@dataclass(frozen=True)
+class AngleList:
+    """The parser of a list of angles (degrees, comma or space separated), each in
+    ``item``'s range, at least one and at most ``most`` of them; stored in radians."""
+
+    item: Range
+    most: int
+
+    @property
+    def expected(self) -> str:
+        return (
+            f"expected 1 to {self.most} angles, e.g. -40,0,40,0, each in "
+            f"{self.item.interval} {self.item.unit} ({self.item.why})"
+        )
+
+    def __call__(self, text: str) -> tuple[float, ...]:
+        parts = [p for p in text.replace(",", " ").split() if p]
+        if not 1 <= len(parts) <= self.most:
+            raise ValueError(self.expected)
+        try:
+            return tuple(self.item(p) for p in parts)
+        except ValueError:
+            raise ValueError(self.expected) from None
 
 
 def _one_of(choices: tuple[str, ...]) -> Callable[[str], str]:
@@ -180,86 +258,172 @@ def _one_of(choices: tuple[str, ...]) -> Callable[[str], str]:
     return parse
 
 
-def _fov(text: str) -> float:
-    value = _finite_float(text)
-    if not 1.0 <= value <= 179.0:
-        raise ValueError("expected a field of view in degrees between 1 and 179")
-    return math.radians(value)
-
-
-def _unit_interval(text: str) -> float:
-    value = _finite_float(text)
-    if not 0.0 <= value <= 1.0:
-        raise ValueError("expected a number between 0 and 1")
-    return value
-
-
-def _degree_list(text: str) -> tuple[float, ...]:
-    parts = [p for p in text.replace(",", " ").split() if p]
-    if not parts:
-        raise ValueError("expected a list of angles in degrees, e.g. -40,0,40,0")
-    return tuple(math.radians(_finite_float(p)) for p in parts)
-
-
 def _filename(text: str) -> str:
     if not text.strip():
         raise ValueError("expected a file name")
     return text.strip()
 
 
+_FOV = "a real lens: Pepper's cameras see 44 to 70 deg, a wide-angle lens up to 120"
+_DISTANCE = "beyond 10 m no face detector finds a face"
+_FRAMES = "under a minute at 20 frames/s"
+_HOLD = "a longer hold stalls the mode"
+
 # file key -> (dataclass field, parser). The order is the order of the documented file.
 KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
     "camera": ("camera", _one_of(CAMERA_NAMES)),
-    "realignmentThreshold": ("realignment_threshold", _degrees(_positive_float)),
-    "xOffsetToHeadYaw": ("x_offset_to_head_yaw", _degrees(_finite_float)),
-    "yOffsetToHeadPitch": ("y_offset_to_head_pitch", _degrees(_finite_float)),
+    "realignmentThreshold": (
+        "realignment_threshold",
+        _angle(0, _YAW_MAX_DEG, _HEAD_YAW, open_low=True),
+    ),
+    "xOffsetToHeadYaw": ("x_offset_to_head_yaw", _angle(-30, 30, "a calibration offset")),
+    "yOffsetToHeadPitch": ("y_offset_to_head_pitch", _angle(-30, 30, "a calibration offset")),
     "robotTopics": ("robot_topics", _filename),
     "simulatorTopics": ("simulator_topics", _filename),
     "socialAttentionMode": ("social_attention_mode", _one_of(SOCIAL_STRATEGIES)),
     "verboseMode": ("verbose_mode", _parse_bool),
     "platform": ("platform", _one_of(PLATFORMS)),
     "initialMode": ("initial_mode", _one_of(MODES)),
-    "tickRate": ("tick_rate_hz", _positive_float),
-    "stalenessBudget": ("staleness_s", _positive_float),
-    "engagementDistance": ("engagement_distance_m", _positive_float),
-    "peakHeadVelocity": ("peak_head_velocity", _degrees(_positive_float)),
+    "tickRate": (
+        "tick_rate_hz",
+        _in_range(1, 100, "Hz", "slower leaves the head unwatched for a second or more"),
+    ),
+    "stalenessBudget": (
+        "staleness_s",
+        _in_range(0, 5.0, "s", "data older than that is history", open_low=True),
+    ),
+    "jointStateTimeout": (
+        "joint_state_timeout_s",
+        _in_range(0, 5.0, "s", "and at most stalenessBudget", open_low=True),
+    ),
+    "faceDetectionLatency": (
+        "face_detection_latency_s",
+        _in_range(0, 1.0, "s", "a slower detector is stalled"),
+    ),
+    "soundLocalizationLatency": (
+        "sound_localization_latency_s",
+        _in_range(0, 1.0, "s", "a slower localiser is stalled"),
+    ),
+    "engagementDistance": (
+        "engagement_distance_m",
+        _in_range(0, 10.0, "m", _DISTANCE, open_low=True),
+    ),
+    "peakHeadVelocity": (
+        "peak_head_velocity",
+        Range(
+            10,
+            _HEAD_VELOCITY_DEG,
+            "deg/s",
+            f"HeadYaw's limit {PEPPER_HEAD.yaw_velocity} rad/s = "
+            f"{math.degrees(PEPPER_HEAD.yaw_velocity):.1f} deg/s, the slower head joint; "
+            "below 10 a 90 deg gaze shift takes 17 s",
+            degrees=True,
+        ),
+    ),
     "baseTopicSemantics": ("base_topic_semantics", _one_of(BASE_SEMANTICS)),
-    "baseAngularVelocity": ("base_angular_velocity", _positive_float),
-    "baseAngularAcceleration": ("base_angular_acceleration", _positive_float),
-    "imageWidth": ("image_width", _positive_int),
-    "imageHeight": ("image_height", _positive_int),
-    "frontCameraHorizontalFov": ("front_hfov", _fov),
-    "frontCameraVerticalFov": ("front_vfov", _fov),
-    "stereoCameraHorizontalFov": ("stereo_hfov", _fov),
-    "stereoCameraVerticalFov": ("stereo_vfov", _fov),
-    "realSenseCameraHorizontalFov": ("realsense_hfov", _fov),
-    "realSenseCameraVerticalFov": ("realsense_vfov", _fov),
-    "neutralHeadPitch": ("neutral_pitch", _degrees(_finite_float)),
-    "neutralHeadYaw": ("neutral_yaw", _degrees(_finite_float)),
-    "scanningYawLimit": ("scan_yaw_limit", _degrees(_positive_float)),
-    "scanningPitchMin": ("scan_pitch_min", _degrees(_finite_float)),
-    "scanningPitchMax": ("scan_pitch_max", _degrees(_finite_float)),
-    "habituationRate": ("habituation_rate", _unit_interval),
-    "habituationFrames": ("habituation_frames", _non_negative_int),
-    "inhibitionFrames": ("ior_frames", _non_negative_int),
-    "habituationRadius": ("habituation_radius", _degrees(_positive_float)),
-    "faceSaliencyBoost": ("face_saliency_boost", _non_negative_float),
-    "scanningFixationTime": ("scan_fixation_s", _positive_float),
-    "socialHabituationFrames": ("social_habituation_frames", _non_negative_int),
-    "socialHabituationFactor": ("social_habituation_factor", _unit_interval),
-    "randomVoiceEvery": ("random_voice_every", _positive_int),
-    "unknownFaceDepth": ("unknown_depth_m", _positive_float),
-    "socialEngagedDistance": ("social_engaged_distance_m", _positive_float),
-    "socialFixationTime": ("social_fixation_s", _positive_float),
-    "voiceFaceMatch": ("voice_face_match", _degrees(_positive_float)),
-    "seekingHeadAngles": ("seek_head_angles", _degree_list),
-    "seekingHeadPitch": ("seek_pitch", _degrees(_finite_float)),
-    "seekingDwellTime": ("seek_dwell_s", _positive_float),
-    "seekingRotations": ("seek_rotations", _non_negative_int),
-    "seekingRotationAngle": ("seek_rotation", _degrees(_positive_float)),
-    "arrivalTolerance": ("arrival_tolerance", _degrees(_positive_float)),
-    "headMoveTimeout": ("head_move_timeout_s", _positive_float),
+    "baseAngularVelocity": (
+        "base_angular_velocity",
+        _in_range(
+            0.1,
+            BASE_MAX_ANGULAR_VELOCITY,
+            "rad/s",
+            "NAOqi's maximum base turn rate; below 0.1 a quarter turn takes 16 s",
+        ),
+    ),
+    "baseAngularAcceleration": (
+        "base_angular_acceleration",
+        _in_range(0.1, 10.0, "rad/s^2", "NAOqi's default is 0.75; below 0.1 a turn crawls"),
+    ),
+    "imageWidth": (
+        "image_width",
+        _count(40, 2560, "px", "NAOqi's smallest to largest image, 40x30 to 2560x1920"),
+    ),
+    "imageHeight": (
+        "image_height",
+        _count(30, 1920, "px", "NAOqi's smallest to largest image, 40x30 to 2560x1920"),
+    ),
+    "frontCameraHorizontalFov": ("front_hfov", _angle(10, 120, _FOV)),
+    "frontCameraVerticalFov": ("front_vfov", _angle(10, 120, _FOV)),
+    "stereoCameraHorizontalFov": ("stereo_hfov", _angle(10, 120, _FOV)),
+    "stereoCameraVerticalFov": ("stereo_vfov", _angle(10, 120, _FOV)),
+    "realSenseCameraHorizontalFov": ("realsense_hfov", _angle(10, 120, _FOV)),
+    "realSenseCameraVerticalFov": ("realsense_vfov", _angle(10, 120, _FOV)),
+    "neutralHeadPitch": ("neutral_pitch", _angle(_PITCH_MIN_DEG, _PITCH_MAX_DEG, _HEAD_PITCH)),
+    "neutralHeadYaw": ("neutral_yaw", _angle(_YAW_MIN_DEG, _YAW_MAX_DEG, _HEAD_YAW)),
+    "scanningYawLimit": ("scan_yaw_limit", _angle(0, _YAW_MAX_DEG, _HEAD_YAW, open_low=True)),
+    "scanningPitchMin": ("scan_pitch_min", _angle(_PITCH_MIN_DEG, _PITCH_MAX_DEG, _HEAD_PITCH)),
+    "scanningPitchMax": ("scan_pitch_max", _angle(_PITCH_MIN_DEG, _PITCH_MAX_DEG, _HEAD_PITCH)),
+    "habituationRate": (
+        "habituation_rate",
+        _in_range(0, 1.0, "per frame", "of the normalised map"),
+    ),
+    "habituationFrames": ("habituation_frames", _count(0, 1000, "frames", _FRAMES)),
+    "inhibitionFrames": ("ior_frames", _count(0, 1000, "frames", _FRAMES)),
+    "habituationRadius": (
+        "habituation_radius",
+        _angle(0.1, 45, "at least a pixel of a VGA image, at most a place, not the view"),
+    ),
+    "faceSaliencyBoost": (
+        "face_saliency_boost",
+        _in_range(0, 1.0, "", "of the normalised map: 1 already makes a face win"),
+    ),
+    "scanningFixationTime": (
+        "scan_fixation_s",
+        _in_range(0, 10.0, "s", _HOLD, open_low=True),
+    ),
+    "socialHabituationFrames": ("social_habituation_frames", _count(0, 1000, "frames", _FRAMES)),
+    "socialHabituationFactor": (
+        "social_habituation_factor",
+        _in_range(0, 1.0, "", "a multiplier: 1 habituates nothing"),
+    ),
+    "randomVoiceEvery": (
+        "random_voice_every",
+        _count(1, 1000, "ticks", "under a minute at 20 Hz"),
+    ),
+    "unknownFaceDepth": (
+        "unknown_depth_m",
+        _in_range(0.3, 10.0, "m", "nearer, a face does not fit in the image; " + _DISTANCE),
+    ),
+    "socialEngagedDistance": (
+        "social_engaged_distance_m",
+        _in_range(0, 10.0, "m", _DISTANCE, open_low=True),
+    ),
+    "socialFixationTime": (
+        "social_fixation_s",
+        _in_range(0, 10.0, "s", _HOLD, open_low=True),
+    ),
+    "voiceFaceMatch": (
+        "voice_face_match",
+        _angle(0, 90, "sound localisation is good to about 20 deg", open_low=True),
+    ),
+    "seekingHeadAngles": (
+        "seek_head_angles",
+        AngleList(_angle(_YAW_MIN_DEG, _YAW_MAX_DEG, _HEAD_YAW), 16),
+    ),
+    "seekingHeadPitch": ("seek_pitch", _angle(_PITCH_MIN_DEG, _PITCH_MAX_DEG, _HEAD_PITCH)),
+    "seekingDwellTime": ("seek_dwell_s", _in_range(0, 10.0, "s", _HOLD, open_low=True)),
+    "seekingRotations": (
+        "seek_rotations",
+        _count(0, 8, "rotations", "and at most 360 deg in all"),
+    ),
+    "seekingRotationAngle": (
+        "seek_rotation",
+        _angle(0, 180, "beyond 180 the other way round is shorter", open_low=True),
+    ),
+    "arrivalTolerance": (
+        "arrival_tolerance",
+        _angle(0, 10, "a gaze further off is not on its target", open_low=True),
+    ),
+    "headMoveTimeout": (
+        "head_move_timeout_s",
+        _in_range(0, 10.0, "s", "longer leaves a stuck head unnoticed", open_low=True),
+    ),
 }
+
+RANGES: dict[str, Range] = {
+    key: parse for key, (_, parse) in KEYS.items() if isinstance(parse, Range)
+}
+"""The range of every numeric key (file key -> :class:`Range`), in the file's units."""
 
 
 def parse_key_values(text: str, source: str) -> dict[str, str]:
@@ -308,13 +472,32 @@ def _to_text(value: object) -> str:
 
 
 def validate(config: AttentionConfig, source: str) -> None:
-    """Cross-key checks that no single parser can make."""
+    """Cross-key checks that no single parser can make (each key's own range is checked
+    by its parser)."""
     if config.scan_pitch_min > config.scan_pitch_max:
         raise ConfigError(
             source,
             "scanningPitchMin",
-            math.degrees(config.scan_pitch_min),
-            "must not exceed scanningPitchMax",
+            f"{math.degrees(config.scan_pitch_min):g}",
+            f"must not exceed scanningPitchMax ({math.degrees(config.scan_pitch_max):g} deg)",
+        )
+    if config.joint_state_timeout_s > config.staleness_s:
+        raise ConfigError(
+            source,
+            "jointStateTimeout",
+            f"{config.joint_state_timeout_s:g}",
+            f"expected a number in (0, stalenessBudget] s, stalenessBudget is "
+            f"{config.staleness_s:g} s (a reading the inputs drop as stale cannot be fresh)",
+        )
+    turned = config.seek_rotations * math.degrees(config.seek_rotation)
+    if turned > 360.0 + 1e-6:
+        raise ConfigError(
+            source,
+            "seekingRotationAngle",
+            f"{math.degrees(config.seek_rotation):g}",
+            f"seekingRotations x seekingRotationAngle = {config.seek_rotations} x "
+            f"{math.degrees(config.seek_rotation):g} = {turned:g} deg: expected at most "
+            "360 deg (one full turn; more only looks where the search has looked)",
         )
 
 

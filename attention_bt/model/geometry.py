@@ -284,6 +284,30 @@ def base_to_head(abs: HeadAngles, head: HeadAngles) -> tuple[float, float]:
     return wrap_angle(abs.yaw - head.yaw), abs.pitch - head.pitch
 
 
+def rebase(
+    direction: HeadAngles, heading_then: float | None, heading_now: float | None
+) -> HeadAngles:
+    """A base-frame direction found when the base faced ``heading_then`` (world yaw,
+    rad), in the base frame of now (the base faces ``heading_now``).
+
+    The world stays put while the base turns, so the direction turns the other way.
+    Either heading unknown (no localisation): unchanged.
+    """
+    if heading_then is None or heading_now is None:
+        return direction
+    return HeadAngles(wrap_angle(direction.yaw + heading_then - heading_now), direction.pitch)
+
+
+def to_world(direction: HeadAngles, heading: float | None) -> HeadAngles:
+    """A base-frame direction as a world (odometry-frame) direction, the base facing
+    ``heading``; unknown heading (no localisation): the base frame is taken as the world."""
+    return (
+        direction
+        if heading is None
+        else HeadAngles(wrap_angle(direction.yaw + heading), direction.pitch)
+    )
+
+
 def base_to_world_yaw(yaw: float, pose: Pose2D) -> float:
     """World yaw (CCW from world x) of a base-frame yaw, wrapped into (-pi, pi]."""
     return wrap_angle(yaw + pose.theta)

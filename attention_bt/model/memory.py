@@ -25,9 +25,10 @@ radians) of its own. Where several cover one place, blocking wins, otherwise the
 strongest habituation counts (largest subtraction, smallest factor): remembering the
 same place every frame does not compound.
 
-The memory lives in the base frame: if the base turns, the world turns with respect to
-it, so a caller that rotates the base should :meth:`AttentionMemory.forget_all` (or
-accept that the memory is off by the rotation).
+The memory holds whatever frame its caller stores directions in; the behaviours
+store world (odometry-frame) directions and project them with the head's world
+direction at image time (joint angles plus the base heading), so a base turn, made by
+any mode, leaves remembered places where they are in the room.
 """
 
 from __future__ import annotations

@@ -30,13 +30,20 @@ class Face:
     label: str
 
 
+# Every stimulus carries its capture instant (``stamp``, clock seconds), the head's
+# joint angles and the base's world heading at that instant (None: unknown), and when
+# it arrived (``received``; None: at ``stamp``). See :mod:`attention_bt.model.capture`.
+
+
 @dataclass(frozen=True)
 class FaceFrame:
-    """The faces of one detector message, and the head pose when its image was taken."""
+    """The faces of one detector message, and the pose when its image was taken."""
 
     faces: tuple[Face, ...]
-    stamp: float  # seconds, clock time of arrival
+    stamp: float  # seconds, clock time of the image (capture)
     head: HeadAngles | None = None  # joint angles at image time (None: unknown)
+    heading: float | None = None  # base heading in the world at image time (rad)
+    received: float | None = None  # when the message arrived
 
 
 @dataclass(frozen=True)
@@ -44,18 +51,22 @@ class VoiceReading:
     """Direction of arrival of speech, head-relative yaw in radians (positive left)."""
 
     yaw: float
-    stamp: float
+    stamp: float  # when it was heard (capture)
     head: HeadAngles | None = None  # joint angles when it was heard
+    heading: float | None = None
+    received: float | None = None
 
 
 @dataclass(frozen=True)
 class CameraFrame:
-    """One camera image (H x W x 3 rgb8 or H x W mono8) and the head pose at its time."""
+    """One camera image (H x W x 3 rgb8 or H x W mono8) and the pose at its time."""
 
     pixels: npt.NDArray[np.uint8]
-    stamp: float
+    stamp: float  # capture time (the image header's stamp)
     seq: int
     head: HeadAngles | None = None
+    heading: float | None = None
+    received: float | None = None
 
 
 @dataclass(frozen=True)
@@ -64,6 +75,17 @@ class Stamped:
 
     value: HeadAngles | Pose2D
     stamp: float
+
+
+@dataclass(frozen=True)
+class SensorSnapshot:
+    """The newest of each input, whatever its age (the tree judges staleness)."""
+
+    faces: FaceFrame | None = None
+    voice: VoiceReading | None = None
+    joints: Stamped | None = None
+    pose: Stamped | None = None
+    image: CameraFrame | None = None
 
 
 def face_distance(face: Face, unknown_depth_m: float) -> tuple[float, bool]:

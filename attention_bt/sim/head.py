@@ -3,7 +3,9 @@
 What a FollowJointTrajectory action server does with a goal, without the middleware:
 validate it (joint names, finite values, increasing times, position limits), then
 follow it over its ``time_from_start`` — linear interpolation between points, starting
-from where the head is when the goal starts — with each joint rate-limited to its
+from where the head is commanded to be when the goal starts (the running goal's
+desired position when one preempts another, as ros_control's trajectory controller
+splices from its desired state; the joints when idle) — with each joint rate-limited to its
 velocity limit (:data:`attention_bt.model.limits.PEPPER_HEAD`: HeadYaw 7.34, HeadPitch 9.23
 rad/s). The model never leaves the joint ranges.
 
@@ -11,7 +13,7 @@ Ground truth the model keeps, for the simulator's log:
 
 - ``limit_violations``: goals refused because a position lies outside the range.
 - ``velocity_violations``: accepted goals that ask for more than a joint's velocity
-  limit (a segment's ``|dq|/dt``, the jump from the current position to the first
+  limit (a segment's ``|dq|/dt``, the jump from the commanded start to the first
   point included, or a declared point velocity). Such a goal still runs, rate-limited.
 - ``rate_limited_steps``: steps in which the rate limit held a joint back.
 - ``invalid_goals``: every refused goal (limits, joint names, shapes, times, NaN).
@@ -37,6 +39,12 @@ POSITION_TOLERANCE = 1e-6
 
 VELOCITY_TOLERANCE = 1e-3
 """Relative excess over a velocity limit tolerated before it counts as a violation."""
+
+FINISH_TOLERANCE = 5e-4
+"""Radians from a goal's last point at which a lagging joint (τ > 0) counts as there."""
+
+MAX_SUBSTEP_S = 0.005
+"""Longest sub-step (s) of the lag's integration inside one :meth:`HeadModel.step`."""
 
 
 @dataclass(frozen=True)
@@ -99,7 +107,11 @@ class HeadCounters:
 
 @dataclass
 class HeadModel:
-    """The head's joints, one goal at a time. Not thread-safe: the caller locks."""
+    """The head's joints, one goal at a time. Not thread-safe: the caller locks.
+
+    ``time_constant_s`` (s): the joints' first-order lag behind the trajectory
+    (0: none; see the module docstring).
+    """
 
     limits: JointLimits = PEPPER_HEAD
     yaw: float = 0.0
@@ -108,8 +120,12 @@ class HeadModel:
     pitch_velocity: float = 0.0
     counters: HeadCounters = field(default_factory=HeadCounters)
     _plan: _Plan | None = None
+    time_constant_s: float = 0.0
 
     def __post_init__(self) -> None:
+        tau = self.time_constant_s
+        if not (math.isfinite(tau) and tau >= 0.0):
+            raise ValueError(f"HeadModel: time_constant_s {tau!r} must be finite and >= 0")
         self.yaw = min(max(self.yaw, self.limits.yaw_min), self.limits.yaw_max)
         self.pitch = min(max(self.pitch, self.limits.pitch_min), self.limits.pitch_max)
 
@@ -138,7 +154,8 @@ class HeadModel:
             "HeadPitch": (lim.pitch_min, lim.pitch_max),
         }
         vmax = {"HeadYaw": lim.yaw_velocity, "HeadPitch": lim.pitch_velocity}
-        current = {"HeadYaw": self.yaw, "HeadPitch": self.pitch}
+        start = self.desired()  # where the new goal is spliced on
+        current = {"HeadYaw": start.yaw, "HeadPitch": start.pitch}
         previous_t = 0.0
         previous = [current[n] for n in names]
         too_fast: list[str] = []
@@ -202,9 +219,10 @@ class HeadModel:
         if check.velocity_violation:
             c.velocity_violations += 1
             c.last_violation = check.reason
+        start = self.desired()
         times = [0.0]
-        yaw = [self.yaw]
-        pitch = [self.pitch]
+        yaw = [start.yaw]
+        pitch = [start.pitch]
         names = goal.joint_names
         for point in goal.points:
             pos = dict(zip(names, point.positions, strict=True))
@@ -236,7 +254,8 @@ class HeadModel:
     def step(self, dt: float) -> bool:
         """Advance ``dt`` seconds; True if the running goal finished during this step.
 
-        A goal finishes when its time is over and both joints are at its last point.
+        A goal finishes when its time is over and both joints are at its last point
+        (within :data:`FINISH_TOLERANCE` when the joints lag).
         """
         if not (math.isfinite(dt) and dt >= 0.0):
             raise ValueError(f"HeadModel.step: dt {dt!r} must be finite and >= 0")
@@ -244,6 +263,8 @@ class HeadModel:
         if plan is None:
             self.yaw_velocity = self.pitch_velocity = 0.0
             return False
+        if self.time_constant_s > 0.0:
+            return self._step_lagged(plan, dt)
         plan.elapsed += dt
         want = self.desired()
         lim = self.limits
@@ -263,10 +284,55 @@ class HeadModel:
             and abs(self.yaw - end_yaw) <= POSITION_TOLERANCE
             and abs(self.pitch - end_pitch) <= POSITION_TOLERANCE
         ):
-            self._plan = None
-            self.counters.succeeded += 1
-            self.yaw_velocity = self.pitch_velocity = 0.0
-            return True
+            return self._finished()
+        return False
+
+    def _finished(self) -> bool:
+        self._plan = None
+        self.counters.succeeded += 1
+        self.yaw_velocity = self.pitch_velocity = 0.0
+        return True
+
+    def _step_lagged(self, plan: _Plan, dt: float) -> bool:
+        """One step of the first-order lag (τ > 0), in sub-steps; see :meth:`step`."""
+        lim = self.limits
+        tau = self.time_constant_s
+        yaw0, pitch0 = self.yaw, self.pitch
+        if dt > 0.0:
+            n = max(1, math.ceil(dt / MAX_SUBSTEP_S - 1e-9))
+            h = dt / n
+            decay = math.exp(-h / tau)
+            held = False
+            before = self.desired()
+            for _ in range(n):
+                plan.elapsed += h
+                after = self.desired()
+                yaw, held_yaw = _lagged(
+                    self.yaw, before.yaw, after.yaw, h, tau, decay, lim.yaw_velocity * h
+                )
+                pitch, held_pitch = _lagged(
+                    self.pitch, before.pitch, after.pitch, h, tau, decay, lim.pitch_velocity * h
+                )
+                self.yaw = min(max(yaw, lim.yaw_min), lim.yaw_max)
+                self.pitch = min(max(pitch, lim.pitch_min), lim.pitch_max)
+                held = held or held_yaw or held_pitch
+                before = after
+            if held:
+                self.counters.rate_limited_steps += 1
+        end_yaw, end_pitch = plan.yaw[-1], plan.pitch[-1]
+        if (
+            plan.elapsed >= plan.times[-1]
+            and abs(self.yaw - end_yaw) <= FINISH_TOLERANCE
+            and abs(self.pitch - end_pitch) <= FINISH_TOLERANCE
+            # the last nudge onto the point must keep within the velocity limits
+            and abs(end_yaw - yaw0) <= lim.yaw_velocity * dt
+            and abs(end_pitch - pitch0) <= lim.pitch_velocity * dt
+        ):
+            self.yaw, self.pitch = end_yaw, end_pitch
+            return self._finished()
+        if dt > 0.0:
+            self.yaw_velocity = (self.yaw - yaw0) / dt
+            self.pitch_velocity = (self.pitch - pitch0) / dt
         return False
 
 
@@ -289,6 +355,17 @@ def _approach(current: float, target: float, max_step: float) -> tuple[float, bo
     if abs(delta) <= max_step + 1e-12:
         return target, False
     return current + math.copysign(max_step, delta), True
+
+
+def _lagged(
+    q0: float, d0: float, d1: float, h: float, tau: float, decay: float, max_step: float
+) -> tuple[float, bool]:
+    """A first-order lag (time constant ``tau``) from ``q0`` over ``h`` seconds while the
+    desired position moves linearly from ``d0`` to ``d1``, exactly; then at most
+    ``max_step`` from ``q0`` (True if that held it back)."""
+    v = (d1 - d0) / h
+    target = d1 - v * tau + (q0 - d0 + v * tau) * decay
+    return _approach(q0, target, max_step)
 
 
 def goal_from_trajectory(trajectory: HeadTrajectory) -> TrajectoryGoal:

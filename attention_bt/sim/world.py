@@ -14,7 +14,7 @@ Scenario file (YAML), every key with its unit and default::
 
     name: one_person            # text, default: the file's stem
     description: ...            # text, default ""
-    seed: 1                     # int, seeds the sound noise; default 0
+    seed: 1                     # int, seeds the sound noise and the realism; default 0
     repeat: 20                  # s; the whole script repeats with this period; default: never
     robot:                      # initial state; every key optional
       x: 0.0                    # m, default 0
@@ -33,6 +33,27 @@ Scenario file (YAML), every key with its unit and default::
         speaks: [[2, 5]]        # s, intervals of speech, default none
         appear: 0               # s, default 0
         leave: 30               # s, default: never
+    realism:                    # the robot's imperfections, every key optional
+      face_latency_s: 0.15      # s, capture -> face message published; default 0.15
+      face_jitter_s: 0.03       # s, std dev of a normal extra delay per face message
+                                # (total never negative, order kept); default 0.03
+      face_miss_rate: 0.10      # fraction (0 to < 1) of face messages dropped; default 0.1
+      false_positive_rate: 0.02 # fraction (0 to 1) of published face messages with one
+                                # spurious face (new label, no mutual gaze); default 0.02
+      label_change_s: 20.0      # s, mean time between changes of a tracked person's
+                                # label to a new one; 0 = never; default 20
+      sound_latency_s: 0.10     # s, capture -> sound direction published; default 0.1
+      head_time_constant_s: 0.04  # s, first-order lag of each head joint behind its
+                                # trajectory; 0 = follows it exactly; default 0.04
+      frame_latency_s: 0.03     # s, capture (= header.stamp) -> frame published; 0.03
+      joint_state_pauses: false # 0.3 s pauses of /joint_states about every 15 s, from
+                                # the seed; default false
+
+``realism:`` absent (or ``realism: robot``) gives the defaults above, the robot;
+``realism: ideal`` switches every effect off (instant, exact sensors and a head that
+follows its trajectory exactly); a mapping sets the keys it names and keeps the other
+defaults; 0 or false switches one effect off. ``attention-sim --ideal`` switches them
+all off whatever the file says. The effects: :mod:`attention_bt.sim.realism`.
 
 A bad file raises :class:`ScenarioError` naming the file, the field and the reason.
 """
@@ -58,6 +79,7 @@ from attention_bt.model.geometry import (
     wrap_angle,
 )
 from attention_bt.model.kinematics import PEPPER_TOP_CAMERA, HeadKinematics, camera_transform
+from attention_bt.sim.realism import Realism, RealismError, realism_from_value
 
 Interval = tuple[float, float]
 
@@ -76,7 +98,7 @@ MUTUAL_GAZE_DISTANCE_M = 3.0
 DEFAULT_FACE_HEIGHT_M = 1.6
 DEFAULT_HEAD_PITCH = -0.2  # rad, the original node's neutral pose
 
-_TOP_KEYS = ("name", "description", "seed", "repeat", "robot", "people")
+_TOP_KEYS = ("name", "description", "seed", "repeat", "robot", "people", "realism")
 _ROBOT_KEYS = ("x", "y", "theta_deg", "head_yaw_deg", "head_pitch_deg")
 _PERSON_KEYS = ("id", "position", "path", "face_height", "looking", "speaks", "appear", "leave")
 
@@ -147,7 +169,9 @@ class Person:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A scripted world: people, the robot's initial state, a seed, an optional period."""
+    """A scripted world: people, the robot's initial state, a seed, an optional period,
+    and the sensor and head imperfections to simulate (``realism``: the robot's
+    defaults unless the file says otherwise; :meth:`Realism.ideal` for none)."""
 
     name: str
     people: tuple[Person, ...] = ()
@@ -157,6 +181,7 @@ class Scenario:
     initial_pose: Pose2D = field(default_factory=lambda: Pose2D(0.0, 0.0, 0.0))
     initial_head: HeadAngles = HeadAngles(0.0, DEFAULT_HEAD_PITCH)
     source: str = "(built in)"
+    realism: Realism = field(default_factory=Realism)
 
     def scenario_time(self, t: float) -> float:
         """Seconds since the start folded into the period when the script repeats."""
@@ -310,6 +335,10 @@ def scenario_from_dict(data: object, source: str, default_name: str = "scenario"
     for i, pid in enumerate(ids):
         if pid in ids[:i]:
             raise ScenarioError(source, f"people[{i}].id", f"id {pid!r} used twice")
+    try:
+        realism = realism_from_value(top.get("realism"))
+    except RealismError as err:
+        raise ScenarioError(source, err.field, err.reason) from None
     return Scenario(
         name=name,
         people=people,
@@ -319,6 +348,7 @@ def scenario_from_dict(data: object, source: str, default_name: str = "scenario"
         initial_pose=pose,
         initial_head=head,
         source=source,
+        realism=realism,
     )
 
 

@@ -3,7 +3,11 @@
     attention-sim --scenario scenarios/one_person.yaml [--camera RealSenseCamera]
         [--topics config/simulatorTopics.dat] [--base-semantics moveto|velocity]
         [--camera-rate 10] [--sound-noise 10] [--log FILE] [--seed N]
-        [--truth-topic /attention_sim/ground_truth]
+        [--truth-topic /attention_sim/ground_truth] [--ideal]
+
+The sensors and the head are the robot's (latency, missed and false detections, label
+changes, a lagging head: the scenario's ``realism:``, defaults if it has none);
+``--ideal`` switches every such effect off, whatever the scenario says.
 
 Runs until Ctrl-C (SIGINT) or SIGTERM and then exits 0. A missing or malformed
 scenario or topics file exits 2 with a message naming the file and the field. Relative
@@ -95,6 +99,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--seed", type=int, default=None, help="random seed (default: the scenario's)"
     )
+    parser.add_argument(
+        "--ideal",
+        action="store_true",
+        help="no realism: instant, exact sensors and a head that follows its trajectory "
+        "exactly, whatever the scenario's realism says",
+    )
     return parser
 
 
@@ -139,6 +149,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         seed=args.seed,
         log_path=args.log,
         truth_topic=args.truth_topic,
+        ideal=args.ideal,
     )
     rospy.init_node("attention_sim", disable_signals=True)
     node = SimNode(scenario, topics, options)
@@ -152,7 +163,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(
         f"attention-sim ready: scenario '{scenario.name}' ({len(scenario.people)} people), "
         f"camera {args.camera} on {topics.get(args.camera)} at {args.camera_rate:g} Hz, "
-        f"base {args.base_semantics} on {topics.get('Wheels')}",
+        f"base {args.base_semantics} on {topics.get('Wheels')}, "
+        f"realism {node.realism.describe()}",
         flush=True,
     )
     try:

@@ -7,6 +7,20 @@ sound direction (5 Hz while someone speaks) and the ground truth (10 Hz, also as
 lines to ``log_path``). Subscriber and action callbacks only hand their message to the
 models under one lock.
 
+The robot as it is (:class:`attention_bt.sim.realism.Realism`, from the scenario, or
+all off with ``SimOptions.ideal``): face detections, frames and sound directions are
+*captured* on the loop's tick (the world, head and base then) and *published* later,
+from delay lines: a face message ``face_latency_s`` (+ jitter) after its capture, or
+never when the detector model misses it (with false positives and label changes as
+that model says); a camera frame is rendered at capture, stamped with the capture time
+(``header.stamp``) and published ``frame_latency_s`` later; a sound direction
+``sound_latency_s`` later. The loop wakes for each message's due time, so delays are
+not rounded to its period. The head model lags its trajectory by
+``head_time_constant_s``; ``/joint_states`` pauses now and then if
+``joint_state_pauses``. The ground truth stays the true world now, with a ``realism``
+entry: the settings and counters of what was captured, dropped, faked and relabelled.
+With every effect off the node behaves as it did before these effects existed.
+
 Threading contract: ``self._lock`` guards the head and base models. The action
 server's callbacks run holding actionlib's own locks and then take ``self._lock``;
 the loop takes actionlib's locks before ``self._lock`` when it finishes a goal, so the
@@ -23,7 +37,7 @@ import json
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
@@ -47,7 +61,15 @@ from attention_bt.model.config import AttentionConfig, TopicMap
 from attention_bt.sim.base import BaseModel
 from attention_bt.sim.camera import Panorama, SimCamera
 from attention_bt.sim.head import JOINTS, HeadModel, TrajectoryGoal, TrajectoryPoint
-from attention_bt.sim.world import PersonView, Scenario, World, ground_truth, visible_faces
+from attention_bt.sim.realism import (
+    DelayLine,
+    Detection,
+    FaceDetector,
+    JointStatePauses,
+    Realism,
+    generator,
+)
+from attention_bt.sim.world import PersonView, Scenario, World, ground_truth
 from ros_adapter.sim import GROUND_TRUTH_TOPIC
 
 TICK_HZ = 50.0
@@ -68,6 +90,8 @@ class SimOptions:
     seed: int | None = None
     log_path: str | None = None
     truth_topic: str = GROUND_TRUTH_TOPIC
+    ideal: bool = False
+    """Every realism effect off, whatever the scenario says (``--ideal``)."""
 
 
 def image_msg(frame: npt.NDArray[np.uint8], stamp: Any, frame_id: str) -> Any:
@@ -83,14 +107,14 @@ def image_msg(frame: npt.NDArray[np.uint8], stamp: Any, frame_id: str) -> Any:
     return msg
 
 
-def faces_msg(faces: list[PersonView]) -> Any:
-    """The face detector's message for the visible faces (empty arrays when none)."""
+def faces_msg(faces: Sequence[Detection]) -> Any:
+    """The face detector's message for one capture's detections (empty arrays when none)."""
     msg = face_detection_msg_file()
-    msg.face_label_id = [v.person.id for v in faces]
-    msg.centroids = [Point(x=v.x_px, y=v.y_px, z=v.distance) for v in faces]
-    msg.width = [v.width_px for v in faces]
-    msg.height = [v.height_px for v in faces]
-    msg.mutualGaze = [v.mutual_gaze for v in faces]
+    msg.face_label_id = [d.label for d in faces]
+    msg.centroids = [Point(x=d.x_px, y=d.y_px, z=d.depth) for d in faces]
+    msg.width = [d.width_px for d in faces]
+    msg.height = [d.height_px for d in faces]
+    msg.mutualGaze = [d.mutual_gaze for d in faces]
     return msg
 
 
@@ -143,8 +167,31 @@ class SimNode:
         self.world = World(
             scenario, self.camera_spec, seed=options.seed, sound_noise_deg=options.sound_noise_deg
         )
+        self.realism = Realism.ideal() if options.ideal else scenario.realism
+        seed = scenario.seed if options.seed is None else options.seed
+        self.detector = FaceDetector(
+            self.realism,
+            self.camera_spec,
+            generator(seed, "faces"),
+            reserved=[p.id for p in scenario.people],
+        )
+        self._face_delay_rng = generator(seed, "face_delay")
+        self._pauses = (
+            JointStatePauses(generator(seed, "joint_state_pauses"))
+            if self.realism.joint_state_pauses
+            else None
+        )
+        self._faces_line: DelayLine[Any] = DelayLine()
+        self._frames_line: DelayLine[Any] = DelayLine()
+        self._sound_line: DelayLine[Any] = DelayLine()
+        self._faces_published = 0
+        self._joint_states_skipped = 0
         head0 = scenario.initial_head
-        self.head = HeadModel(yaw=head0.yaw, pitch=head0.pitch)
+        self.head = HeadModel(
+            yaw=head0.yaw,
+            pitch=head0.pitch,
+            time_constant_s=self.realism.head_time_constant_s,
+        )
         self.base = BaseModel.at(scenario.initial_pose, options.base_semantics)
         self.camera = SimCamera(self.camera_spec, Panorama())
         self._lock = threading.Lock()
@@ -258,12 +305,16 @@ class SimNode:
         try:
             while not self._stop.is_set() and not rospy.is_shutdown():
                 now = self._clock()
-                self._tick(now - t0, now - last, now, every)
-                last = now
-                next_tick += period
-                if next_tick < now:
-                    next_tick = now + period
-                self._stop.wait(max(0.0, next_tick - self._clock()))
+                if now >= next_tick:
+                    self._tick(now - t0, now - last, now, every)
+                    last = now
+                    next_tick += period
+                    if next_tick < now:
+                        next_tick = now + period
+                else:  # woken for a message that is due between ticks
+                    self._publish_due(now)
+                wake = min(next_tick, self._next_due())
+                self._stop.wait(max(0.0, wake - self._clock()))
         finally:
             if self._log is not None:
                 self._log.close()
@@ -281,16 +332,19 @@ class SimNode:
             goal_active = self._goal_active
         if finished:
             self._finish_goal(generation)
-        stamp = rospy.Time.now()
+        stamp = rospy.Time.now()  # the capture time of whatever this tick captures
         if every["joints"].due(now):
-            self.pub_joints.publish(
-                JointState(
-                    name=list(JOINTS),
-                    position=[head.yaw, head.pitch],
-                    velocity=list(velocities),
-                    header=_header(stamp, "base_link"),
+            if self._pauses is not None and self._pauses.paused(t):
+                self._joint_states_skipped += 1
+            else:
+                self.pub_joints.publish(
+                    JointState(
+                        name=list(JOINTS),
+                        position=[head.yaw, head.pitch],
+                        velocity=list(velocities),
+                        header=_header(stamp, "base_link"),
+                    )
                 )
-            )
         if every["pose"].due(now):
             theta = math.degrees(pose.theta)
             self.pub_pose.publish(Pose2D(x=pose.x, y=pose.y, theta=theta))
@@ -300,21 +354,42 @@ class SimNode:
         sound_due = every["sound"].due(now)
         truth_due = every["truth"].due(now)
         if not (camera_due or sound_due or truth_due):
+            self._publish_due(now)
             return
         views = self.world.observe(t, head, pose)
+        r = self.realism
         if camera_due:
-            self.pub_faces.publish(faces_msg(visible_faces(views)))
+            message = self.detector.detect(views, t)
+            if not message.missed:
+                delay = r.face_delay(self._face_delay_rng)
+                self._faces_line.push(faces_msg(message.detections), now + delay)
             if self.pub_image.get_num_connections() > 0:
                 world_yaw = pose.theta + head.yaw
                 frame = self.camera.render(world_yaw, head.pitch, views)
-                self.pub_image.publish(image_msg(frame, stamp, "camera"))
-                self._frames += 1
+                self._frames_line.push(image_msg(frame, stamp, "camera"), now + r.frame_latency_s)
         if sound_due:
             direction = self.world.sound(views, head)
             if direction is not None:
-                self.pub_sound.publish(Float32(data=direction))
+                self._sound_line.push(Float32(data=direction), now + r.sound_latency_s)
+        self._publish_due(now)
         if truth_due:
             self._publish_truth(t, head, pose, views)
+
+    def _next_due(self) -> float:
+        """The loop-clock time of the next message on its way (inf: none)."""
+        dues = [line.next_due for line in (self._faces_line, self._frames_line, self._sound_line)]
+        return min((d for d in dues if d is not None), default=math.inf)
+
+    def _publish_due(self, now: float) -> None:
+        """Publish every captured message whose delay is over, in capture order."""
+        for msg in self._faces_line.pop_due(now):
+            self.pub_faces.publish(msg)
+            self._faces_published += 1
+        for msg in self._frames_line.pop_due(now):
+            self.pub_image.publish(msg)
+            self._frames += 1
+        for msg in self._sound_line.pop_due(now):
+            self.pub_sound.publish(msg)
 
     def _feedback(self, stamp: Any, head: Any, desired: Any) -> None:
         fb = FollowJointTrajectoryFeedback()
@@ -346,6 +421,7 @@ class SimNode:
             "velocity_violations": head_counts["velocity_violations"],
             "limit_violations": head_counts["limit_violations"],
             "frames": self._frames,
+            "realism": self._realism_record(),
         }
         record = ground_truth(t, self.scenario.scenario_time(t), head, pose, views, extra)
         text = json.dumps(record, separators=(",", ":"))
@@ -363,6 +439,27 @@ class SimNode:
                 f"attention-sim: head violations so far: velocity {counts[0]}, "
                 f"limit {counts[1]} ({head_counts['last_violation']})"
             )
+
+    def _realism_record(self) -> dict[str, object]:
+        """The ground truth's ``realism`` entry: settings, and what was dropped or faked."""
+        counts = self.detector.counts
+        return {
+            "active": self.realism.active,
+            "settings": self.realism.as_dict(),
+            "face_messages_captured": counts.messages,
+            "face_messages_missed": counts.missed,
+            "face_messages_published": self._faces_published,
+            "false_positives": counts.false_positives,
+            "label_changes": counts.label_changes,
+            "labels": self.detector.labels,
+            "on_the_way": {
+                "faces": len(self._faces_line),
+                "frames": len(self._frames_line),
+                "sound": len(self._sound_line),
+            },
+            "joint_state_pauses": 0 if self._pauses is None else self._pauses.started,
+            "joint_states_skipped": self._joint_states_skipped,
+        }
 
 
 def _header(stamp: Any, frame_id: str) -> Any:

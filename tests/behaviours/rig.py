@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import py_trees
 from py_trees.common import Status
 
@@ -37,7 +38,7 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import CameraSpec, HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.kinematics import camera_ray
 from attention_bt.model.modes import ModeRequest
-from attention_bt.model.percepts import CameraFrame, Face, FaceFrame, VoiceReading
+from attention_bt.model.percepts import Face
 from attention_bt.sim import camera as sim_camera
 from attention_bt.sim import world as sim_world
 from attention_bt.sim.fakes import CENTRE, Command, FakeRobot
@@ -111,23 +112,43 @@ class Panorama(sim_camera.Panorama):
         self.padded[:, self.width :] = self.image[:, : self.pad]
 
 
+@dataclass(frozen=True)
+class Delays:
+    """How late the rig's sensors report what they captured (seconds): by default the
+    robot's (and the controller's configured) latencies; :data:`NO_DELAY` for none."""
+
+    faces: float = 0.15
+    voice: float = 0.10
+    image: float = 0.03
+
+
+NO_DELAY = Delays(0.0, 0.0, 0.0)
+
+
 class World:
     """People, a voice and a picture around a :class:`FakeRobot`, seen from its head.
 
-    :meth:`publish` puts consistent readings into the fake sensors, stamped now, with
-    the head angles at image time. The base turning moves everything in the base
-    frame, as it should.
+    :meth:`publish` captures what the sensors see now (with the head where it is now)
+    and delivers each reading when it arrives, ``delays`` later, through the robot's
+    sensor cache, which dates it back and gives it the pose of its capture. The base
+    turning moves everything in the base frame, as it should. The sensors were running
+    before the test began: the first publish also delivers, at once, what they
+    captured a delay before (the world as scripted, the robot at rest).
     """
 
-    def __init__(self, robot: FakeRobot, config: AttentionConfig) -> None:
+    def __init__(self, robot: FakeRobot, config: AttentionConfig, delays: Delays) -> None:
         self.robot = robot
         self.config = config
         self.camera = config.camera_spec()
+        self.delays = delays
         self.people: list[Person] = []
         self.voice_yaw: float | None = None  # world yaw of a speaker
         self.detector_on = True  # publish face messages (possibly with no face)
         self.panorama: Panorama | None = None
         self.frames = 0
+        self._in_flight: list[tuple[float, int, Callable[[float], object]]] = []
+        self._sent = 0
+        self._primed = False
 
     # -- scripting ------------------------------------------------------------------
 
@@ -168,42 +189,59 @@ class World:
         seen = sim_world.observe(simulated, 0.0, head, pose, self.camera)
         return [(i, p, v) for (i, p), v in zip(present, seen, strict=True)]
 
-    def face_frame(self, stamp: float) -> FaceFrame:
-        head = self.robot.head.position()
-        faces = [
+    def faces_seen(self, head: HeadAngles) -> tuple[Face, ...]:
+        return tuple(
             Face(i, v.x_px, v.y_px, v.distance if p.depth > 0.0 else 0.0, v.mutual_gaze, p.label)
             for i, p, v in self.views(head)
             if v.visible
-        ]
-        return FaceFrame(tuple(faces), stamp, head)
-
-    def voice_reading(self, stamp: float) -> VoiceReading | None:
-        if self.voice_yaw is None:
-            return None
-        head = self.robot.head.position()
-        return VoiceReading(
-            wrap_angle(self.voice_yaw - self.base_heading() - head.yaw), stamp, head
         )
 
-    def camera_frame(self, stamp: float) -> CameraFrame | None:
+    def voice_heard(self, head: HeadAngles) -> float | None:
+        if self.voice_yaw is None:
+            return None
+        return wrap_angle(self.voice_yaw - self.base_heading() - head.yaw)
+
+    def frame_seen(self, head: HeadAngles) -> npt.NDArray[np.uint8] | None:
         if self.panorama is None:
             return None
-        head = self.robot.head.position()
-        self.frames += 1
         camera = sim_camera.SimCamera(self.camera, self.panorama)
         looking = self.looking(head)
         shown = [v for _, _, v in self.views(head)]
-        pixels = camera.render(looking.yaw, looking.pitch, shown)
-        return CameraFrame(pixels, stamp, self.frames, head)
+        return camera.render(looking.yaw, looking.pitch, shown)
 
     def publish(self) -> None:
+        """Capture now; deliver whatever has arrived by now."""
         now = self.robot.clock.now()
+        if not self._primed:  # what the running sensors captured just before the start
+            self._primed = True
+            self._capture(now, self.delays, 0.0)
+        self._capture(now, self.delays, 1.0)
+        due = sorted(m for m in self._in_flight if m[0] <= now + 1e-9)
+        self._in_flight = [m for m in self._in_flight if m[0] > now + 1e-9]
+        for arrival, _, deliver in due:
+            deliver(min(arrival, now))
+
+    def _capture(self, now: float, delays: Delays, late: float) -> None:
+        """Capture the world now; each reading arrives ``late`` times its delay later
+        (0: at once, as if captured a delay ago with the robot as it is now)."""
+        head = self.robot.head.position()
         sensors = self.robot.sensors
-        sensors.faces = self.face_frame(now) if self.detector_on else None
-        sensors.voice = self.voice_reading(now)
-        frame = self.camera_frame(now)
-        if frame is not None:
-            sensors.image = frame
+        if self.detector_on:
+            faces = self.faces_seen(head)
+            self._send(now + late * delays.faces, lambda t: sensors.put_faces(faces, t))
+        yaw = self.voice_heard(head)
+        if yaw is not None:
+            heard = yaw
+            self._send(now + late * delays.voice, lambda t: sensors.put_voice(heard, t))
+        pixels = self.frame_seen(head)
+        if pixels is not None:
+            self.frames += 1
+            frame, taken = pixels, now - (1.0 - late) * delays.image
+            self._send(now + late * delays.image, lambda t: sensors.put_image(frame, taken, t))
+
+    def _send(self, arrival: float, deliver: Callable[[float], object]) -> None:
+        self._sent += 1
+        self._in_flight.append((arrival, self._sent, deliver))
 
 
 # ----------------------------------------------------------------------------------
@@ -234,13 +272,21 @@ class Rig:
         start: HeadAngles = CENTRE,
         namespace: str = DEFAULT_NAMESPACE,
         with_modes: bool = True,
+        delays: Delays | None = None,
     ) -> None:
         self.config = config or AttentionConfig()
         self.namespace = namespace
-        self.robot = FakeRobot(start=start)
+        self.robot = FakeRobot(
+            start=start,
+            face_latency_s=self.config.face_detection_latency_s,
+            sound_latency_s=self.config.sound_localization_latency_s,
+        )
         if not with_modes:
             self.robot.ports.modes = None
-        self.world = World(self.robot, self.config)
+        if delays is None:  # the world is as late as the controller is told it is
+            c = self.config
+            delays = Delays(c.face_detection_latency_s, c.sound_localization_latency_s, 0.03)
+        self.world = World(self.robot, self.config, delays)
         self.scripted = False
         self.root: py_trees.behaviour.Behaviour | None = None
         self.tree: py_trees.trees.BehaviourTree | None = None
@@ -258,9 +304,10 @@ class Rig:
         rng: random.Random | None = None,
         start: HeadAngles = CENTRE,
         namespace: str = DEFAULT_NAMESPACE,
+        delays: Delays | None = None,
     ) -> Rig:
         """The whole attention tree (root included), owning the mode key."""
-        rig = cls(config, start=start, namespace=namespace)
+        rig = cls(config, start=start, namespace=namespace, delays=delays)
         rig.use_tree(create_attention_tree(rig.config, rig.robot.ports, namespace, rng))
         return rig
 
@@ -305,6 +352,12 @@ class Rig:
                 record.visited[leaf.name] = leaf.status
         self.history.append(record)
         self.robot.clock.advance(TICK_S)
+
+    def tick_perceived(self) -> None:
+        """Tick until what the world shows now has reached the tree: one tick for the
+        capture, and as many as the slowest sensor's delay takes to arrive."""
+        d = self.world.delays
+        self.tick(1 + math.ceil(max(d.faces, d.voice, d.image) / TICK_S - 1e-9))
 
     def tick_until(
         self, done: Callable[[], bool], limit: int = 2000, what: str = "the condition"

@@ -13,6 +13,9 @@ from attention_bt.blackboard import GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.limits import PEPPER_HEAD, within_limits
+from attention_bt.model.motion import minimum_jerk
+from attention_bt.ports import MoveStatus
+from attention_bt.sim.fakes import CENTRE
 
 from .rig import Rig, deg, rad, sent_targets
 
@@ -92,14 +95,41 @@ def test_look_at_retargets_when_the_goal_moves_beyond_the_tolerance() -> None:
     assert rig.head().yaw == pytest.approx(rad(-20.0))
 
 
-def test_look_at_fails_without_joint_angles() -> None:
+def test_look_at_holds_without_fresh_joint_states_and_plans_nothing() -> None:
     rig, look = look_at_rig()
-    rig.robot.sensors.publish_joints = False
+    rig.robot.sensors.publish_joints = False  # the last reading ages past the timeout
+    rig.tick(int(CONFIG.joint_state_timeout_s / 0.05) + 1)
     rig.write("goal", goal(30.0))
     rig.tick()
-    assert look.status == Status.FAILURE
-    assert look.feedback_message == "no fresh /joint_states: cannot plan a move"
+    assert look.status == Status.RUNNING
+    assert look.feedback_message == (
+        "no fresh /joint_states: holding (nothing is planned from a stale pose)"
+    )
     assert rig.log == []
+
+
+def test_look_at_cancels_a_move_when_joint_states_stop_and_resumes_when_they_return() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(60.0))
+    rig.tick(3)  # mid-move
+    assert [c.kind for c in rig.log] == ["send"]
+    rig.robot.sensors.publish_joints = False
+    stopped = rig.robot.clock.now()
+    rig.tick_until(lambda: bool(rig.commands("cancel")), limit=20, what="a cancel")
+    # cancelled once the last reading is older than the timeout (and within a tick)
+    waited = rig.robot.clock.now() - stopped
+    assert waited <= CONFIG.joint_state_timeout_s + 0.1
+    assert look.feedback_message.startswith("no fresh /joint_states: move cancelled")
+    held = rig.head()
+    rig.tick(20)
+    assert rig.head() == held and len(rig.log) == 2  # nothing more while they are gone
+    rig.robot.sensors.publish_joints = True
+    back = rig.robot.clock.now()
+    rig.tick_until(lambda: len(rig.commands("send")) == 2, limit=20, what="a new move")
+    assert rig.robot.clock.now() - back <= 0.5
+    [_, resumed] = rig.commands("send")
+    assert resumed.trajectory is not None
+    assert resumed.trajectory.start == pytest.approx(held)  # from where the head really is
 
 
 def test_look_at_fails_when_the_head_controller_rejects_the_move() -> None:
@@ -311,3 +341,17 @@ def test_dwell_holds_for_its_time_then_succeeds() -> None:
     assert dwell.feedback_message == "held 1.0 s"
     assert 1.0 - 1e-9 <= rig.history[-1].time <= 1.05 + 1e-9
     assert rig.log == []
+
+
+def test_a_behaviour_cancels_only_its_own_move() -> None:
+    """Two behaviours share the head: one preempted in the same tick that another sends
+    a move (a selector switching branches) must not cancel the newer move."""
+    rig = Rig()
+    head = rig.robot.head
+    first = head.send(minimum_jerk(CENTRE, HeadAngles(rad(30.0), 0.0), CONFIG.peak_head_velocity))
+    second = head.send(minimum_jerk(CENTRE, HeadAngles(rad(-30.0), 0.0), CONFIG.peak_head_velocity))
+    assert second == first + 1
+    head.cancel(first)  # too late: not the move under way any more
+    assert head.status() is MoveStatus.ACTIVE
+    head.cancel(second)
+    assert head.status() is MoveStatus.IDLE

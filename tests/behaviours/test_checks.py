@@ -25,7 +25,7 @@ def test_faces_visible_succeeds_with_the_face_count() -> None:
     rig.world.add_person(10.0)
     rig.world.add_person(-10.0)
     check = rig.single(CheckFacesVisible())
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.SUCCESS
     assert check.feedback_message == "2 faces in view"
     assert rig.log == []
@@ -34,7 +34,7 @@ def test_faces_visible_succeeds_with_the_face_count() -> None:
 def test_faces_visible_fails_on_an_empty_detector_message() -> None:
     rig = Rig()
     check = rig.single(CheckFacesVisible())
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "no faces in view"
 
@@ -44,7 +44,7 @@ def test_faces_visible_fails_when_the_detector_is_silent() -> None:
     rig.world.add_person(0.0)
     rig.world.detector_on = False
     check = rig.single(CheckFacesVisible())
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "no fresh face message"
 
@@ -53,7 +53,7 @@ def test_faces_visible_fails_once_the_last_message_is_stale() -> None:
     rig = Rig()
     rig.world.add_person(0.0)
     check = rig.single(CheckFacesVisible())
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.SUCCESS
     rig.scripted = True  # the detector stops publishing; its last message ages
     rig.tick(int(CONFIG.staleness_s / 0.05) + 2)
@@ -65,7 +65,7 @@ def test_voice_heard_gives_its_direction() -> None:
     rig = Rig()
     rig.world.speak_from(-30.0)
     check = rig.single(CheckVoiceHeard())
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.SUCCESS
     assert check.feedback_message == "voice at -30 deg"
 
@@ -73,7 +73,7 @@ def test_voice_heard_gives_its_direction() -> None:
 def test_voice_heard_fails_in_silence() -> None:
     rig = Rig()
     check = rig.single(CheckVoiceHeard())
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "no voice heard recently"
 
@@ -83,7 +83,7 @@ def test_voice_in_view_accepts_a_voice_inside_the_field_of_view() -> None:
     hfov = CONFIG.camera_spec().hfov
     rig.world.speak_from(20.0)
     check = rig.single(CheckVoiceHeard(in_view_of=hfov))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.SUCCESS
     assert check.feedback_message == "voice at +20 deg"
 
@@ -93,7 +93,7 @@ def test_voice_in_view_refuses_a_voice_from_behind() -> None:
     hfov = CONFIG.camera_spec().hfov
     rig.world.speak_from(120.0)
     check = rig.single(CheckVoiceHeard(in_view_of=hfov))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "voice at +120 deg is outside the view"
 
@@ -103,7 +103,7 @@ def test_mutual_gaze_within_the_engagement_distance() -> None:
     rig.world.add_person(5.0, depth=3.0, mutual_gaze=True)  # too far
     rig.world.add_person(-5.0, depth=1.2, mutual_gaze=True)
     check = rig.single(CheckMutualGaze(CONFIG.engagement_distance_m, CONFIG.unknown_depth_m))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.SUCCESS
     assert check.feedback_message == "mutual gaze with face 2 at 1.2 m"
 
@@ -112,7 +112,7 @@ def test_mutual_gaze_beyond_the_engagement_distance_does_not_count() -> None:
     rig = Rig()
     rig.world.add_person(0.0, depth=2.5, mutual_gaze=True)
     check = rig.single(CheckMutualGaze(CONFIG.engagement_distance_m, CONFIG.unknown_depth_m))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "mutual gaze only beyond 2.0 m"
 
@@ -121,7 +121,7 @@ def test_mutual_gaze_needs_a_face_looking_back() -> None:
     rig = Rig()
     rig.world.add_person(0.0, depth=1.0, mutual_gaze=False)
     check = rig.single(CheckMutualGaze(CONFIG.engagement_distance_m, CONFIG.unknown_depth_m))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "no mutual gaze"
 
@@ -131,7 +131,7 @@ def test_mutual_gaze_of_unknown_depth_counts_at_the_assumed_depth() -> None:
     rig.world.add_person(0.0, depth=0.0, mutual_gaze=True)
     at_limit = CheckMutualGaze(2.0, unknown_depth_m=2.0, name="assumed 2 m")
     rig.single(at_limit)
-    rig.tick()
+    rig.tick_perceived()
     assert at_limit.status == Status.SUCCESS
     assert at_limit.feedback_message == "mutual gaze with face 1 at 2.0 m"
 
@@ -141,7 +141,7 @@ def test_mutual_gaze_of_unknown_depth_assumed_too_far_does_not_count() -> None:
     rig = Rig(config)
     rig.world.add_person(0.0, depth=0.0, mutual_gaze=True)
     check = rig.single(CheckMutualGaze(config.engagement_distance_m, config.unknown_depth_m))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "mutual gaze only beyond 2.0 m"
 
@@ -150,7 +150,7 @@ def test_mode_is_matches_the_active_mode() -> None:
     rig = Rig()
     check = rig.single(CheckModeIs("seeking"), inputs=False)
     rig.write("mode", ModeRequest("seeking", 3))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.SUCCESS
     assert check.feedback_message == "mode is seeking"
 
@@ -159,7 +159,7 @@ def test_mode_is_names_the_other_mode() -> None:
     rig = Rig()
     check = rig.single(CheckModeIs("seeking"), inputs=False)
     rig.write("mode", ModeRequest("social", 1))
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "mode is social"
 
@@ -167,6 +167,6 @@ def test_mode_is_names_the_other_mode() -> None:
 def test_mode_is_fails_before_any_mode() -> None:
     rig = Rig()
     check = rig.single(CheckModeIs("social"), inputs=False)
-    rig.tick()
+    rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "no mode set yet"

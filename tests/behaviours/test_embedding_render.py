@@ -109,7 +109,8 @@ def test_the_snapshot_is_plain_json() -> None:
     assert snap["mode"] == {"state": "social", "seq": 1, "location": None}
     assert snap["status"] == {"state": "social", "value": 2}
     assert snap["goal"]["yaw"] == pytest.approx(rad(15.0), abs=rad(1.5))  # parallax
-    assert snap["input_ages"]["faces"] == 0.0
+    # the newest face message describes its image, taken a detection latency ago
+    assert snap["input_ages"]["faces"] == pytest.approx(CONFIG.face_detection_latency_s)
     assert snap["input_ages"]["voice"] is None
     assert snap["tick"] == 20
     names = [node["name"] for node in snap["tree"]]
@@ -126,7 +127,8 @@ def test_the_rendering_shows_statuses_feedback_mode_target_and_input_ages() -> N
     assert lines[1].startswith("target: yaw +15 pitch +0 deg (staying with face 1 'ada'")
     assert lines[2] == "state: fixating ada for 1.0 s more; 1 recent choice habituated"
     assert lines[3] == (
-        "inputs: faces 0.0 s ago, voice never, image never, joints 0.0 s ago, pose 0.0 s ago"
+        f"inputs: faces {CONFIG.face_detection_latency_s:.1f} s ago, voice never, image never, "
+        "joints 0.0 s ago, pose 0.0 s ago"
     )
     assert "--> Report engagement [✓] -- social/2: engaged with face 1 at 1.0 m" in text
     assert "--> Voice heard? [✕] -- no voice heard recently" in text

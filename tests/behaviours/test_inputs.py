@@ -14,8 +14,15 @@ from attention_bt.behaviours.inputs import Inputs2BB, ModeRequests2BB, SetMode
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D
 from attention_bt.model.modes import ModeInbox, ModeRejected, ModeRequest, validate
-from attention_bt.model.percepts import CameraFrame, Face, FaceFrame, Stamped, VoiceReading
-from attention_bt.ports import ManualClock, Ports, SensorSnapshot
+from attention_bt.model.percepts import (
+    CameraFrame,
+    Face,
+    FaceFrame,
+    SensorSnapshot,
+    Stamped,
+    VoiceReading,
+)
+from attention_bt.ports import ManualClock, Ports
 
 from .rig import Rig
 
@@ -99,7 +106,26 @@ def test_inputs_just_inside_the_budget_are_fresh() -> None:
     behaviour, rig = inputs_on(everything_stamped(10.0 - CONFIG.staleness_s), now=10.0)
     behaviour.tick_once()
     assert rig.read("faces") is not None
-    assert behaviour.feedback_message == "all inputs fresh"
+    assert rig.read("joints") is None  # joints have their own, shorter timeout
+    assert behaviour.feedback_message == "joints 0.5 s old"
+
+
+@pytest.mark.parametrize(("older", "kept"), [(-0.01, True), (0.01, False)])
+def test_joint_angles_older_than_their_timeout_plan_nothing(older: float, kept: bool) -> None:
+    age = CONFIG.joint_state_timeout_s + older
+    behaviour, rig = inputs_on(SensorSnapshot(joints=Stamped(HEAD, 10.0 - age)), now=10.0)
+    behaviour.tick_once()
+    assert rig.read("joints") == (HEAD if kept else None)
+    stale = "" if kept else f"; joints {age:.1f} s old"
+    assert behaviour.feedback_message == f"no faces; no voice; no image{stale}; no pose"
+
+
+def test_readings_from_before_a_clock_jump_back_are_not_fresh() -> None:
+    behaviour, rig = inputs_on(everything_stamped(30.0), now=10.0)  # stamped in the future
+    behaviour.tick_once()
+    for name in ("faces", "voice", "image", "joints"):
+        assert rig.read(name) is None, name
+    assert "faces from 20.0 s in the future (the clock jumped back)" in behaviour.feedback_message
 
 
 def test_inputs_say_what_never_arrived() -> None:

@@ -79,16 +79,42 @@ def test_location_far_to_the_side_realigns_base_and_head() -> None:
     assert abs(rig.head().yaw) < rad(3.0)  # head back over the body, still on the point
 
 
-def test_location_with_the_pitch_out_of_reach_holds_the_best_it_can() -> None:
+def off_axis_at_full_pitch_down(x: float, z: float) -> float:
+    """Degrees between the camera's axis, the head pitched fully down (0.6371 rad), and
+    a point x m ahead, z m up: Pepper's URDF written out here, a pinhole camera on a
+    pivot 0.9899 m up and 0.038 m behind the base, 0.086 m forward, 0.1628 m up of it."""
+    p = 0.6371
+    cam_x = -0.038 + 0.086 * math.cos(p) + 0.1628 * math.sin(p)
+    cam_z = 0.9899 - 0.086 * math.sin(p) + 0.1628 * math.cos(p)
+    axis = (math.cos(p), -math.sin(p))
+    to = (x - cam_x, z - cam_z)
+    cos = (axis[0] * to[0] + axis[1] * to[1]) / math.hypot(*to)
+    return math.degrees(math.acos(cos))
+
+
+def test_location_with_the_pitch_out_of_reach_holds_the_best_it_can_and_says_3() -> None:
     rig = location(0.5, 0.0, 0.0)  # the floor at its feet: pitch is clamped
-    aim = aim_at_point(0.5, 0.0, 0.0, Pose2D(0.0, 0.0, 0.0))
-    assert not aim.reachable and aim.base_rotation == 0.0
-    rig.tick_until(lambda: holding(rig), limit=400, what="location/2")
+    out_of_reach = lambda: rig.status_pair() == ("location", 3)  # noqa: E731
+    rig.tick_until(out_of_reach, limit=400, what="location/3")
+    assert deg(rig.head().pitch) == pytest.approx(deg(0.6371), abs=deg(CONFIG.arrival_tolerance))
+    said = rig.node("Hold the point").feedback_message
+    assert said.startswith("location/3: out of reach, the best pose leaves the point ")
+    off = float(said.split("leaves the point ")[1].split(" deg")[0])
+    assert off == pytest.approx(off_axis_at_full_pitch_down(0.5, 0.0), abs=0.1)
+    assert off > deg(CONFIG.arrival_tolerance)
     assert len(rig.commands("send")) == 1
     commands = len(rig.log)
     rig.tick(40)
-    assert holding(rig)
+    assert out_of_reach()  # never location/2 for it
     assert len(rig.log) == commands
+
+
+def test_location_inside_the_cameras_sweep_is_3_with_no_command() -> None:
+    rig = location(0.0, 0.0, 1.1)  # 0.11 m above the head pivot: no pose can look at it
+    rig.tick(10)
+    assert rig.status_pair() == ("location", 3)
+    assert rig.node("Plan aim").feedback_message.startswith("location/3: cannot aim at")
+    assert rig.log == []
 
 
 # ----------------------------------------------------------------------------------

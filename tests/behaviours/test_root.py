@@ -168,7 +168,7 @@ def build_run(name: str) -> Run:
             rig.request("seeking")
             person.mutual_gaze = True
 
-        return Run(rig, {200: again_and_look})
+        return Run(rig, {300: again_and_look})  # after the first search has ended
     if name == "location":
         rig = Rig.attention(CONFIG)
         rig.request("location", -1.5, -1.0, 1.0)
@@ -240,9 +240,8 @@ def test_scanning_again_with_the_camera_gone_sends_nothing_from_its_old_map() ->
     rig.tick(100)
     assert rig.commands("send"), "scanning looked around while it could see"
     rig.request("disabled")
-    rig.tick(40)
     rig.world.show(None)  # the camera stops publishing
-    rig.robot.sensors.image = None
+    rig.tick(40)
     sent = len(rig.commands("send"))
     rig.request("scanning")
     rig.tick(100)  # five seconds

@@ -113,9 +113,11 @@ def test_scanning_status_is_2_when_a_mutual_gaze_face_is_seen() -> None:
     assert rig.node("Report discovery").feedback_message == (
         "scanning/1: nobody with mutual gaze in view"
     )
-    camera = rig.world.looking()  # someone right where the camera points looks back
+    fixating = rig.node("Fixate")
+    rig.tick_until(lambda: fixating.status == Status.RUNNING, limit=100, what="a fixation")
+    camera = rig.world.looking()  # someone right where the camera rests looks back
     person = rig.world.add_person(deg(camera.yaw), deg(camera.pitch), 1.5, mutual_gaze=True)
-    rig.tick()
+    rig.tick_perceived()
     assert rig.status_pair() == ("scanning", 2)
     assert rig.node("Report discovery").feedback_message == (
         "scanning/2: mutual gaze with face 1 at 1.5 m"
@@ -147,8 +149,8 @@ def test_scanning_before_the_first_image_fails_with_a_reason_and_no_command() ->
     assert rig.node("Scan").status == Status.RUNNING
     assert rig.node("Scan").feedback_message == "Scan once: failure"
     assert rig.node("No mode").status == Status.INVALID
-    rig.world.show(spots())  # the first frame arrives: scanning starts
-    rig.tick()
+    rig.world.show(spots())  # the camera starts: scanning starts with its first frame
+    rig.tick_perceived()
     assert select.feedback_message.startswith("salience ")
     assert len(rig.commands("send")) == 1
 

@@ -39,7 +39,8 @@ def test_seek_finds_gaze_at_the_third_angle_after_one_rotation() -> None:
     # 130 deg. Nothing before that comes within 10 deg of it.
     rig.world.add_person(130.0, EYE_LEVEL, depth=1.5, mutual_gaze=True)
     rig.tick_until(lambda: rig.status_pair() == ("seeking", 2), limit=LIMIT, what="seeking/2")
-    assert running_leaves(rig, -2) == ["h2 look +40"]
+    # seen on the way to +40 or while dwelling there (the detector reports 0.15 s late)
+    assert running_leaves(rig, -2) in (["h2 look +40"], ["h2 dwell 3"])
     [rotate] = rig.commands("rotate")
     assert rotate.angle == pytest.approx(rad(90.0))
     assert deg(rig.world.base_heading()) == pytest.approx(90.0, abs=3.0)
@@ -48,8 +49,9 @@ def test_seek_finds_gaze_at_the_third_angle_after_one_rotation() -> None:
     said = rig.node("Mutual gaze?").feedback_message
     assert said.startswith("mutual gaze with face 1 at ")  # 1.5 m from where it aims
     assert float(said.split(" at ")[1].removesuffix(" m")) == pytest.approx(1.5, abs=0.15)
-    # then the head stays still: the move under way is cancelled, nothing else is sent
-    assert rig.log[-1].kind == "cancel"
+    # then the head stays still: a move still under way is cancelled, nothing else is sent
+    last = rig.log[-1]
+    assert last.kind == "cancel" or running_leaves(rig, -2) == ["h2 dwell 3"]
     commands, head = len(rig.log), rig.head()
     rig.tick(200)
     assert len(rig.log) == commands
@@ -95,8 +97,9 @@ def test_seek_gaze_at_any_moment_ends_the_search_not_only_after_a_dwell() -> Non
     person = rig.world.add_person(-40.0, EYE_LEVEL, depth=1.0, mutual_gaze=False)
     rig.tick(5)  # moving toward -40 deg, most of the way there
     person.mutual_gaze = True
-    rig.tick()
+    rig.tick_perceived()  # the first face message that says so
     assert rig.status_pair() == ("seeking", 2)
+    assert running_leaves(rig, -2) in (["h1 look -40"], ["h1 dwell 1"])  # not after it
     assert rig.commands("rotate") == []
 
 
@@ -150,3 +153,48 @@ def test_a_new_seeking_request_never_reports_the_old_outcome() -> None:
         rig.tick()
         seen.append(rig.status_pair())
     assert seen == [("seeking", 1)] * 5
+
+
+@pytest.mark.parametrize("rotations", [0, 1, 2, 3, 4, 5])
+def test_seeking_makes_no_wasted_base_turn(rotations: int) -> None:
+    """Every heading a turn reaches gets a sweep; the only turn without one after it is
+    the last, back to the start heading, and only when the turns did not close a circle."""
+    config = AttentionConfig(
+        seek_head_angles=(rad(-30.0), rad(30.0)),
+        seek_rotations=rotations,
+        seek_dwell_s=0.1,
+    )
+    rig = Rig.attention(config)
+    rig.request("seeking")
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 3), limit=LIMIT, what="seeking/3")
+    heading, swept, turns = 0.0, set(), 0
+    after_turn: list[int] = []  # head moves made after each turn
+    for command in rig.log:
+        if command.kind == "rotate":
+            heading = (heading + deg(command.angle)) % 360.0
+            turns += 1
+            after_turn.append(0)
+        elif command.kind == "send":
+            swept.add(round(heading) % 360)
+            if after_turn:
+                after_turn[-1] += 1
+    faced = {(90 * k) % 360 for k in range(rotations + 1)}  # every heading turned to
+    assert swept == faced
+    # one turn to each new heading, then one home (none if it never left)
+    assert turns == (len(faced) - 1) + (1 if len(faced) > 1 else 0)
+    wasted = [i for i, moves in enumerate(after_turn) if moves == 0]
+    assert wasted == ([turns - 1] if turns else [])  # only the way home
+    assert wrap_angle(rig.world.base_heading()) == pytest.approx(0.0, abs=rad(3.0))
+
+
+def test_seeking_reports_2_only_once_it_meets_the_eyes_it_saw() -> None:
+    """The face message describes the past: the head has swept on by the time it says
+    "mutual gaze". The robot turns back to those eyes first, so when it reports
+    seeking/2 the simulator really sees the two looking at each other."""
+    rig = seeking()
+    rig.world.add_person(-15.0, EYE_LEVEL, depth=1.2, mutual_gaze=True)  # passed on the way
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 2), limit=LIMIT, what="seeking/2")
+    [(_, _, view)] = rig.world.views(rig.head())
+    assert view.mutual_gaze, "the simulator sees the two looking at each other"
+    assert math.hypot(view.dyaw, view.dpitch) < rad(3.0)
+    assert rig.node("Face the gaze").feedback_message.startswith("turning to face 1 met")

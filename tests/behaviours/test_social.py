@@ -139,7 +139,7 @@ def test_saliency_turns_to_a_voice_from_elsewhere_in_view() -> None:
     rig.tick(10)
     assert looking_at(rig, -20.0)
     rig.world.speak_from(5.0)  # someone calls from inside the view, no face there
-    rig.tick()
+    rig.tick_perceived()
     assert "voice at" in choice(rig)
     rig.tick(20)
     assert looking_at(rig, 5.0)
@@ -209,7 +209,7 @@ def test_social_status_is_2_while_a_person_is_within_the_engaged_distance() -> N
         "social/2: engaged with face 1 at 2.5 m"
     )
     person.depth = SALIENCY.social_engaged_distance_m + 1.0
-    rig.tick()
+    rig.tick_perceived()
     assert rig.status_pair() == ("social", 1)
     assert rig.node("Report engagement").feedback_message == "social/1: nobody within 3.0 m"
 
@@ -228,7 +228,7 @@ def test_social_status_is_1_when_the_person_leaves() -> None:
     rig.tick(5)
     assert rig.status_pair() == ("social", 2)
     person.visible = False
-    rig.tick()
+    rig.tick_perceived()
     assert rig.status_pair() == ("social", 1)
 
 

@@ -282,7 +282,9 @@ def test_head_goal_arrives_in_joint_order_and_within_limits(
     assert f"points={len(traj.times)}" in line
     assert "within_limits=True" in line
     assert f"last=0.2000,{PEPPER_HEAD.yaw_max:.4f}" in line
-    latency = float(re.search(r"recv=([\d.]+)", line).group(1)) - sent  # type: ignore[union-attr]
+    recv = re.search(r"recv=([\d.]+)", line)
+    assert recv is not None, line
+    latency = float(recv.group(1)) - sent
     assert latency < 0.5, f"goal took {latency:.3f} s to reach the server"
     wait_for("the move to succeed", lambda: port.status() is MoveStatus.SUCCEEDED)
     assert "SUCCEEDED" in port.last_reason

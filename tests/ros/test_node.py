@@ -390,7 +390,7 @@ def camera_frame(shift: int) -> Any:
 
     from ros_adapter.conversions import image_to_msg
 
-    photo = data.astronaut()  # 512 x 512 rgb
+    photo = data.astronaut()  # type: ignore[no-untyped-call]  # 512 x 512 rgb
     frame = np.zeros((480, 640, 3), np.uint8)
     frame[:, :512] = np.roll(photo, shift, axis=1)[16:496]
     return image_to_msg(frame)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import subprocess
 import time
 from pathlib import Path
 
@@ -11,7 +12,7 @@ from .harness import REPO, RosMaster
 NODES = Path(__file__).parent / "nodes"
 
 
-def _wait_for_line(proc, pattern: str, timeout: float = 15.0) -> str:  # type: ignore[no-untyped-def]
+def _wait_for_line(proc: subprocess.Popen[str], pattern: str, timeout: float = 15.0) -> str:
     deadline = time.monotonic() + timeout
     assert proc.stdout is not None
     while time.monotonic() < deadline:

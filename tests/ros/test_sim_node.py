@@ -1,7 +1,15 @@
-"""The simulator node against a real master: it runs as a subprocess, we are a client."""
+"""The simulator node against a real master: it runs as a subprocess, we are a client.
+
+The module's simulator runs with the robot's realism (the defaults: the scenario has no
+``realism:``); the latency tests start two more, one with realism and one with
+``--ideal``, and measure when messages arrive against the simulator's own ground truth.
+Rates and delays are judged on the simulator's clock (message stamps, ground-truth
+times) or with bounds that a busy machine can only make easier, never harder.
+"""
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import re
@@ -108,6 +116,32 @@ def poll(condition: Callable[[], bool], timeout: float) -> bool:
     return condition()
 
 
+class Arrivals:
+    """Subscribes to a topic and keeps every message with its arrival (monotonic and
+    ROS time)."""
+
+    def __init__(self, topic: str, msg_type: Any, **kw: Any) -> None:
+        import rospy
+
+        self.lock = threading.Lock()
+        self.items: list[tuple[float, float, Any]] = []
+        self.sub = rospy.Subscriber(topic, msg_type, self._cb, **kw)
+
+    def _cb(self, msg: Any) -> None:
+        import rospy
+
+        arrived = (time.monotonic(), rospy.get_time())
+        with self.lock:
+            self.items.append((*arrived, msg))
+
+    def snapshot(self) -> list[tuple[float, float, Any]]:
+        with self.lock:
+            return list(self.items)
+
+    def close(self) -> None:
+        self.sub.unregister()
+
+
 class Latest:
     """Subscribes to a topic and keeps the newest message and a count."""
 
@@ -162,19 +196,30 @@ def head_client() -> Any:
 # --- tests -------------------------------------------------------------------------
 
 
-def test_joint_states_arrive_at_about_50_hz(sim: Sim) -> None:
+def test_joint_states_come_at_50_hz_of_the_simulators_own_clock(
+    sim: Sim, record_property: Any
+) -> None:
+    """The rate is read from the messages' stamps (the simulator's clock when it
+    published them), not from when they reach this process. The simulator never
+    publishes faster than 50 Hz (it skips a late tick rather than bursting); on a busy
+    machine it may publish slower, so the lower bound only checks that it runs."""
     from sensor_msgs.msg import JointState
 
-    joints = Latest(f"{PREFIX}/joint_states", JointState)
+    joints = Arrivals(f"{PREFIX}/joint_states", JointState, queue_size=500)
     try:
-        assert poll(lambda: joints.count > 0, 10.0)
-        start, t0 = joints.count, time.monotonic()
-        time.sleep(2.0)
-        rate = (joints.count - start) / (time.monotonic() - t0)
-        assert 40.0 <= rate <= 60.0, rate
-        assert {"HeadYaw", "HeadPitch"} <= set(joints.msg.name)
+        assert poll(lambda: len(joints.snapshot()) > 0, 10.0)
+        time.sleep(3.0)
+        msgs = [m for _, _, m in joints.snapshot()]
     finally:
         joints.close()
+    stamps = [m.header.stamp.to_sec() for m in msgs]
+    assert all(b > a for a, b in zip(stamps, stamps[1:], strict=False)), "stamps not increasing"
+    span = stamps[-1] - stamps[0]
+    assert span >= 2.0
+    rate = (len(stamps) - 1) / span
+    record_property("joint_state_rate_hz", round(rate, 1))
+    assert 10.0 <= rate <= 51.0, rate
+    assert {"HeadYaw", "HeadPitch"} <= set(msgs[-1].name)
 
 
 def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> None:
@@ -304,22 +349,29 @@ def test_face_detections_arrive_with_the_right_type(sim: Sim) -> None:
         f"{PREFIX}/faceDetection/data", face_detection_msg_file, timeout=10
     )
     assert msg._type == "cssr_system/face_detection_msg_file"
-    # After the moveto test the person may be out of view; the arrays always agree.
+    # After the moveto test the person may be out of view, a message may carry a false
+    # positive, and the tracker may have relabelled person 7; the arrays always agree.
     n = len(msg.face_label_id)
     assert len(msg.centroids) == len(msg.width) == len(msg.height) == len(msg.mutualGaze) == n
-    if n:
-        assert msg.face_label_id == ["7"]
-        assert 0.0 <= msg.centroids[0].x < 640 and 0.0 <= msg.centroids[0].y < 480
-        assert msg.centroids[0].z == pytest.approx(1.5, abs=0.2)
+    for label, c in zip(msg.face_label_id, msg.centroids, strict=True):
+        assert label and 0.0 <= c.x < 640 and 0.0 <= c.y < 480 and c.z >= 0.0
 
 
-def test_an_image_arrives_640_by_480_rgb8(sim: Sim) -> None:
-    import rospy
+def test_an_image_arrives_640_by_480_rgb8_stamped_at_its_capture(sim: Sim) -> None:
     from sensor_msgs.msg import Image
 
-    msg = rospy.wait_for_message(f"{PREFIX}/camera/color/image_raw", Image, timeout=10)
-    assert (msg.width, msg.height, msg.encoding, msg.step) == (640, 480, "rgb8", 1920)
-    assert len(msg.data) == 640 * 480 * 3
+    frames = Arrivals(f"{PREFIX}/camera/color/image_raw", Image, buff_size=2**24)
+    try:
+        assert poll(lambda: len(frames.snapshot()) >= 3, 10.0)
+        received = frames.snapshot()
+    finally:
+        frames.close()
+    for _, arrived_ros, msg in received:
+        assert (msg.width, msg.height, msg.encoding, msg.step) == (640, 480, "rgb8", 1920)
+        assert len(msg.data) == 640 * 480 * 3
+        # rendered at capture, published frame_latency_s (0.03 s) later: the stamp is
+        # the capture, earlier than the arrival by at least that (load only adds)
+        assert arrived_ros - msg.header.stamp.to_sec() >= 0.02
 
 
 def test_sound_and_ground_truth_arrive(sim: Sim) -> None:
@@ -332,6 +384,17 @@ def test_sound_and_ground_truth_arrive(sim: Sim) -> None:
     assert truth["speaking"] == ["7"]
     assert {"t", "base", "head", "camera", "people", "velocity_violations"} <= truth.keys()
     assert truth["people"][0]["id"] == "7"
+    realism = truth["realism"]
+    assert realism["active"] is True
+    assert realism["settings"]["face_latency_s"] == 0.15  # the robot's defaults
+    assert realism["settings"]["head_time_constant_s"] == 0.04
+    accounted = (
+        realism["face_messages_published"]
+        + realism["face_messages_missed"]
+        + realism["on_the_way"]["faces"]
+    )
+    assert accounted == realism["face_messages_captured"] > 0
+    assert set(realism["labels"]) <= {"7"}
 
 
 def test_velocity_semantics_turns_while_commanded_and_stops_after(
@@ -385,3 +448,128 @@ def test_bad_scenario_exits_2_naming_the_file_and_field(
         [str(REPO / ".venv/bin/python"), "-m", "ros_adapter.sim.main", "--scenario", "nope.yaml"]
     )
     assert missing.returncode == 2 and "nope.yaml" in missing.stderr
+
+
+# --- latency: the robot's against --ideal ---------------------------------------------
+
+APPEAR_S = 5.0
+"""Scenario time at which the person of LATENCY_SCENARIO appears (and starts to speak)."""
+
+LATENCY_SCENARIO = f"""
+name: latency
+seed: 11
+# The robot's latencies and misses; the effects that would blur the measurement are
+# pinned: no jitter, no false positives, labels that never change.
+realism: {{face_jitter_s: 0.0, false_positive_rate: 0.0, label_change_s: 0.0}}
+people:
+  - id: "5"
+    position: [1.5, 0.0]
+    face_height: 1.4
+    looking: true
+    appear: {APPEAR_S}
+    speaks: [[{APPEAR_S}, 100000]]
+"""
+
+
+class Watch:
+    """Faces, sound and ground truth of one simulator, with arrival times."""
+
+    def __init__(self, prefix: str) -> None:
+        from cssr_system.msg import face_detection_msg_file
+        from std_msgs.msg import Float32, String
+
+        self.faces = Arrivals(f"{prefix}/faceDetection/data", face_detection_msg_file)
+        self.sound = Arrivals(f"{prefix}/soundDetection/direction", Float32)
+        self.truth = Arrivals(f"{prefix}/ground_truth", String, queue_size=100)
+
+    def records(self) -> list[tuple[float, dict[str, Any]]]:
+        return [(at, json.loads(m.data)) for at, _, m in self.truth.snapshot()]
+
+    def scenario_time_passed(self, t: float) -> bool:
+        records = self.records()
+        return bool(records) and records[-1][1]["t"] >= t
+
+    def appeared_at(self) -> float:
+        """The person's appearance on this process's monotonic clock: the simulator's
+        start is read off the ground truth (arrival minus its own time, the smallest
+        such difference: the least delayed record)."""
+        start = min(at - float(record["t"]) for at, record in self.records())
+        return start + APPEAR_S
+
+    def first_face(self, label: str) -> float:
+        return next(at for at, _, m in self.faces.snapshot() if label in m.face_label_id)
+
+    def first_visible_truth(self, pid: str) -> int:
+        """Index of the first ground truth record in which ``pid`` is in view."""
+        records = self.records()
+        return next(
+            k
+            for k, (_, r) in enumerate(records)
+            if any(p["id"] == pid and p["visible"] for p in r["people"])
+        )
+
+    def close(self) -> None:
+        for arrivals in (self.faces, self.sound, self.truth):
+            arrivals.close()
+
+
+@pytest.fixture(scope="module")
+def latency_runs(
+    ros_node: RosMaster, tmp_path_factory: pytest.TempPathFactory
+) -> Iterator[dict[str, Watch]]:
+    """The latency scenario on two simulators at once: as it says, and with --ideal."""
+    path = tmp_path_factory.mktemp("latency") / "latency.yaml"
+    path.write_text(LATENCY_SCENARIO, encoding="utf-8")
+    prefixes = {"robot": "/simlat", "ideal": "/simideal"}
+    watches = {name: Watch(prefix) for name, prefix in prefixes.items()}  # before they start
+    sims = {
+        "robot": start_sim(ros_node, path, prefixes["robot"]),
+        "ideal": start_sim(ros_node, path, prefixes["ideal"], "--ideal"),
+    }
+    try:
+        for watch in watches.values():
+            assert poll(functools.partial(watch.scenario_time_passed, APPEAR_S + 2.5), 30.0)
+        yield watches
+    finally:
+        for watch in watches.values():
+            watch.close()
+        for sim in sims.values():
+            assert sim.stop() == 0, "".join(sim.lines)[-2000:]
+
+
+def test_face_and_sound_messages_arrive_after_their_latency(
+    latency_runs: dict[str, Watch], record_property: Any
+) -> None:
+    """A person appears at a scripted time: the first face message showing them
+    arrives face_latency_s (0.15 s) after the world changed at the earliest, the first
+    sound direction sound_latency_s (0.10 s) after it."""
+    robot = latency_runs["robot"]
+    appeared = robot.appeared_at()
+    face_after = robot.first_face("5") - appeared
+    sound_after = min(at for at, _, _ in robot.sound.snapshot()) - appeared
+    record_property("first_face_after_appearance_s", round(face_after, 3))
+    record_property("first_sound_after_appearance_s", round(sound_after, 3))
+    assert face_after >= 0.1, face_after
+    assert sound_after >= 0.09, sound_after
+    truth = robot.records()[-1][1]["realism"]
+    assert truth["active"] and truth["settings"]["face_jitter_s"] == 0.0
+    assert truth["settings"]["face_miss_rate"] == 0.10
+
+
+def test_ideal_publishes_faces_at_capture_whatever_the_scenario_says(
+    latency_runs: dict[str, Watch], record_property: Any
+) -> None:
+    """With --ideal the face message of a capture goes out in the same tick as the
+    ground truth of that instant: it arrives before the next ground truth record,
+    published 0.1 s later (with realism it would be published 0.15 s after its
+    capture). A busy machine delays both alike."""
+    ideal = latency_runs["ideal"]
+    k = ideal.first_visible_truth("5")
+    records = ideal.records()
+    face = ideal.first_face("5")
+    record_property("ideal_first_face_after_appearance_s", round(face - ideal.appeared_at(), 3))
+    assert face < records[k + 1][0], "the face message came a ground-truth period late"
+    realism = records[-1][1]["realism"]
+    assert realism["active"] is False
+    assert not any(realism["settings"].values())
+    assert realism["face_messages_missed"] == 0 and realism["false_positives"] == 0

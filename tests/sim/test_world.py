@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -34,8 +35,8 @@ HOME = Pose2D(0.0, 0.0, 0.0)
 LEVEL = HeadAngles(0.0, 0.0)
 
 
-def person(x: float, y: float, **kw: object) -> Person:
-    return Person(id=str(kw.pop("id", "p")), path=(Waypoint(0.0, x, y),), **kw)  # type: ignore[arg-type]
+def person(x: float, y: float, **kw: Any) -> Person:
+    return Person(id=str(kw.pop("id", "p")), path=(Waypoint(0.0, x, y),), **kw)
 
 
 def aimed_head(x: float, y: float, z: float, pose: Pose2D = HOME) -> HeadAngles:

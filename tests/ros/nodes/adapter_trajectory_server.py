@@ -23,7 +23,11 @@ def main() -> None:
 
     import actionlib
     import rospy
-    from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryResult
+    from control_msgs.msg import (
+        FollowJointTrajectoryAction,
+        FollowJointTrajectoryGoal,
+        FollowJointTrajectoryResult,
+    )
 
     from attention_bt.model.geometry import HeadAngles
     from attention_bt.model.limits import within_limits
@@ -31,7 +35,7 @@ def main() -> None:
     rospy.init_node("adapter_trajectory_server", anonymous=True)
     count = 0
 
-    def execute(goal) -> None:  # type: ignore[no-untyped-def]
+    def execute(goal: FollowJointTrajectoryGoal) -> None:
         nonlocal count
         count += 1
         recv = time.time()
