@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import random
 
 import pytest
@@ -234,3 +235,43 @@ def test_social_status_is_1_when_the_person_leaves() -> None:
 
 def _targets(rig: Rig) -> list[HeadAngles]:
     return [c.trajectory.target for c in rig.commands("send") if c.trajectory is not None]
+
+
+def test_a_voice_heard_while_a_face_is_in_view_is_placed_with_its_own_head_pose() -> None:
+    """The voice was heard with the head at yaw 0.5 rad (28.6 deg), the face's image
+    taken at 0.3 rad: the voice at +10 deg from the head then is at 38.6 deg, and that
+    is where the robot turns (not 10 deg from the face frame's head, 27.2 deg)."""
+    from attention_bt.behaviours.social import ChooseSocialTarget, SocialState
+    from attention_bt.model.geometry import Pose2D
+    from attention_bt.model.percepts import Face, FaceFrame, VoiceReading
+
+    rig = Rig(SALIENCY)
+    choose = rig.single(ChooseSocialTarget(SALIENCY, "faces and voice"), inputs=False)
+    camera = SALIENCY.camera_spec()
+    centre = Face(1, camera.width / 2, camera.height / 2, 2.0, False, "")
+    rig.write("faces", FaceFrame((centre,), 0.0, HeadAngles(0.3, 0.0), 0.0))
+    rig.write("voice", VoiceReading(math.radians(10.0), 0.0, HeadAngles(0.5, 0.0), 0.0))
+    rig.write("joints", HeadAngles(0.4, 0.0))
+    rig.write("pose", Pose2D(0.0, 0.0, 0.0))
+    rig.write("tick", 1)
+    rig.write("social_state", SocialState(SALIENCY))
+    rig.tick()
+    assert "voice" in choose.feedback_message and "wins" in choose.feedback_message
+    assert deg(rig.goal_angles().yaw) == pytest.approx(math.degrees(0.5) + 10.0, abs=1e-6)
+
+
+def test_habituation_stays_with_the_place_in_the_room_when_the_base_turns() -> None:
+    """Two people equally salient: after looking at one, habituation sends the robot
+    to the other. It must do so even when the base has turned meanwhile: the memory
+    is kept in the room (odometry frame), not in the turning body's."""
+    rig = social()
+    rig.world.add_person(-12.0, depth=1.5)
+    rig.world.add_person(12.0, depth=1.5)
+    rig.tick_until(lambda: rig.goal_angles() is not None, limit=20, what="a first choice")
+    first = rig.world.looking(rig.goal_angles()).yaw  # its direction in the room
+    rig.robot.base.model.command(math.radians(20.0))  # somebody turns the base
+    fixation = int(SALIENCY.social_fixation_s / 0.05) + 40
+    rig.tick(fixation)
+    assert rig.world.base_heading() == pytest.approx(math.radians(20.0), abs=1e-3)
+    second = rig.world.looking(rig.goal_angles()).yaw
+    assert abs(math.degrees(second - first)) > 15.0, "went back to the habituated person"
