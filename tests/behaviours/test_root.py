@@ -115,10 +115,14 @@ class Run:
     rig: Rig
     events: dict[int, Callable[[], None]] = field(default_factory=dict)
 
-    def play(self, ticks: int) -> Iterator[int]:
+    def play(self, ticks: int, before_tick: Callable[[], None] | None = None) -> Iterator[int]:
+        """Tick ``ticks`` times, the world's changes first; ``before_tick`` runs just
+        before each tick, after the changes."""
         for tick in range(ticks):
             if tick in self.events:
                 self.events[tick]()
+            if before_tick is not None:
+                before_tick()
             self.rig.tick()
             yield tick
 
@@ -181,15 +185,43 @@ def build_run(name: str) -> Run:
 RUNS = ("social", "random social", "scanning", "seeking", "location", "disabled")
 
 
+class Silencer:
+    """Clears every node's ``feedback_message`` before a tick, so that what a node shows
+    after the tick is what it said during it, not a reason left over from an earlier
+    tick. ``restore_unvisited()`` gives back their old reason to the nodes the tick did
+    not reach: they still show their last status, and that reason goes with it."""
+
+    def __init__(self, root: py_trees.behaviour.Behaviour) -> None:
+        self.root = root
+        self.before: dict[object, str] = {}
+
+    def clear(self) -> None:
+        self.before = {}
+        for node in self.root.iterate():
+            self.before[node.id] = node.feedback_message
+            node.feedback_message = ""
+
+    def restore_unvisited(self, visited: list[py_trees.behaviour.Behaviour]) -> None:
+        ticked = {node.id for node in visited}
+        for node in self.root.iterate():
+            if node.id not in ticked and not node.feedback_message:
+                node.feedback_message = self.before.get(node.id, "")
+
+
 @pytest.mark.parametrize("name", RUNS)
 def test_every_visited_behaviour_says_why_after_every_tick(name: str) -> None:
     run = build_run(name)
-    for tick in run.play(400):
-        visited = [n for n in run.rig.history[-1].nodes if isinstance(n, AttentionBehaviour)]
+    assert run.rig.root is not None
+    silencer = Silencer(run.rig.root)
+    for tick in run.play(400, before_tick=silencer.clear):
+        ticked = run.rig.history[-1].nodes
+        visited = [n for n in ticked if isinstance(n, AttentionBehaviour)]
         assert visited, f"nothing ran at tick {tick}"
         for node in visited:
-            assert node.feedback_message, f"tick {tick}: {node.name} says nothing"
-        assert run.rig.root is not None
+            assert node.feedback_message, (
+                f"tick {tick}: {node.name} ({node.status.name}) says nothing this tick"
+            )
+        silencer.restore_unvisited(ticked)
         for node in attention_leaves(run.rig.root):  # and whatever still shows a status
             if node.status != Status.INVALID:
                 assert node.feedback_message, f"tick {tick}: {node.name} shows no reason"

@@ -148,6 +148,156 @@ def test_in_image_is_half_open_and_rejects_nan() -> None:
     assert inside.tolist() == [True, False, False, False]
 
 
+# --- pixels <-> angles against a pinhole camera: physical examples ---------------------
+#
+# The expectations come from a pinhole camera written here, not from the library. A
+# point at (X forward, Y left, Z up) metres from the camera (REP 103) images at
+#
+#     u = W/2 - fx * Y / X,   v = H/2 - fy * Z / X,   fx = (W/2) / tan(hfov/2), fy likewise
+#
+# (pixel x right, y down), and the head angles that point the camera at it are
+# yaw = atan2(Y, X) (LEFT positive), then pitch = atan2(-Z, hypot(X, Y)) (DOWN
+# positive): HeadYaw first, HeadPitch on it, as Pepper's joints chain. The camera's
+# offset from the head's pivot is left out: this pins the pixel <-> angle law, not the
+# parallax. D5.3's law is linear in pixels, a pinhole is linear in tan(angle): their
+# difference, computed below from the field of view alone, is the bound.
+
+SEEN_FROM = 2.0  # m: a face two metres ahead of the camera
+
+
+def pinhole(camera: CameraSpec, x: float, y: float, z: float) -> tuple[float, float]:
+    """The pixel (u, v) at which a pinhole with ``camera``'s size and field of view
+    images the point (x forward, y left, z up), metres from the camera."""
+    fx = (camera.width / 2.0) / math.tan(camera.hfov / 2.0)
+    fy = (camera.height / 2.0) / math.tan(camera.vfov / 2.0)
+    return camera.width / 2.0 - fx * y / x, camera.height / 2.0 - fy * z / x
+
+
+def pointing_at(x: float, y: float, z: float) -> tuple[float, float]:
+    """(yaw, pitch) that turn the camera's optical axis onto the point: the truth."""
+    return math.atan2(y, x), math.atan2(-z, math.hypot(x, y))
+
+
+def axis_error(fov: float) -> float:
+    """The most a law linear in pixels can be off along an axis through the centre.
+
+    A pinhole images angle a at a distance from the centre proportional to tan(a); a
+    linear law that is right at the edge (a = fov/2) reads it back as
+    (fov/2) * tan(a) / tan(fov/2): exact at the centre and at the edge, short between.
+    """
+    a = np.linspace(0.0, fov / 2.0, 200_001)
+    return float(np.max(np.abs((fov / 2.0) * np.tan(a) / math.tan(fov / 2.0) - a)))
+
+
+def corner_foreshortening(camera: CameraSpec) -> float:
+    """How much shallower than the vertical half field of view the pitch of the image's
+    corner is: off the vertical axis, a row of the image is not a line of constant
+    pitch. The corner is at (1, tan(hfov/2), tan(vfov/2)) from the camera, so its pitch
+    is atan(tan(vfov/2) * cos(hfov/2)); it is the worst row/pitch mismatch in view."""
+    return camera.vfov / 2.0 - math.atan(math.tan(camera.vfov / 2.0) * math.cos(camera.hfov / 2.0))
+
+
+def test_the_bounds_are_those_of_the_original_nodes_front_camera() -> None:
+    # 640x480, 55.2 x 44.3 degrees (figures.md); the bounds in numbers, for the record
+    assert (FRONT.width, FRONT.height) == (640, 480)
+    assert (math.degrees(FRONT.hfov), math.degrees(FRONT.vfov)) == pytest.approx((55.2, 44.3))
+    assert math.degrees(axis_error(FRONT.hfov)) == pytest.approx(0.862, abs=1e-3)
+    assert math.degrees(axis_error(FRONT.vfov)) == pytest.approx(0.438, abs=1e-3)
+    assert math.degrees(corner_foreshortening(FRONT)) == pytest.approx(2.31, abs=0.01)
+
+
+@pytest.mark.parametrize("camera", CAMERAS, ids=CAMERA_NAMES)
+def test_a_face_straight_ahead_at_camera_height_is_centred_without_moving(
+    camera: CameraSpec,
+) -> None:
+    x, y = pinhole(camera, SEEN_FROM, 0.0, 0.0)
+    assert (x, y) == (camera.width / 2.0, camera.height / 2.0)
+    dyaw, dpitch = pixel_to_head(x, y, camera)
+    true_yaw, true_pitch = pointing_at(SEEN_FROM, 0.0, 0.0)
+    assert abs(dyaw - true_yaw) <= 1e-9
+    assert abs(dpitch - true_pitch) <= 1e-9
+
+
+@pytest.mark.parametrize("camera", CAMERAS, ids=CAMERA_NAMES)
+@pytest.mark.parametrize("side", [0.5, -0.5], ids=["0.5 m left", "0.5 m right"])
+def test_a_face_half_a_metre_to_the_side_at_two_metres(camera: CameraSpec, side: float) -> None:
+    x, y = pinhole(camera, SEEN_FROM, side, 0.0)  # at camera height
+    dyaw, dpitch = pixel_to_head(x, y, camera)
+    true_yaw, true_pitch = pointing_at(SEEN_FROM, side, 0.0)  # 14.0 degrees
+    assert math.copysign(1.0, dyaw) == math.copysign(1.0, side)  # left: positive yaw
+    assert abs(dyaw - true_yaw) <= axis_error(camera.hfov)
+    assert abs(dpitch - true_pitch) <= 1e-9  # at camera height: no pitch at all
+
+
+@pytest.mark.parametrize("camera", CAMERAS, ids=CAMERA_NAMES)
+@pytest.mark.parametrize("drop", [0.4, -0.4], ids=["0.4 m below", "0.4 m above"])
+def test_a_face_below_camera_height_looks_down(camera: CameraSpec, drop: float) -> None:
+    x, y = pinhole(camera, SEEN_FROM, 0.0, -drop)  # straight ahead, someone seated
+    dyaw, dpitch = pixel_to_head(x, y, camera)
+    true_yaw, true_pitch = pointing_at(SEEN_FROM, 0.0, -drop)
+    assert math.copysign(1.0, dpitch) == math.copysign(1.0, drop)  # below: positive pitch
+    assert abs(dpitch - true_pitch) <= axis_error(camera.vfov)
+    assert abs(dyaw - true_yaw) <= 1e-9
+
+
+@pytest.mark.parametrize("camera", CAMERAS, ids=CAMERA_NAMES)
+def test_at_the_edges_of_the_view_the_angle_is_half_the_field_of_view(camera: CameraSpec) -> None:
+    # a face at the very left edge, at camera height, and one at the bottom edge, ahead
+    left = (SEEN_FROM, SEEN_FROM * math.tan(camera.hfov / 2.0), 0.0)
+    bottom = (SEEN_FROM, 0.0, -SEEN_FROM * math.tan(camera.vfov / 2.0))
+    for point in (left, bottom):
+        x, y = pinhole(camera, *point)
+        assert in_image(min(x, camera.width - 1e-6), min(y, camera.height - 1e-6), camera)
+        got = pixel_to_head(x, y, camera)
+        assert got == pytest.approx(pointing_at(*point), abs=1e-9)
+
+
+@pytest.mark.parametrize("camera", CAMERAS, ids=CAMERA_NAMES)
+def test_at_the_corner_of_the_view_pitch_is_off_by_the_foreshortening_only(
+    camera: CameraSpec,
+) -> None:
+    corner = (  # bottom left: left and below, at the edge of the view both ways
+        SEEN_FROM,
+        SEEN_FROM * math.tan(camera.hfov / 2.0),
+        -SEEN_FROM * math.tan(camera.vfov / 2.0),
+    )
+    x, y = pinhole(camera, *corner)
+    assert (x, y) == pytest.approx((0.0, camera.height))
+    dyaw, dpitch = pixel_to_head(x, y, camera)
+    true_yaw, true_pitch = pointing_at(*corner)
+    assert abs(dyaw - true_yaw) <= 1e-9
+    assert 0.0 < dpitch - true_pitch <= corner_foreshortening(camera) + 1e-9
+    assert dpitch - true_pitch < math.radians(4.0)  # 2.3 deg front, 3.5 deg RealSense
+
+
+@pytest.mark.parametrize("camera", CAMERAS, ids=CAMERA_NAMES)
+@settings(max_examples=200, deadline=None)
+@given(
+    ahead=st.floats(0.5, 5.0),
+    across=st.floats(-1.0, 1.0),  # fractions of the half view at that distance
+    up=st.floats(-1.0, 1.0),
+)
+def test_any_face_in_view_is_pointed_at_within_the_linear_laws_error(
+    camera: CameraSpec, ahead: float, across: float, up: float
+) -> None:
+    point = (
+        ahead,
+        across * ahead * math.tan(camera.hfov / 2.0),
+        up * ahead * math.tan(camera.vfov / 2.0),
+    )
+    dyaw, dpitch = pixel_to_head(*pinhole(camera, *point), camera)
+    true_yaw, true_pitch = pointing_at(*point)
+    # a column is a plane of constant yaw: only the law's own error
+    assert abs(dyaw - true_yaw) <= axis_error(camera.hfov) + 1e-9
+    # a row is not a cone of constant pitch: the law's error and the foreshortening
+    bound = axis_error(camera.vfov) + corner_foreshortening(camera) + 1e-9
+    assert abs(dpitch - true_pitch) <= bound
+    if abs(point[1]) > 1e-6:
+        assert math.copysign(1.0, dyaw) == math.copysign(1.0, point[1])  # left: positive
+    if abs(point[2]) > 1e-6:
+        assert math.copysign(1.0, dpitch) == -math.copysign(1.0, point[2])  # below: positive
+
+
 # --- head-relative <-> base-frame, base <-> world ---------------------------------------
 
 
