@@ -16,13 +16,14 @@ from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.limits import PEPPER_HEAD, clamp_head
-from attention_bt.model.motion import HeadTrajectory, minimum_jerk
+from attention_bt.model.motion import HeadTrajectory, MotionState, retarget
 from attention_bt.model.realignment import plan_realignment
 from attention_bt.ports import MoveStatus
 
 
 def _deg(angle: float) -> str:
-    return f"{math.degrees(angle):+.0f}"
+    """Whole degrees with a sign, never "-0"."""
+    return f"{round(math.degrees(angle)) + 0:+d}"
 
 
 def describe(angles: HeadAngles) -> str:
@@ -37,19 +38,21 @@ class LookAt(AttentionBehaviour):
     """Moves the head to a target with a minimum-jerk (biological) trajectory.
 
     The target is fixed (``target``) or read from the ``goal`` key each tick; when it
-    moves by more than the arrival tolerance a new trajectory preempts the old one
-    (no goal flood). RUNNING while the head moves, SUCCESS on arrival (joints within
-    tolerance, or the controller reports success), FAILURE if the move fails or times
-    out. With ``realign``, an arrival beyond the realignment threshold turns the base
-    while the head counter-rotates, and SUCCESS comes when that is done too. Cancels
-    the move in ``terminate()`` when preempted.
+    moves by more than ``retargetDeadBand`` from the one the head is moving to, a new
+    trajectory preempts the old one (at most one a tick, none while it is steady).
+    RUNNING while the head moves, SUCCESS on arrival (joints within tolerance, or the
+    controller reports success), FAILURE if the move fails or times out. With
+    ``realign``, an arrival beyond the realignment threshold turns the base while the
+    head counter-rotates, and SUCCESS comes when that is done too. Cancels the move in
+    ``terminate()`` when preempted.
 
-    A new trajectory starts where the head is commanded to be now: on the one under
-    way, if any (the controller's own plan, which the joints follow), else at the
-    joint reading (the head at rest). Without fresh joint states (``joints`` None:
-    /joint_states paused or stopped) nothing is planned from a position that may be
-    stale: the move under way is cancelled and the head holds, RUNNING and saying so,
-    until they return.
+    A new trajectory starts where the head is commanded to be now, moving as it is:
+    on the one under way, if any (the controller's own plan, which the joints follow),
+    with its velocity and acceleration, so a retarget never steps either
+    (:func:`~attention_bt.model.motion.retarget`); else at rest at the joint reading.
+    Without fresh joint states (``joints`` None: /joint_states paused or stopped)
+    nothing is planned from a position that may be stale: the move under way is
+    cancelled and the head holds, RUNNING and saying so, until they return.
     """
 
     READS = ("goal", "joints")
@@ -80,14 +83,20 @@ class LookAt(AttentionBehaviour):
         self._trajectory = None
         self._realign_until = None
 
-    def _commanded(self, joints: HeadAngles) -> HeadAngles:
-        """Where the head is commanded to be now: on the trajectory under way (while it
-        runs), else where the joints say it is."""
+    def _commanded(self, joints: HeadAngles) -> MotionState:
+        """Where the head is commanded to be now and how it is moving: on the
+        trajectory under way (while it runs), else at rest where the joints say."""
         if self._trajectory is not None and self._sent is not None:
             elapsed = self.now() - self._sent_at
             if elapsed < self._trajectory.duration:
-                return self._trajectory.at(elapsed)
-        return joints
+                return self._trajectory.state_at(elapsed)
+        return MotionState.at_rest(joints)
+
+    def _still_commanded(self) -> bool:
+        """The trajectory under way has not reached its end yet (by its own clock)."""
+        if self._trajectory is None or self._sent is None:
+            return False
+        return self.now() - self._sent_at < self._trajectory.duration
 
     def _hold_without_joints(self) -> Status:
         if self._sent is not None or self._realign_until is not None:
@@ -130,11 +139,11 @@ class LookAt(AttentionBehaviour):
         except ValueError:
             return self.says(Status.FAILURE, f"refused a non-finite target from {goal.reason}")
         tolerance = self.config.arrival_tolerance
-        if self._sent is None or _apart(target, self._sent) > tolerance:
+        if self._sent is None or _apart(target, self._sent) > self.config.retarget_dead_band:
             start = self._commanded(joints)
             if self._sent is None and _apart(joints, target) <= tolerance:
                 return self._arrived(joints, f"already at {describe(target)} ({goal.reason})")
-            trajectory = minimum_jerk(start, target, self.config.peak_head_velocity)
+            trajectory = retarget(start, target, self.config.peak_head_velocity)
             self._move = head.send(trajectory)
             self._sent = target
             self._trajectory = trajectory
@@ -150,6 +159,9 @@ class LookAt(AttentionBehaviour):
             self._finish()
             return self.says(Status.FAILURE, f"head move to {describe(target)} failed")
         if state is MoveStatus.SUCCEEDED or _apart(joints, target) <= tolerance:
+            if self.realign and self._still_commanded():
+                # realignment plans the counter-rotation from rest: let the move end
+                return self.says(Status.RUNNING, f"arriving at {describe(target)}: {goal.reason}")
             return self._arrived(joints, f"arrived at {describe(target)}: {goal.reason}")
         if self.now() > self._deadline:
             head.cancel(self._move)
@@ -159,8 +171,9 @@ class LookAt(AttentionBehaviour):
 
     def _arrived(self, joints: HeadAngles, message: str) -> Status:
         if self.realign:
+            at = self._trajectory.target if self._trajectory is not None else joints
             plan = plan_realignment(
-                joints,
+                at,
                 self.config.realignment_threshold,
                 self.config.base_angular_velocity,
                 base_angular_acceleration=self.config.base_angular_acceleration,

@@ -27,7 +27,8 @@ from attention_bt.blackboard import (
     GazeGoal,
 )
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import HeadAngles, Pose2D, head_to_base, pixel_to_head, rebase
+from attention_bt.model.geometry import HeadAngles, Pose2D, pixel_to_head, rebase
+from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.percepts import FaceFrame, engaged_face
 
 
@@ -132,7 +133,7 @@ class FaceTheGaze(AttentionBehaviour):
         )
         pose: Pose2D | None = self.get("pose")
         now_heading = pose.theta if pose is not None else None
-        where = rebase(head_to_base(dyaw, dpitch, frame.head), frame.heading, now_heading)
+        where = rebase(aim_at_seen(frame.head, dyaw, dpitch, distance), frame.heading, now_heading)
         why = f"face {face.index} met the robot's eyes at {distance:.1f} m"
         self.set("goal", GazeGoal(where, why))
         return self.says(Status.SUCCESS, f"turning to {why}")

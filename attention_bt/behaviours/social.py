@@ -29,13 +29,15 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import (
     HeadAngles,
     Pose2D,
-    head_to_base,
+    from_world,
     rebase,
     to_world,
     wrap_angle,
 )
+from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.memory import AttentionMemory
-from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face
+from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face, face_distance
+from attention_bt.model.pursuit import Track
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
 
 CASES = ("faces and voice", "faces only", "voice only")
@@ -51,6 +53,7 @@ class Target:
     angles: HeadAngles
     why: str
     weight: float = 1.0
+    stamp: float = 0.0  # when its percept was captured
 
 
 @dataclass
@@ -73,6 +76,7 @@ class SocialState:
         self.memory = AttentionMemory.for_social(config)
         self.selections = 0  # the social memory's frame counter: one per choice
         self.fixation: Fixation | None = None
+        self.track = Track()  # where the person stayed with has been seen: pursuit
         self.rng = rng or random.Random(0)
 
     def summary(self, now: float) -> str:
@@ -177,7 +181,7 @@ class ChooseSocialTarget(AttentionBehaviour):
             if self.case == "faces and voice" and heard is not None:
                 at_image = rebase(heard, now_heading, frame.heading)
                 voice_in_map = wrap_angle(at_image.yaw - frame.head.yaw)
-            labels = {f.index: f.label for f in frame.faces}
+            seen = {f.index: f for f in frame.faces}
             for cand in social_candidates(
                 frame.faces,
                 voice_in_map,
@@ -186,17 +190,23 @@ class ChooseSocialTarget(AttentionBehaviour):
                 self.config.x_offset_to_head_yaw,
                 self.config.y_offset_to_head_pitch,
             ):
-                if cand.kind == "voice" and heard is not None:
-                    faces.append(Target("voice", 0, "", heard, cand.why, cand.weight))
+                if cand.kind == "voice":
+                    if heard is not None and voice is not None:
+                        target = Target("voice", 0, "", heard, cand.why, cand.weight, voice.stamp)
+                        faces.append(target)
                     continue
-                then = head_to_base(cand.yaw, cand.pitch, frame.head)
+                face = seen[cand.index]
+                distance, _ = face_distance(face, self.config.unknown_depth_m)
+                then = aim_at_seen(frame.head, cand.yaw, cand.pitch, distance)
                 angles = rebase(then, frame.heading, now_heading)
-                label = labels.get(cand.index, "")
-                faces.append(Target("face", cand.index, label, angles, cand.why, cand.weight))
+                label = face.label
+                faces.append(
+                    Target("face", cand.index, label, angles, cand.why, cand.weight, frame.stamp)
+                )
         voice_target = None
         if voice is not None and heard is not None and self.case != "faces only":
             why = f"voice at {math.degrees(voice.yaw):+.0f} deg"
-            voice_target = Target("voice", 0, "", heard, why)
+            voice_target = Target("voice", 0, "", heard, why, 1.0, voice.stamp)
         return faces, voice_target
 
     def _heading(self) -> float | None:
@@ -317,16 +327,35 @@ class ChooseSocialTarget(AttentionBehaviour):
         return min(close, key=lambda f: abs(wrap_angle(f.angles.yaw - voice.angles.yaw)))
 
     def _commit(self, target: Target, why: str, now: float, keep: bool) -> Status:
-        world = to_world(target.angles, self._heading())
+        heading = self._heading()
+        world = to_world(target.angles, heading)
         if not keep:
+            if not self._same_person(target, world):
+                self.state.track = Track()
             self.state.memory.remember(world, self.state.selections)
             self.state.selections += 1
             self.state.fixation = Fixation(target, now + self.config.social_fixation_s, world)
         elif self.state.fixation is not None:
             self.state.fixation.target = target
             self.state.fixation.world = world
-        self.set("goal", GazeGoal(target.angles, why))
+        aim = target.angles
+        if target.kind == "face":  # follow a person who moves: where they are now
+            self.state.track.add(target.stamp, world)
+            predicted = self.state.track.predict(now)
+            if predicted is not None and predicted != world:
+                aim = from_world(predicted, heading)
+                why = f"{why}, moving: leading them"
+        self.set("goal", GazeGoal(aim, why))
         return self.says(Status.SUCCESS, why)
+
+    def _same_person(self, target: Target, world: HeadAngles) -> bool:
+        """The new choice is the person already followed (same label, or where they were)."""
+        old = self.state.fixation
+        if old is None or old.target.kind != "face" or target.kind != "face":
+            return False
+        if old.target.label and target.label:
+            return old.target.label == target.label
+        return _same_place(world, old.world, self.config.habituation_radius * 2.0)
 
 
 class NothingToAttend(AttentionBehaviour):

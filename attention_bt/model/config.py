@@ -108,6 +108,7 @@ class AttentionConfig:
     seek_rotation: float = math.radians(90.0)
     # head motion
     arrival_tolerance: float = math.radians(2.0)
+    retarget_dead_band: float = math.radians(1.0)  # a smaller target shift plans no move
     head_move_timeout_s: float = 5.0
 
     def camera_spec(self, name: str | None = None) -> CameraSpec:
@@ -413,6 +414,10 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
     "arrivalTolerance": (
         "arrival_tolerance",
         _angle(0, 10, "a gaze further off is not on its target", open_low=True),
+    ),
+    "retargetDeadBand": (
+        "retarget_dead_band",
+        _angle(0, 10, "a wider band lets the gaze drift off a moving face"),
     ),
     "headMoveTimeout": (
         "head_move_timeout_s",

@@ -308,6 +308,14 @@ def to_world(direction: HeadAngles, heading: float | None) -> HeadAngles:
     )
 
 
+def from_world(direction: HeadAngles, heading: float | None) -> HeadAngles:
+    """A world (odometry-frame) direction in the base frame of a base facing
+    ``heading``: the inverse of :func:`to_world`."""
+    if heading is None:
+        return direction
+    return HeadAngles(wrap_angle(direction.yaw - heading), direction.pitch)
+
+
 def base_to_world_yaw(yaw: float, pose: Pose2D) -> float:
     """World yaw (CCW from world x) of a base-frame yaw, wrapped into (-pi, pi]."""
     return wrap_angle(yaw + pose.theta)

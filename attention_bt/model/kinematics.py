@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.model.geometry import FloatArray, HeadAngles, Pose2D, world_to_base_xy
+from attention_bt.model.geometry import FloatArray, HeadAngles, Pose2D, world_to_base_xy, wrap_angle
 from attention_bt.model.limits import PEPPER_HEAD, JointLimits
 
 
@@ -245,3 +245,37 @@ def aim_error(
     cross = float(np.linalg.norm(np.cross(direction, to_point)))
     dot = float(np.dot(direction, to_point))
     return math.atan2(cross, dot)
+
+
+def aim_at_seen(
+    head: HeadAngles,
+    dyaw: float,
+    dpitch: float,
+    distance: float,
+    *,
+    kinematics: HeadKinematics = PEPPER_TOP_CAMERA,
+) -> HeadAngles:
+    """Head angles (base frame) that centre a point the camera saw ``distance`` metres
+    away at ``(dyaw, dpitch)`` from its optical axis, the head at ``head`` then.
+
+    Adding the angles to the head's (:func:`attention_bt.model.geometry.head_to_base`)
+    treats the camera as if it sat on the pivot; it sits 0.18 m from it, so a face 1 m
+    away and 20° aside ends up 1.7° off. Here the point is placed in the base frame
+    through the head's kinematics and the aim through it solved as location mode
+    does; the result is exact for a point at that distance. Beyond the joints' reach
+    the angles are clamped (no base turn: the caller looks as far as it can).
+    """
+    c, s = math.cos(dpitch), math.sin(dpitch)
+    seen = np.array(
+        [distance * c * math.cos(dyaw), distance * c * math.sin(dyaw), -distance * s, 1.0]
+    )
+    origin = Pose2D(0.0, 0.0, 0.0)
+    x, y, z, _ = camera_transform(head, origin, kinematics=kinematics) @ seen
+    kin = kinematics
+    px, py = x - kin.pivot_forward, y
+    d = math.hypot(px, py)
+    h = z - kin.pivot_height
+    r = math.hypot(d, h)
+    if r <= kin.camera_radius + 1e-6:  # closer than the camera to its pivot
+        return HeadAngles(wrap_angle(head.yaw + dyaw), head.pitch + dpitch)
+    return HeadAngles(math.atan2(py, px), _pitch_to(d, h, kin))

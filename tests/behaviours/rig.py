@@ -142,6 +142,7 @@ class World:
         self.camera = config.camera_spec()
         self.delays = delays
         self.people: list[Person] = []
+        self.walkers: list[sim_world.Person] = []  # people on the move, the simulator's
         self.voice_yaw: float | None = None  # world yaw of a speaker
         self.detector_on = True  # publish face messages (possibly with no face)
         self.panorama: Panorama | None = None
@@ -164,6 +165,16 @@ class World:
         self.people.append(person)
         return person
 
+    def add_walker(
+        self, path: list[tuple[float, float, float]], face_height: float = 1.6, label: str = ""
+    ) -> sim_world.Person:
+        """Someone walking through (t s, x m, y m) waypoints of the world, looking at
+        the robot: the simulator's own person, numbered after the standing ones."""
+        waypoints = tuple(sim_world.Waypoint(t, x, y) for t, x, y in path)
+        walker = sim_world.Person(label or f"w{len(self.walkers) + 1}", waypoints, face_height)
+        self.walkers.append(walker)
+        return walker
+
     def speak_from(self, yaw_deg: float | None) -> None:
         """A voice from world yaw ``yaw_deg`` (None: silence)."""
         self.voice_yaw = None if yaw_deg is None else rad(yaw_deg)
@@ -182,19 +193,32 @@ class World:
         return HeadAngles(wrap_angle(self.base_heading() + h.yaw), h.pitch)
 
     def views(self, head: HeadAngles) -> list[tuple[int, Person, sim_world.PersonView]]:
-        """Each present person, numbered from 1, as the simulator sees them now."""
+        """Each standing person present, numbered from 1, as the simulator sees them."""
         present = [(i, p) for i, p in enumerate(self.people, start=1) if p.visible]
         simulated = [p.as_simulated(str(i)) for i, p in present]
         pose = Pose2D(0.0, 0.0, self.base_heading())
         seen = sim_world.observe(simulated, 0.0, head, pose, self.camera)
         return [(i, p, v) for (i, p), v in zip(present, seen, strict=True)]
 
+    def walker_views(self, head: HeadAngles) -> list[sim_world.PersonView]:
+        """The walkers, where they are now, as the simulator sees them."""
+        pose = Pose2D(0.0, 0.0, self.base_heading())
+        now = self.robot.clock.now()
+        return sim_world.observe(self.walkers, now, head, pose, self.camera)
+
     def faces_seen(self, head: HeadAngles) -> tuple[Face, ...]:
-        return tuple(
+        standing = [
             Face(i, v.x_px, v.y_px, v.distance if p.depth > 0.0 else 0.0, v.mutual_gaze, p.label)
             for i, p, v in self.views(head)
             if v.visible
-        )
+        ]
+        first = len(self.people) + 1
+        walking = [
+            Face(first + k, v.x_px, v.y_px, v.distance, v.mutual_gaze, v.person.id)
+            for k, v in enumerate(self.walker_views(head))
+            if v.visible
+        ]
+        return tuple(standing + walking)
 
     def voice_heard(self, head: HeadAngles) -> float | None:
         if self.voice_yaw is None:
@@ -206,7 +230,7 @@ class World:
             return None
         camera = sim_camera.SimCamera(self.camera, self.panorama)
         looking = self.looking(head)
-        shown = [v for _, _, v in self.views(head)]
+        shown = [v for _, _, v in self.views(head)] + self.walker_views(head)
         return camera.render(looking.yaw, looking.pitch, shown)
 
     def publish(self) -> None:

@@ -53,6 +53,10 @@ def test_look_at_runs_while_the_head_moves_and_succeeds_on_arrival() -> None:
     assert rig.read("head_busy") is False
     duration = rig.commands("send")[0].trajectory.duration  # type: ignore[union-attr]
     assert ticks <= math.ceil(duration / 0.05) + 1
+    # arrived: within the tolerance (the last few hundredths of a degree still to go)
+    assert rig.head().yaw == pytest.approx(rad(30.0), abs=TOLERANCE)
+    assert rig.head().pitch == pytest.approx(rad(10.0), abs=TOLERANCE)
+    rig.tick(10)
     assert rig.head().yaw == pytest.approx(rad(30.0))
     assert rig.head().pitch == pytest.approx(rad(10.0))
 
@@ -67,14 +71,37 @@ def test_look_at_sends_a_single_goal_while_the_target_is_steady() -> None:
     assert look.feedback_message == "already at yaw -25 pitch +0 deg (test goal)"
 
 
-def test_look_at_ignores_a_goal_that_moves_within_the_tolerance() -> None:
+DEAD_BAND = deg(CONFIG.retarget_dead_band)
+
+
+def test_look_at_ignores_a_goal_that_jitters_within_the_dead_band() -> None:
     rig, look = look_at_rig()
     rig.write("goal", goal(20.0))
-    rig.tick(2)
-    rig.write("goal", goal(20.0 + 0.5 * deg(TOLERANCE)))
-    rig.tick(2)
+    for k in range(12):  # a detector's jitter, every tick, while the head moves
+        rig.tick()
+        rig.write("goal", goal(20.0 + (0.9 if k % 2 else -0.9) * DEAD_BAND))
     assert len(rig.commands("send")) == 1
-    assert look.status == Status.RUNNING
+    assert look.status in (Status.RUNNING, Status.SUCCESS)
+
+
+def test_look_at_replans_once_for_a_shift_beyond_the_dead_band() -> None:
+    rig, look = look_at_rig()
+    rig.write("goal", goal(20.0))
+    rig.tick(3)
+    rig.write("goal", goal(20.0 + 1.5 * DEAD_BAND))
+    rig.tick(10)  # the same shifted target, ten ticks long
+    assert len(rig.commands("send")) == 2
+
+
+def test_look_at_sends_at_most_one_goal_a_tick_for_a_target_moving_every_tick() -> None:
+    rig, look = look_at_rig()
+    times = []
+    for k in range(40):
+        rig.write("goal", goal(-20.0 + 1.5 * k))  # 1.5 deg a tick, 30 deg/s
+        rig.tick()
+    times = [c.time for c in rig.commands("send")]
+    assert len(times) == len(set(times)), "two goals in one tick"
+    assert len(times) >= 20, "it follows the target"
 
 
 def test_look_at_retargets_when_the_goal_moves_beyond_the_tolerance() -> None:
@@ -92,7 +119,7 @@ def test_look_at_retargets_when_the_goal_moves_beyond_the_tolerance() -> None:
     assert look.status == Status.RUNNING
     assert look.feedback_message.endswith("the person moved")
     rig.tick_until(lambda: look.status == Status.SUCCESS, limit=100)
-    assert rig.head().yaw == pytest.approx(rad(-20.0))
+    assert rig.head().yaw == pytest.approx(rad(-20.0), abs=TOLERANCE)
 
 
 def test_look_at_holds_without_fresh_joint_states_and_plans_nothing() -> None:

@@ -95,11 +95,13 @@ def test_seek_status_is_1_while_searching() -> None:
 def test_seek_gaze_at_any_moment_ends_the_search_not_only_after_a_dwell() -> None:
     rig = seeking()
     person = rig.world.add_person(-40.0, EYE_LEVEL, depth=1.0, mutual_gaze=False)
-    rig.tick(5)  # moving toward -40 deg, most of the way there
+    look = rig.node("h1 look -40")
+    near = lambda: rig.head().yaw < rad(-33.0)  # noqa: E731  most of the way there
+    rig.tick_until(near, limit=40, what="the head near -40 deg")
+    assert look.status == Status.RUNNING  # still moving
     person.mutual_gaze = True
-    rig.tick_perceived()  # the first face message that says so
-    assert rig.status_pair() == ("seeking", 2)
-    assert running_leaves(rig, -2) in (["h1 look -40"], ["h1 dwell 1"])  # not after it
+    rig.tick_until(lambda: rig.status_pair() == ("seeking", 2), limit=20, what="seeking/2")
+    assert rig.node("h1 dwell 1").status != Status.SUCCESS  # it never waited out the dwell
     assert rig.commands("rotate") == []
 
 

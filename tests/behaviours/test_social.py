@@ -28,11 +28,11 @@ def choice(rig: Rig) -> str:
     return str(rig.read("goal").reason) if rig.read("goal", None) else ""
 
 
-PARALLAX_DEG = 2.0
-"""How far a first look can land from the aim that centres a face: the camera sits
-0.18 m from the head's pivot, so a face 1 m away and 20 degrees aside, seen from the
-head's start, appears 1.7 degrees from where it is once the head has turned to it
-(the settled aim the quality targets allow is 2 degrees)."""
+PARALLAX_DEG = 0.5
+"""How far the head may settle from the angles that centre a face: the controller
+places each face in space through the head's kinematics (the camera sits 0.18 m from
+the pivot; adding pixel angles to the head's would leave a face 1 m away and 20 deg
+aside 1.7 deg off), so what is left is rounding and the arrival tolerance's approach."""
 
 
 def looking_at(rig: Rig, yaw_deg: float, pitch_deg: float = 0.0) -> bool:
@@ -275,3 +275,34 @@ def test_habituation_stays_with_the_place_in_the_room_when_the_base_turns() -> N
     assert rig.world.base_heading() == pytest.approx(math.radians(20.0), abs=1e-3)
     second = rig.world.looking(rig.goal_angles()).yaw
     assert abs(math.degrees(second - first)) > 15.0, "went back to the habituated person"
+
+
+def walking_past(rig: Rig) -> None:
+    """Someone 2 m ahead walks from 1.2 m on the right to 1.2 m on the left at 1 m/s
+    (about 29 deg/s as they pass in front), looking at the robot."""
+    rig.world.add_walker([(0.0, 2.0, -1.2), (2.4, 2.0, 1.2)])
+
+
+def test_social_follows_a_person_walking_past_within_5_degrees() -> None:
+    rig = social()
+    walking_past(rig)
+    lags = []
+    for _ in range(48):  # 2.4 s: the whole walk
+        rig.tick()
+        t = rig.robot.clock.now()
+        [view] = rig.world.walker_views(rig.head())
+        if 0.8 <= t <= 2.2:  # once it has caught up, while they walk on
+            lags.append(abs(deg(view.dyaw)))
+    assert max(lags) <= 5.0, f"the head lags {max(lags):.1f} deg behind"
+
+
+def test_social_pursuit_has_no_stop_and_go() -> None:
+    rig = social()
+    walking_past(rig)
+    yaws = []
+    for _ in range(48):
+        rig.tick()
+        if 0.8 <= rig.robot.clock.now() <= 2.2:
+            yaws.append(deg(rig.head().yaw))
+    speeds = [(b - a) / 0.05 for a, b in zip(yaws, yaws[1:], strict=False)]
+    assert min(speeds) > 10.0, f"the head stopped (or turned back) on the way: {speeds}"

@@ -13,6 +13,7 @@ from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.limits import PEPPER_HEAD, JointLimits, clamp_head, within_limits
 from attention_bt.model.motion import (
     HUMAN_HEAD_PEAK_ACCELERATION,
+    HUMAN_HEAD_PEAK_JERK,
     PEAK_ACCELERATION_FACTOR,
     HeadTrajectory,
     minimum_jerk,
@@ -74,12 +75,22 @@ def test_bad_limits_are_refused() -> None:
 # --- durations ----------------------------------------------------------------------
 
 
-def test_a_30_degree_move_at_200_deg_per_s_takes_about_0_28_s() -> None:
-    assert move_duration(30 * DEG, HUMAN_PEAK, PEPPER_HEAD.yaw_velocity) == pytest.approx(
-        0.28, abs=0.005
+def test_a_30_degree_move_is_slowed_from_0_28_s_to_keep_its_jerk_human_like() -> None:
+    # at 200 deg/s alone it would take 1.875 A / V = 0.28 s and start with a jerk of
+    # 60 A / T^3 = 1430 rad/s^3; the jerk ceiling makes it T = cbrt(60 A / J)
+    amplitude = 30 * DEG
+    by_jerk = (60.0 * amplitude / HUMAN_HEAD_PEAK_JERK) ** (1.0 / 3.0)
+    assert by_jerk > 1.875 * amplitude / HUMAN_PEAK
+    assert move_duration(amplitude, HUMAN_PEAK, PEPPER_HEAD.yaw_velocity) == pytest.approx(
+        by_jerk
     )
-    traj = minimum_jerk(HeadAngles(0.0, 0.0), HeadAngles(30 * DEG, 0.0), HUMAN_PEAK)
-    assert 0.28 <= traj.duration < 0.28 + 0.02 + 1e-9  # rounded up to whole 50 Hz samples
+    traj = minimum_jerk(HeadAngles(0.0, 0.0), HeadAngles(amplitude, 0.0), HUMAN_PEAK)
+    assert by_jerk <= traj.duration < by_jerk + 0.02 + 1e-9  # whole 50 Hz samples
+
+
+def test_a_30_degree_move_at_200_deg_per_s_takes_0_28_s_without_the_jerk_ceiling() -> None:
+    duration = move_duration(30 * DEG, HUMAN_PEAK, PEPPER_HEAD.yaw_velocity, max_jerk=1e9)
+    assert duration == pytest.approx(0.28, abs=0.005)
 
 
 def test_a_90_degree_move_at_200_deg_per_s_takes_about_0_84_s() -> None:
@@ -89,8 +100,8 @@ def test_a_90_degree_move_at_200_deg_per_s_takes_about_0_84_s() -> None:
 
 
 def test_the_joint_limit_caps_a_too_fast_peak_setting() -> None:
-    no_acceleration_floor = 1e6
-    duration = move_duration(1.0, 100.0, 7.34, max_acceleration=no_acceleration_floor)
+    no_floor = 1e6
+    duration = move_duration(1.0, 100.0, 7.34, max_acceleration=no_floor, max_jerk=no_floor)
     assert duration == pytest.approx(1.875 / 7.34)
 
 

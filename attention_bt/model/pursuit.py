@@ -1,0 +1,94 @@
+"""Pursuit: where a moving person is now, from where their last images saw them.
+
+One concept: a face message describes its image, taken a detection latency ago, and
+the head needs a moment to get anywhere; following someone who walks past by looking
+where they were lags behind them by their speed times both (1 m/s at 2 m is 29°/s:
+about 9° here). A :class:`Track` keeps the directions (world frame, capture times) at
+which the person the robot stays with was seen, fits their angular velocity by least
+squares over the last half second, and predicts their direction now plus a short lead.
+A person standing still has no velocity to speak of: the fit's slope is within the
+detector's jitter and the prediction stays where they are.
+
+Angles in radians (world / odometry frame, yaw positive LEFT, pitch positive DOWN),
+times in seconds of the injected clock.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+from attention_bt.model.geometry import HeadAngles, wrap_angle
+
+WINDOW_S = 0.5
+"""Sightings this recent fit the velocity: long enough to average the detector's
+jitter (5 sightings at 10 Hz), short enough to follow a person who turns round."""
+
+MIN_SPAN_S = 0.2
+"""The fit needs sightings spanning at least this long (and three of them)."""
+
+MAX_SPEED = 1.5
+"""rad/s: faster is not a person walking (a track that jumped to someone else)."""
+
+STILL_SPEED = math.radians(3.0)
+"""rad/s below which the person counts as standing still: no prediction."""
+
+LEAD_S = 0.1
+"""How far ahead of now the prediction aims: the head's own lag behind its plan."""
+
+
+@dataclass
+class Track:
+    """The recent sightings of one person and their angular velocity."""
+
+    sightings: deque[tuple[float, float, float]] = field(default_factory=lambda: deque(maxlen=32))
+
+    def add(self, stamp: float, world: HeadAngles) -> None:
+        """A sighting at capture time ``stamp``; an older or equal one is ignored."""
+        if not (math.isfinite(stamp) and world.is_finite):
+            return
+        if self.sightings and stamp <= self.sightings[-1][0]:
+            return
+        self.sightings.append((stamp, world.yaw, world.pitch))
+
+    def velocity(self) -> HeadAngles | None:
+        """Yaw and pitch rates (rad/s) fitted over the last :data:`WINDOW_S`; None
+        when there are too few sightings, or the fit is no person's speed."""
+        if not self.sightings:
+            return None
+        newest = self.sightings[-1][0]
+        recent = [s for s in self.sightings if s[0] >= newest - WINDOW_S]
+        if len(recent) < 3 or recent[-1][0] - recent[0][0] < MIN_SPAN_S:
+            return None
+        t0, y0, _ = recent[0]
+        ts = [s[0] - t0 for s in recent]
+        yaws = [wrap_angle(s[1] - y0) for s in recent]  # unwrapped around the first
+        pitches = [s[2] for s in recent]
+        rate = HeadAngles(_slope(ts, yaws), _slope(ts, pitches))
+        if math.hypot(rate.yaw, rate.pitch) > MAX_SPEED:
+            return None
+        return rate
+
+    def predict(self, now: float, lead_s: float = LEAD_S) -> HeadAngles | None:
+        """Where the person is at ``now + lead_s`` if they keep their velocity; their
+        newest sighting if they stand still; None before any sighting."""
+        if not self.sightings:
+            return None
+        stamp, yaw, pitch = self.sightings[-1]
+        rate = self.velocity()
+        if rate is None or math.hypot(rate.yaw, rate.pitch) < STILL_SPEED:
+            return HeadAngles(yaw, pitch)
+        ahead = max(0.0, now - stamp) + lead_s
+        return HeadAngles(wrap_angle(yaw + rate.yaw * ahead), pitch + rate.pitch * ahead)
+
+
+def _slope(ts: list[float], values: list[float]) -> float:
+    """Least-squares slope of ``values`` over ``ts``."""
+    n = len(ts)
+    mt = sum(ts) / n
+    mv = sum(values) / n
+    var = sum((t - mt) ** 2 for t in ts)
+    if var <= 0.0:
+        return 0.0
+    return sum((t - mt) * (v - mv) for t, v in zip(ts, values, strict=True)) / var
