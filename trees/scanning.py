@@ -39,7 +39,7 @@ def create_scanning(
         children=[
             SelectScanTarget(config, namespace=ns),
             LookAt(config, namespace=ns, realign=False),
-            Dwell(config.scan_fixation_s, name="Fixate", namespace=ns),
+            Dwell(lambda: config.scan_fixation_s, name="Fixate", namespace=ns),
         ],
     )
     scan = py_trees.composites.Sequence(

@@ -68,7 +68,8 @@ def create_seeking(
             pose = HeadAngles(yaw, config.seek_pitch)
             label = f"h{k + 1} look {math.degrees(yaw):+.0f}"
             steps.append(LookAt(config, name=label, namespace=ns, target=pose, realign=False))
-            steps.append(Dwell(config.seek_dwell_s, name=f"h{k + 1} dwell {i + 1}", namespace=ns))
+            dwell = Dwell(lambda: config.seek_dwell_s, name=f"h{k + 1} dwell {i + 1}", namespace=ns)
+            steps.append(dwell)
     home = wrap_angle(-headings[-1])
     if abs(home) > 1e-6:
         steps.append(RotateBase(config, home, name="Back to start heading", namespace=ns))
@@ -88,9 +89,7 @@ def create_seeking(
                 "Gaze now",
                 memory=True,  # once seen, meet those eyes even if the next image lost them
                 children=[
-                    CheckMutualGaze(
-                        config.engagement_distance_m, config.unknown_depth_m, namespace=ns
-                    ),
+                    CheckMutualGaze(config, namespace=ns),
                     FaceTheGaze(config, namespace=ns),
                     LookAt(config, name="Meet the eyes", namespace=ns, realign=False),
                     LatchSeekOutcome(SUCCESS, namespace=ns),

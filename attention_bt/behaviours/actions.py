@@ -7,6 +7,7 @@ Nothing here sleeps: each ``update()`` looks at the clock and the ports and retu
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import ClassVar
 
 from py_trees.common import Status
@@ -313,22 +314,31 @@ class RotateBase(AttentionBehaviour):
 
 
 class Dwell(AttentionBehaviour):
-    """Holds for ``seconds`` (RUNNING), then SUCCESS: a fixation, a pause."""
+    """Holds for ``seconds`` (RUNNING), then SUCCESS: a fixation, a pause.
+
+    ``seconds`` is a number or a function giving one (a configuration value, read each
+    time the dwell starts, so it can be tuned live).
+    """
 
     def __init__(
-        self, seconds: float, name: str = "Dwell", namespace: str = DEFAULT_NAMESPACE
+        self,
+        seconds: float | Callable[[], float],
+        name: str = "Dwell",
+        namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
         self.seconds = seconds
+        self._length = 0.0
         self._until = 0.0
 
     def initialise(self) -> None:
-        self._until = self.now() + self.seconds
+        self._length = float(self.seconds() if callable(self.seconds) else self.seconds)
+        self._until = self.now() + self._length
 
     def update(self) -> Status:
         left = self._until - self.now()
         if left <= 0.0:
-            return self.says(Status.SUCCESS, f"held {self.seconds:.1f} s")
+            return self.says(Status.SUCCESS, f"held {self._length:.1f} s")
         return self.says(Status.RUNNING, f"holding, {left:.1f} s left")
 
 

@@ -12,6 +12,7 @@ from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE
+from attention_bt.model.config import AttentionConfig
 from attention_bt.model.modes import ModeRequest
 from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face
 
@@ -63,30 +64,30 @@ class CheckVoiceHeard(AttentionBehaviour):
 
 
 class CheckMutualGaze(AttentionBehaviour):
-    """SUCCESS if a fresh face with mutual gaze is within the engagement distance.
+    """SUCCESS if a fresh face with mutual gaze is within ``engagementDistance``.
 
-    A face of unknown depth counts as ``unknown_depth_m`` away.
+    A face of unknown depth counts as ``unknownFaceDepth`` away (both read from the
+    configuration every tick: they can be tuned live).
     """
 
     READS = ("faces",)
 
     def __init__(
         self,
-        engagement_distance_m: float,
-        unknown_depth_m: float,
+        config: AttentionConfig,
         name: str = "Mutual gaze?",
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
-        self.within = engagement_distance_m
-        self.unknown = unknown_depth_m
+        self.config = config
 
     def update(self) -> Status:
+        within, unknown = self.config.engagement_distance_m, self.config.unknown_depth_m
         frame: FaceFrame | None = self.get("faces")
-        found = engaged_face(frame, self.within, self.unknown, mutual_gaze=True)
+        found = engaged_face(frame, within, unknown, mutual_gaze=True)
         if found is None:
             if frame is not None and any(f.mutual_gaze for f in frame.faces):
-                return self.says(Status.FAILURE, f"mutual gaze only beyond {self.within:.1f} m")
+                return self.says(Status.FAILURE, f"mutual gaze only beyond {within:.1f} m")
             return self.says(Status.FAILURE, "no mutual gaze")
         face, distance = found
         return self.says(Status.SUCCESS, f"mutual gaze with face {face.index} at {distance:.1f} m")

@@ -36,8 +36,7 @@ class Inputs2BB(AttentionBehaviour):
         self, config: AttentionConfig, name: str = "Inputs2BB", namespace: str = DEFAULT_NAMESPACE
     ) -> None:
         super().__init__(name, namespace)
-        self.budget = config.staleness_s
-        self.joint_budget = config.joint_state_timeout_s
+        self.config = config
         self._tick = 0
 
     def update(self) -> Status:
@@ -70,10 +69,11 @@ class Inputs2BB(AttentionBehaviour):
                 return False
             return True
 
-        self.set("faces", snap.faces if fresh("faces", self.budget) else None)
-        self.set("voice", snap.voice if fresh("voice", self.budget) else None)
-        self.set("image", snap.image if fresh("image", self.budget) else None)
-        joints = snap.joints.value if snap.joints and fresh("joints", self.joint_budget) else None
+        budget, joint_budget = self.config.staleness_s, self.config.joint_state_timeout_s
+        self.set("faces", snap.faces if fresh("faces", budget) else None)
+        self.set("voice", snap.voice if fresh("voice", budget) else None)
+        self.set("image", snap.image if fresh("image", budget) else None)
+        joints = snap.joints.value if snap.joints and fresh("joints", joint_budget) else None
         if snap.joints is None and "no joints" not in missing:
             missing.append("no joints")
         self.set("joints", joints)

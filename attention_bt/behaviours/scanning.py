@@ -220,6 +220,7 @@ class SelectScanTarget(AttentionBehaviour):
         self._state = _scan_state(self)
         if self._state is None:
             return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
+        self._state.memory.retune(AttentionMemory.for_scanning(self.config))  # tuned live
         scan = self.state.latest
         if scan is None:
             return self.says(Status.FAILURE, "waiting for the first camera frame")
@@ -319,14 +320,14 @@ class ReportDiscovery(AttentionBehaviour):
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
-        self.within = config.engagement_distance_m
-        self.unknown = config.unknown_depth_m
+        self.config = config
 
     def update(self) -> Status:
         now = self.now()
         state = _scan_state(self)
         seen_at = state.seen_at if state is not None else None
-        found = engaged_face(self.get("faces"), self.within, self.unknown, mutual_gaze=True)
+        within, unknown = self.config.engagement_distance_m, self.config.unknown_depth_m
+        found = engaged_face(self.get("faces"), within, unknown, mutual_gaze=True)
         if found is not None:
             if state is not None:
                 state.seen_at = now

@@ -148,7 +148,6 @@ class ChooseSocialTarget(AttentionBehaviour):
         self.config = config
         self.camera = config.camera_spec()
         self.case = case
-        self.strategy = config.social_attention_mode
         self._state: SocialState | None = None
 
     @property
@@ -219,6 +218,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         self._state = _social_state(self)
         if self._state is None:
             return self.says(Status.FAILURE, "social mode has not begun: no social_state")
+        self._state.memory.retune(AttentionMemory.for_social(self.config))  # tuned live
         now = self.now()
         tick = int(self.get("tick", 0))
         targets, voice = self._targets()
@@ -244,7 +244,7 @@ class ChooseSocialTarget(AttentionBehaviour):
                 kept, f"staying with {kept.why} ({left:.1f} s more)", now, keep=True
             )
 
-        if self.strategy == "random":
+        if self.config.social_attention_mode == "random":
             chosen, why = self._random_choice(faces, voice, tick)
         else:
             chosen, why = self._salient_choice(targets, len(faces))
@@ -260,7 +260,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         fixation = self.state.fixation
         if fixation is None or now >= fixation.until:
             return None
-        if self.strategy == "random":
+        if self.config.social_attention_mode == "random":
             # random turns to the voice on voice ticks only, so only they end a fixation
             tick = int(self.get("tick", 0))
             if voice is not None and tick % self.config.random_voice_every == 0:
@@ -395,14 +395,14 @@ class ReportEngagement(AttentionBehaviour):
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
-        self.within = config.social_engaged_distance_m
-        self.unknown = config.unknown_depth_m
+        self.config = config
 
     def update(self) -> Status:
-        found = engaged_face(self.get("faces"), self.within, self.unknown, mutual_gaze=False)
+        within = self.config.social_engaged_distance_m
+        found = engaged_face(self.get("faces"), within, self.config.unknown_depth_m, False)
         if found is None:
             self.set("status", AttentionStatus("social", 1))
-            return self.says(Status.SUCCESS, f"social/1: nobody within {self.within:.1f} m")
+            return self.says(Status.SUCCESS, f"social/1: nobody within {within:.1f} m")
         face, distance = found
         self.set("status", AttentionStatus("social", 2))
         return self.says(

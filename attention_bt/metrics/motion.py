@@ -1,16 +1,23 @@
-"""Head and base motion: the head's peak velocity and jerk from ``/joint_states``, and
-the simulator's counters of head goals, limit violations and base commands.
+"""Head and base motion: the head's peak velocity and jerk from ``/joint_states``, how
+that jerk compares with a single smooth move's, steps in the head's velocity, and the
+simulator's counters of head goals, limit violations and base commands.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from attention_bt.metrics.scanning import FIXATION_SPEED_DEG_S
+from attention_bt.metrics.scanning import FIXATION_SPEED_DEG_S, Fixation, fixations
 from attention_bt.metrics.trace import FloatArray, Trace
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.motion import HUMAN_HEAD_PEAK_ACCELERATION, minimum_jerk
+
+STEP_PERIOD_S = 0.02  # one /joint_states period at 50 Hz
+STEP_TOLERANCE = 0.10  # a velocity change this much beyond the acceleration ceiling: a step
 
 
 @dataclass(frozen=True)
@@ -59,6 +66,163 @@ def head_motion(joints: Sequence[Sequence[float]], rate_hz: float = 50.0) -> Hea
     allj = np.concatenate(moving_jerks)
     p99 = float(np.percentile(allj, 99.0)) if len(allj) else 0.0
     return HeadMotion(peak_v, peak_j, p99)
+
+
+def _sorted_joints(joints: Sequence[Sequence[float]]) -> FloatArray:
+    return np.array(sorted(tuple(x) for x in joints), dtype=np.float64)
+
+
+def head_fixations(joints: Sequence[Sequence[float]]) -> list[Fixation]:
+    """The head's rest positions: intervals of at least 0.25 s in which the head joints
+    (yaw, pitch in degrees, over the ``/joint_states`` stamps) move slower than 3 deg/s
+    (:func:`~attention_bt.metrics.scanning.fixations` on the joints rather than on the
+    camera's world direction, so a base turn does not move them). ``yaw_deg`` and
+    ``pitch_deg`` of each are the joints' mean over it."""
+    if len(joints) < 2:
+        return []
+    j = _sorted_joints(joints)
+    return fixations(j[:, 0], np.degrees(j[:, 1]), np.degrees(j[:, 2]))
+
+
+@dataclass(frozen=True)
+class LargestMove:
+    """The two consecutive head fixations furthest apart, and how far (deg): the
+    larger of the two joints' travel, ``max(|dyaw|, |dpitch|)``, which sets a
+    minimum-jerk move's duration and so its peak jerk."""
+
+    start: Fixation
+    end: Fixation
+    amplitude_deg: float
+
+
+def largest_move(joints: Sequence[Sequence[float]]) -> LargestMove | None:
+    """The largest distance between consecutive rest positions of the head
+    (:func:`head_fixations`), None with fewer than two."""
+    fix = head_fixations(joints)
+    best: LargestMove | None = None
+    for a, b in zip(fix, fix[1:], strict=False):
+        amp = max(abs(b.yaw_deg - a.yaw_deg), abs(b.pitch_deg - a.pitch_deg))
+        if best is None or amp > best.amplitude_deg:
+            best = LargestMove(a, b, amp)
+    return best
+
+
+def smooth_move_samples(
+    start: HeadAngles, target: HeadAngles, peak_velocity: float, rate_hz: float = 50.0
+) -> list[tuple[float, float, float, float, float]]:
+    """A single smooth move from ``start`` to ``target`` as ``/joint_states`` would show
+    it: the controller's minimum-jerk move from rest
+    (:func:`attention_bt.model.motion.minimum_jerk` at ``peak_velocity``, rad/s),
+    its samples at ``rate_hz`` as ``(t, yaw, pitch, yaw_velocity, pitch_velocity)``
+    with 0.1 s at rest before and after."""
+    traj = minimum_jerk(start, target, peak_velocity, rate_hz=rate_hz)
+    iy, ip = traj.joint_names.index("HeadYaw"), traj.joint_names.index("HeadPitch")
+    lead = round(0.1 * rate_hz)
+    rows = [(k / rate_hz, start.yaw, start.pitch, 0.0, 0.0) for k in range(lead + 1)]
+    t0 = lead / rate_hz
+    for t, q, v in zip(traj.times, traj.positions, traj.velocities, strict=True):
+        rows.append((t0 + float(t), float(q[iy]), float(q[ip]), float(v[iy]), float(v[ip])))
+    end = rows[-1][0]
+    goal = traj.target
+    rows.extend(
+        (end + k / rate_hz, goal.yaw, goal.pitch, 0.0, 0.0) for k in range(1, lead + 1)
+    )
+    return rows
+
+
+def smooth_move_peak_jerk(
+    start: HeadAngles, target: HeadAngles, peak_velocity: float, rate_hz: float = 50.0
+) -> float:
+    """Peak jerk (deg/s^3) of a single smooth move from ``start`` to ``target``
+    (:func:`smooth_move_samples`), measured by :func:`head_motion` as a run's is."""
+    return head_motion(smooth_move_samples(start, target, peak_velocity, rate_hz)).peak_jerk_deg_s3
+
+
+@dataclass(frozen=True)
+class JerkRatio:
+    """A run's peak jerk over that of a single smooth move of its largest amplitude."""
+
+    peak_jerk_deg_s3: float
+    reference_deg_s3: float
+    amplitude_deg: float
+
+    @property
+    def ratio(self) -> float:
+        return self.peak_jerk_deg_s3 / self.reference_deg_s3
+
+
+def peak_jerk_ratio(
+    joints: Sequence[Sequence[float]], peak_velocity: float
+) -> JerkRatio | None:
+    """The run's peak jerk (:func:`head_motion`) over the peak jerk of a single smooth
+    move of the largest amplitude in the run.
+
+    The run's largest amplitude is the largest distance between consecutive rest
+    positions of the head (:func:`largest_move`); the single smooth move is the
+    minimum-jerk move from rest that the controller's motion law makes between those
+    two rest positions at ``peak_velocity`` (rad/s, the node's configured peak, 200
+    deg/s by default), sampled at 50 Hz and measured by the same :func:`head_motion`
+    (:func:`smooth_move_peak_jerk`), so both sides are read alike. None when the head
+    never moved from one rest position to another."""
+    move = largest_move(joints)
+    if move is None:
+        return None
+    start = HeadAngles(math.radians(move.start.yaw_deg), math.radians(move.start.pitch_deg))
+    end = HeadAngles(math.radians(move.end.yaw_deg), math.radians(move.end.pitch_deg))
+    reference = smooth_move_peak_jerk(start, end, peak_velocity)
+    if reference <= 0.0:
+        return None
+    return JerkRatio(head_motion(joints).peak_jerk_deg_s3, reference, move.amplitude_deg)
+
+
+@dataclass(frozen=True)
+class VelocityStep:
+    """Two consecutive ``/joint_states`` velocities of one joint further apart than the
+    acceleration ceiling allows: at ``t`` (the later sample), ``joint`` ("yaw" or
+    "pitch"), from ``before`` to ``after`` (deg/s) within ``dt`` seconds."""
+
+    t: float
+    joint: str
+    before: float
+    after: float
+    dt: float
+
+
+def velocity_steps(
+    joints: Sequence[Sequence[float]],
+    *,
+    max_acceleration: float = HUMAN_HEAD_PEAK_ACCELERATION,
+    tolerance: float = STEP_TOLERANCE,
+    period_s: float = STEP_PERIOD_S,
+) -> list[VelocityStep]:
+    """Steps in the head's velocity: consecutive ``/joint_states`` samples (50 Hz,
+    sorted by stamp) whose velocity field (the simulator's model velocity) differs, on
+    either joint, by more than ``(1 + tolerance) * max_acceleration * max(period_s,
+    dt)``, ``dt`` being the two stamps' separation: more than the acceleration ceiling
+    (:data:`attention_bt.model.motion.HUMAN_HEAD_PEAK_ACCELERATION`, 3000 deg/s^2)
+    allows in one 20 ms sample, or in the longer gap when a sample is late or missing,
+    plus 10 % for round-off and the model's uneven steps. With the defaults the
+    threshold is 66 deg/s between two samples 20 ms apart. Samples without
+    velocities (4 fields or fewer) give no steps."""
+    if len(joints) < 2 or any(len(x) < 5 for x in joints):
+        return []
+    j = _sorted_joints(joints)
+    dt = np.diff(j[:, 0])
+    allowed = (1.0 + tolerance) * max_acceleration * np.maximum(period_s, dt)
+    out: list[VelocityStep] = []
+    for col, name in ((3, "yaw"), (4, "pitch")):
+        dv = np.abs(np.diff(j[:, col]))
+        for k in np.flatnonzero(dv > allowed):
+            out.append(
+                VelocityStep(
+                    float(j[k + 1, 0]),
+                    name,
+                    math.degrees(float(j[k, col])),
+                    math.degrees(float(j[k + 1, col])),
+                    float(dt[k]),
+                )
+            )
+    return sorted(out, key=lambda s: s.t)
 
 
 def counter_delta(trace: Trace, group: str, name: str) -> int:

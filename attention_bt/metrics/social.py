@@ -1,8 +1,10 @@
-"""Social mode: orienting to a voice, time on faces, each person's share, dwells.
+"""Social mode: orienting to a voice, time on faces, each person's share, dwells, and
+the head's gaze shifts onto faces (reversals on the way, aim once settled).
 
-Onsets come from the script (or the ground truth's ``speaking`` flags); orienting is
-timed at joint rate on the :class:`~attention_bt.metrics.trace.Dense` view; shares and
-dwells count ground-truth samples aimed at a face.
+Onsets come from the script (or the ground truth's ``speaking`` flags); orienting,
+gaze shifts and settled aims are timed at joint rate on the
+:class:`~attention_bt.metrics.trace.Dense` view; shares and dwells count ground-truth
+samples aimed at a face.
 """
 
 from __future__ import annotations
@@ -14,10 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from attention_bt.metrics.scanning import Fixation, fixations
 from attention_bt.metrics.trace import (
     ON_FACE_WITHIN_DEG,
     WARMUP_S,
     Dense,
+    FloatArray,
     Trace,
     aimed_at,
     dense_view,
@@ -248,4 +252,142 @@ def dwells(
             if current is not None and first > 0 and (k - first) * dt >= min_s - 1e-9:
                 out.append(Dwell(current, records[first]["wall"], (k - first) * dt))
             current, first = who, k
+    return out
+
+
+# ----------------------------------------------------------------------------------
+# Gaze shifts and fixations on faces (joint rate)
+# ----------------------------------------------------------------------------------
+
+FACE_FIXATION_DEG = 8.0  # a fixation with a face this close to the axis is on that face
+FACE_FIXATION_MIN_S = 0.3  # the camera at rest at least this long: a fixation
+REVERSAL_SPEED_DEG_S = 3.0  # yaw velocity beyond +-this has a sign (hysteresis)
+
+
+def _face_fixations(trace: Trace, dense: Dense, warmup_s: float) -> list[Fixation]:
+    """Fixations of the camera's world direction (slower than 3 deg/s for at least
+    :data:`FACE_FIXATION_MIN_S`) that end after the warm-up."""
+    fix = fixations(
+        dense.t, dense.world_yaw_deg, dense.world_pitch_deg, min_s=FACE_FIXATION_MIN_S
+    )
+    return [f for f in fix if f.end >= trace.start + warmup_s]
+
+
+def _nearest_face(dense: Dense, k: int) -> tuple[str, float] | None:
+    """The person whose face is nearest the optical axis at dense sample ``k``."""
+    best: tuple[str, float] | None = None
+    for pid, off in dense.off_axis.items():
+        if np.isfinite(off[k]) and (best is None or off[k] < best[1]):
+            best = (pid, float(off[k]))
+    return best
+
+
+def _last_index(dense: Dense, t: float) -> int:
+    return max(0, int(np.searchsorted(dense.t, t, side="right")) - 1)
+
+
+@dataclass(frozen=True)
+class SettledAim:
+    """A fixation on a face: who, when it ended, and the optical axis's angle from
+    their face then (deg)."""
+
+    person: str
+    start: float
+    end: float
+    off_deg: float
+
+
+def settled_aims(
+    trace: Trace,
+    dense: Dense | None = None,
+    *,
+    within_deg: float = FACE_FIXATION_DEG,
+    warmup_s: float = WARMUP_S,
+) -> list[SettledAim]:
+    """Each fixation on a face and how well it is aimed once the head has settled.
+
+    A fixation is an interval of at least 0.3 s in which the camera's world direction
+    (base heading + head yaw, head pitch, at joint rate: :func:`dense_view`) moves
+    slower than 3 deg/s (:func:`~attention_bt.metrics.scanning.fixations`); it is on
+    a face if, at its last joint sample, the face nearest the optical axis is within
+    ``within_deg`` (8 deg) of it. The figure for it is that off-axis angle (the
+    angle between the optical axis and the direction from the camera to the face) at
+    that last sample: where the head ended up, after any settling. Fixations that end
+    in the first ``warmup_s`` of the run are left out; one cut by the end of the
+    recording counts (its aim at the end is known)."""
+    dense = dense or dense_view(trace)
+    out: list[SettledAim] = []
+    if len(dense.t) == 0:
+        return out
+    for f in _face_fixations(trace, dense, warmup_s):
+        near = _nearest_face(dense, _last_index(dense, f.end))
+        if near is not None and near[1] <= within_deg:
+            out.append(SettledAim(near[0], f.start, f.end, near[1]))
+    return out
+
+
+@dataclass(frozen=True)
+class GazeShift:
+    """A head move from one fixation to the next, onto a face: from ``start`` (the
+    earlier fixation's end) to ``end`` (the next one's start), the person it lands
+    on, and how often the head's yaw velocity changed sign on the way."""
+
+    start: float
+    end: float
+    person: str
+    reversals: int
+
+
+def _yaw_velocity_deg_s(trace: Trace) -> tuple[FloatArray, FloatArray]:
+    """Head yaw velocity (deg/s) at each ``/joint_states`` sample: the message's
+    velocity field when it has one, else the positions' difference over the stamps."""
+    if not trace.joints:
+        return np.zeros(0), np.zeros(0)
+    j = np.array(sorted(tuple(x) for x in trace.joints), dtype=np.float64)
+    if j.shape[1] >= 5:
+        return j[:, 0], np.degrees(j[:, 3])
+    dt = np.maximum(np.diff(j[:, 0]), 1e-6)
+    v = np.degrees(np.diff(j[:, 1])) / dt
+    return j[:, 0], np.concatenate([[0.0], v])
+
+
+def sign_changes(velocity: FloatArray, *, dead_band: float = REVERSAL_SPEED_DEG_S) -> int:
+    """How often ``velocity`` changes sign, counting only values beyond ``+-dead_band``
+    (a velocity that hovers around zero, or a slow start, is not a reversal)."""
+    signs = [1 if v > 0 else -1 for v in velocity if abs(v) > dead_band]
+    return sum(1 for a, b in zip(signs, signs[1:], strict=False) if a != b)
+
+
+def gaze_shifts(
+    trace: Trace,
+    dense: Dense | None = None,
+    *,
+    within_deg: float = FACE_FIXATION_DEG,
+    warmup_s: float = WARMUP_S,
+    dead_band_deg_s: float = REVERSAL_SPEED_DEG_S,
+) -> list[GazeShift]:
+    """Each gaze shift onto a face, with the reversals of the head's yaw on the way.
+
+    Fixations are those of :func:`settled_aims` (the camera's world direction slower
+    than 3 deg/s for at least 0.3 s); a gaze shift is the interval between two
+    consecutive ones, after the warm-up, whose second fixation is on a face (the
+    nearest face within ``within_deg``, 8 deg, of the axis at its last sample). Its
+    reversals: how many times the head's yaw velocity (``/joint_states``' velocity
+    field) changes sign between the two fixations, counting only velocities beyond
+    ``+-dead_band_deg_s`` (3 deg/s, the fixation filter's threshold), so that an
+    overshoot and the return from it count as one."""
+    dense = dense or dense_view(trace)
+    out: list[GazeShift] = []
+    if len(dense.t) == 0:
+        return out
+    t, v = _yaw_velocity_deg_s(trace)
+    fix = _face_fixations(trace, dense, warmup_s)
+    for a, b in zip(fix, fix[1:], strict=False):
+        if a.end < trace.start + warmup_s:
+            continue
+        near = _nearest_face(dense, _last_index(dense, b.end))
+        if near is None or near[1] > within_deg:
+            continue
+        sel = (t >= a.end) & (t <= b.start)
+        out.append(GazeShift(a.end, b.start, near[0], sign_changes(v[sel], dead_band=dead_band_deg_s)))
     return out

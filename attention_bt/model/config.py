@@ -128,6 +128,23 @@ class AttentionConfig:
     def tick_period_s(self) -> float:
         return 1.0 / self.tick_rate_hz
 
+    def update_from(self, other: AttentionConfig) -> list[str]:
+        """Take ``other``'s values in place; the names of the fields that changed.
+
+        The one way a running tree's configuration changes (live tuning): the tree's
+        behaviours share this instance and read it every tick, so the new values take
+        effect on the next tick. Call it on the tick thread, with a configuration that
+        was validated (:func:`config_from_pairs`). Otherwise the configuration is a
+        value: frozen.
+        """
+        changed = []
+        for spec in dataclasses.fields(self):
+            value = getattr(other, spec.name)
+            if getattr(self, spec.name) != value:
+                object.__setattr__(self, spec.name, value)
+                changed.append(spec.name)
+        return changed
+
 
 # ----------------------------------------------------------------------------------
 # Parsing

@@ -144,6 +144,17 @@ class AttentionMemory:
             factor=config.social_habituation_factor,
         )
 
+    def retune(self, other: AttentionMemory) -> None:
+        """Take ``other``'s windows, rate, radius and factor, keeping what is remembered
+        (live tuning: the entries' ages and places do not change, what they do does)."""
+        self.rate = other.rate
+        self.habituation_frames = other.habituation_frames
+        self.ior_frames = other.ior_frames
+        self.factor = other.factor
+        if other.radius != self.radius:
+            self.radius = other.radius
+            self._basis_key = None  # the cached cell directions are in radii
+
     # --- the record ------------------------------------------------------------------
 
     @property

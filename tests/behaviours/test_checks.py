@@ -102,7 +102,7 @@ def test_mutual_gaze_within_the_engagement_distance() -> None:
     rig = Rig()
     rig.world.add_person(5.0, depth=3.0, mutual_gaze=True)  # too far
     rig.world.add_person(-5.0, depth=1.2, mutual_gaze=True)
-    check = rig.single(CheckMutualGaze(CONFIG.engagement_distance_m, CONFIG.unknown_depth_m))
+    check = rig.single(CheckMutualGaze(CONFIG))
     rig.tick_perceived()
     assert check.status == Status.SUCCESS
     assert check.feedback_message == "mutual gaze with face 2 at 1.2 m"
@@ -111,7 +111,7 @@ def test_mutual_gaze_within_the_engagement_distance() -> None:
 def test_mutual_gaze_beyond_the_engagement_distance_does_not_count() -> None:
     rig = Rig()
     rig.world.add_person(0.0, depth=2.5, mutual_gaze=True)
-    check = rig.single(CheckMutualGaze(CONFIG.engagement_distance_m, CONFIG.unknown_depth_m))
+    check = rig.single(CheckMutualGaze(CONFIG))
     rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "mutual gaze only beyond 2.0 m"
@@ -120,7 +120,7 @@ def test_mutual_gaze_beyond_the_engagement_distance_does_not_count() -> None:
 def test_mutual_gaze_needs_a_face_looking_back() -> None:
     rig = Rig()
     rig.world.add_person(0.0, depth=1.0, mutual_gaze=False)
-    check = rig.single(CheckMutualGaze(CONFIG.engagement_distance_m, CONFIG.unknown_depth_m))
+    check = rig.single(CheckMutualGaze(CONFIG))
     rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "no mutual gaze"
@@ -129,7 +129,8 @@ def test_mutual_gaze_needs_a_face_looking_back() -> None:
 def test_mutual_gaze_of_unknown_depth_counts_at_the_assumed_depth() -> None:
     rig = Rig()
     rig.world.add_person(0.0, depth=0.0, mutual_gaze=True)
-    at_limit = CheckMutualGaze(2.0, unknown_depth_m=2.0, name="assumed 2 m")
+    assumed = dataclasses.replace(CONFIG, engagement_distance_m=2.0, unknown_depth_m=2.0)
+    at_limit = CheckMutualGaze(assumed, name="assumed 2 m")
     rig.single(at_limit)
     rig.tick_perceived()
     assert at_limit.status == Status.SUCCESS
@@ -140,7 +141,7 @@ def test_mutual_gaze_of_unknown_depth_assumed_too_far_does_not_count() -> None:
     config = dataclasses.replace(CONFIG, unknown_depth_m=3.0)
     rig = Rig(config)
     rig.world.add_person(0.0, depth=0.0, mutual_gaze=True)
-    check = rig.single(CheckMutualGaze(config.engagement_distance_m, config.unknown_depth_m))
+    check = rig.single(CheckMutualGaze(config))
     rig.tick_perceived()
     assert check.status == Status.FAILURE
     assert check.feedback_message == "mutual gaze only beyond 2.0 m"
