@@ -13,6 +13,7 @@ cd "$repo"
 ros_packages=(python3-venv python3-rospy python3-roslaunch python3-rosmaster python3-rostopic
   python3-rosservice python3-rosmsg python3-actionlib python3-actionlib-msgs python3-std-msgs
   python3-sensor-msgs python3-geometry-msgs python3-trajectory-msgs python3-genpy python3-genmsg
+  python3-diagnostic-updater python3-diagnostic-msgs python3-rosbag python3-rosgraph-msgs
   ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-trajectory-msgs ros-sensor-msgs)
 
 missing=()
