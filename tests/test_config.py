@@ -129,6 +129,12 @@ NOT_NUMBERS = {
     "initialMode",
     "baseTopicSemantics",
     "seekingHeadAngles",  # a list: each angle within HeadYaw's range (tested below)
+    "engagementMode",
+    "voiceOutsideView",
+    "faceStimulus",
+    "voiceStimulus",
+    "saliencyStimulus",
+    "motionStimulus",
 }
 
 

@@ -21,7 +21,8 @@ class Inputs2BB(AttentionBehaviour):
     """Copies the newest sensor readings to the blackboard, fresh ones only.
 
     A face, voice or image older than the staleness budget (by its capture time) is
-    None; so are joint angles older than ``jointStateTimeout`` (nothing plans a head
+    None, and so are faces or voices switched off (``faceStimulus``,
+    ``voiceStimulus``); so are joint angles older than ``jointStateTimeout`` (nothing plans a head
     move from where the head was). A reading stamped in the future came from before a
     clock jump backwards: not fresh either. The pose is kept whatever its age
     (localisation may publish only when the robot moves). Always SUCCESS; the
@@ -70,8 +71,16 @@ class Inputs2BB(AttentionBehaviour):
             return True
 
         budget, joint_budget = self.config.staleness_s, self.config.joint_state_timeout_s
-        self.set("faces", snap.faces if fresh("faces", budget) else None)
-        self.set("voice", snap.voice if fresh("voice", budget) else None)
+        faces = snap.faces if fresh("faces", budget) else None
+        voice = snap.voice if fresh("voice", budget) else None
+        if not self.config.face_stimulus and faces is not None:
+            faces = None
+            missing.append("faces switched off")
+        if not self.config.voice_stimulus and voice is not None:
+            voice = None
+            missing.append("voices switched off")
+        self.set("faces", faces)
+        self.set("voice", voice)
         self.set("image", snap.image if fresh("image", budget) else None)
         joints = snap.joints.value if snap.joints and fresh("joints", joint_budget) else None
         if snap.joints is None and "no joints" not in missing:

@@ -39,6 +39,7 @@ from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face, face_distance
 from attention_bt.model.pursuit import Track
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
+from attention_bt.model.voices import VoiceTrack
 
 CASES = ("faces and voice", "faces only", "voice only")
 
@@ -54,6 +55,25 @@ class Target:
     why: str
     weight: float = 1.0
     stamp: float = 0.0  # when its percept was captured
+    distance: float = math.inf  # metres to a face (unknown depth: the assumed one)
+
+
+@dataclass
+class Engaged:
+    """The person the robot is engaged with (semi or full engagement): their label,
+    where in the room they were last seen, and when."""
+
+    label: str
+    world: HeadAngles
+    last_seen: float
+
+
+@dataclass
+class Glance:
+    """Semi-engagement's look at something new, until ``until``, then back."""
+
+    target: Target
+    until: float
 
 
 @dataclass
@@ -64,6 +84,7 @@ class Fixation:
     target: Target
     until: float
     world: HeadAngles
+    calling: bool = False  # a voice from outside the view (policy orient) turned to
 
 
 class SocialState:
@@ -77,6 +98,10 @@ class SocialState:
         self.selections = 0  # the social memory's frame counter: one per choice
         self.fixation: Fixation | None = None
         self.track = Track()  # where the person stayed with has been seen: pursuit
+        self.voices = VoiceTrack()  # what was heard lately, in the room's frame
+        self.engaged: Engaged | None = None  # semi/full engagement: with whom
+        self.glance: Glance | None = None  # semi: a look at something new, then back
+        self.glanced_at: float | None = None  # the onset of the last voice glanced at
         self.rng = rng or random.Random(0)
 
     def summary(self, now: float) -> str:
@@ -84,6 +109,8 @@ class SocialState:
         n = len(self.memory)
         remembered = f"{n} recent choice{'' if n == 1 else 's'} habituated"
         fix = self.fixation
+        if self.engaged is not None:
+            remembered += f"; engaged with {self.engaged.label or 'a person'}"
         if fix is None or now >= fix.until:
             return f"no fixation; {remembered}"
         who = fix.target.label or f"{fix.target.kind} {fix.target.index}"
@@ -198,9 +225,17 @@ class ChooseSocialTarget(AttentionBehaviour):
                 distance, _ = face_distance(face, self.config.unknown_depth_m)
                 then = aim_at_seen(frame.head, cand.yaw, cand.pitch, distance)
                 angles = rebase(then, frame.heading, now_heading)
-                label = face.label
                 faces.append(
-                    Target("face", cand.index, label, angles, cand.why, cand.weight, frame.stamp)
+                    Target(
+                        "face",
+                        cand.index,
+                        face.label,
+                        angles,
+                        cand.why,
+                        cand.weight,
+                        frame.stamp,
+                        distance,
+                    )
                 )
         voice_target = None
         if voice is not None and heard is not None and self.case != "faces only":
@@ -231,11 +266,38 @@ class ChooseSocialTarget(AttentionBehaviour):
             )
         if self.case != "faces only" and voice is None:
             return self.says(Status.FAILURE, "no usable voice (gone, or its head pose unknown)")
+        if voice is not None:
+            self.state.voices.add(voice.stamp, to_world(voice.angles, self._heading()).yaw)
+
+        engaged = self._engaged_choice(faces, voice, now)
+        if engaged is not None:
+            return engaged
 
         if self.case == "voice only":
             assert voice is not None
             chosen, why = voice, f"no face in view; turning to the {voice.why}"
             return self._commit(chosen, why, now, keep=False)
+
+        fixation = self.state.fixation
+        if fixation is not None and fixation.calling and now < fixation.until:
+            # turning to a voice from outside the view: until its face comes into view
+            speaker = self._speaker(faces, fixation.target)
+            if speaker is not None:
+                return self._commit(
+                    speaker, f"{fixation.target.why}; face {speaker.index} speaks", now
+                )
+            left = fixation.until - now
+            why = f"turning to {fixation.target.why} ({left:.1f} s more)"
+            return self._commit(fixation.target, why, now, keep=True)
+        calling = self._calling_voice(targets, voice, now)
+        if calling is not None:
+            speaker = self._speaker(faces, calling)
+            if speaker is not None:
+                return self._commit(speaker, f"{calling.why}; face {speaker.index} speaks", now)
+            self._commit(calling, calling.why, now, keep=False)
+            if self.state.fixation is not None:
+                self.state.fixation.calling = True
+            return self.says(Status.SUCCESS, calling.why)
 
         kept = self._still_fixated(targets, voice, now)
         if kept is not None:
@@ -253,6 +315,100 @@ class ChooseSocialTarget(AttentionBehaviour):
             if speaker is not None:
                 chosen, why = speaker, f"{why}; face {speaker.index} is speaking"
         return self._commit(chosen, why, now, keep=False)
+
+    # -- engagement (semi, full) and voices from outside the view ----------------------
+
+    def _engaged_choice(
+        self, faces: list[Target], voice: Target | None, now: float
+    ) -> Status | None:
+        """Semi or full engagement with a person decides the goal while it lasts;
+        None when it does not (unengaged, nobody engaged, or the person lost)."""
+        st, c = self.state, self.config
+        if c.engagement_mode == "unengaged":
+            st.engaged = st.glance = None
+            return None
+        eng = st.engaged
+        if eng is None:
+            return None
+        heading = self._heading()
+        seen = self._engaged_face(eng, faces)
+        if seen is not None:
+            eng.world, eng.last_seen = to_world(seen.angles, heading), now
+        elif now - eng.last_seen > c.engagement_lost_s:
+            st.engaged = st.glance = None  # lost: attend as D5.3 says again
+            return None
+        who = eng.label or "the person"
+        unseen = "" if seen is not None else f" (unseen for {now - eng.last_seen:.1f} s)"
+        stay = seen or Target(
+            "face", 0, eng.label, from_world(eng.world, heading), f"where {who} was", 1.0, now
+        )
+        if c.engagement_mode == "full":
+            return self._commit(
+                stay, f"fully engaged with {who}{unseen}: others ignored", now, True
+            )
+        glance = st.glance
+        if glance is not None and now < glance.until:
+            left = glance.until - now
+            why = f"glancing at {glance.target.why} ({left:.1f} s more), then back to {who}"
+            return self._commit(glance.target, why, now, keep=True, follow=False)
+        if glance is not None:
+            st.glance = None
+            return self._commit(stay, f"back to {who} after a glance{unseen}", now, keep=True)
+        new = self._new_voice(faces, voice, eng, now)
+        if new is not None:
+            st.glance = Glance(new, now + c.glance_s)
+            why = f"a glance at {new.why} (semi-engaged with {who})"
+            return self._commit(new, why, now, keep=True, follow=False)
+        return self._commit(stay, f"semi-engaged with {who}{unseen}", now, keep=True)
+
+    def _engaged_face(self, eng: Engaged, faces: list[Target]) -> Target | None:
+        """The engaged person among the faces: by label, else near where they were."""
+        heading = self._heading()
+        if eng.label:
+            return next((f for f in faces if f.label == eng.label), None)
+        near = self.config.habituation_radius * 2.0
+        close = [f for f in faces if _same_place(to_world(f.angles, heading), eng.world, near)]
+        return close[0] if close else None
+
+    def _new_voice(
+        self, faces: list[Target], voice: Target | None, eng: Engaged, now: float
+    ) -> Target | None:
+        """A voice that has just begun, away from the engaged person, not yet glanced at:
+        its speaker's face if one is in view there, else the voice."""
+        onset = self.state.voices.onset(now)
+        if voice is None or onset is None or onset == self.state.glanced_at:
+            return None
+        heard = to_world(voice.angles, self._heading())
+        if abs(wrap_angle(heard.yaw - eng.world.yaw)) <= self.config.voice_face_match:
+            return None  # the engaged person speaking
+        self.state.glanced_at = onset
+        return self._speaker(faces, voice) or voice
+
+    def _calling_voice(
+        self, targets: list[Target], voice: Target | None, now: float
+    ) -> Target | None:
+        """Policy ``voiceOutsideView orient``: a voice from outside the view that
+        persists, away from where the robot looks, as a target at its smoothed
+        direction; None under ``spec`` (D5.3 ignores it while faces are seen)."""
+        c = self.config
+        if c.voice_outside_view != "orient" or voice is None or self.case != "faces and voice":
+            return None
+        if any(t.kind == "voice" for t in targets):
+            return None  # in view: the saliency map weighs it already
+        smoothed = self.state.voices.persisting(
+            now, c.voice_persist_readings, c.voice_persist_s, c.voice_persist_spread
+        )
+        if smoothed is None:
+            return None
+        fixation = self.state.fixation
+        if fixation is not None and abs(wrap_angle(smoothed - fixation.world.yaw)) <= (
+            c.voice_face_match
+        ):
+            return None  # already turned to it
+        heading = self._heading()
+        angles = from_world(HeadAngles(smoothed, voice.angles.pitch), heading)
+        why = f"the voice calling from outside the view at {math.degrees(angles.yaw):+.0f} deg"
+        return Target("voice", 0, "", angles, why, 1.0, voice.stamp)
 
     def _still_fixated(
         self, targets: list[Target], voice: Target | None, now: float
@@ -326,7 +482,11 @@ class ChooseSocialTarget(AttentionBehaviour):
             return None
         return min(close, key=lambda f: abs(wrap_angle(f.angles.yaw - voice.angles.yaw)))
 
-    def _commit(self, target: Target, why: str, now: float, keep: bool) -> Status:
+    def _commit(
+        self, target: Target, why: str, now: float, keep: bool = False, follow: bool = True
+    ) -> Status:
+        """Look at ``target``: a new choice (remembered, a new fixation) or ``keep`` the
+        fixation on it; ``follow`` a face by its track (not for a glance elsewhere)."""
         heading = self._heading()
         world = to_world(target.angles, heading)
         if not keep:
@@ -338,8 +498,16 @@ class ChooseSocialTarget(AttentionBehaviour):
         elif self.state.fixation is not None:
             self.state.fixation.target = target
             self.state.fixation.world = world
+        c = self.config
+        if (
+            c.engagement_mode != "unengaged"
+            and self.state.engaged is None
+            and target.kind == "face"
+            and target.distance <= c.social_engaged_distance_m
+        ):
+            self.state.engaged = Engaged(target.label, world, now)
         aim = target.angles
-        if target.kind == "face":  # follow a person who moves: where they are now
+        if target.kind == "face" and follow:  # follow a person who moves: where they are now
             self.state.track.add(target.stamp, world)
             predicted = self.state.track.predict(now)
             if predicted is not None and predicted != world:

@@ -31,6 +31,8 @@ from attention_bt.model.modes import MODES
 
 CAMERA_NAMES = ("FrontCamera", "StereoCamera", "RealSenseCamera")
 SOCIAL_STRATEGIES = ("saliency", "random")
+ENGAGEMENT_MODES = ("unengaged", "semi", "full")
+VOICE_POLICIES = ("spec", "orient")
 PLATFORMS = ("robot", "simulator")
 BASE_SEMANTICS = ("moveto", "velocity")
 
@@ -100,6 +102,18 @@ class AttentionConfig:
     social_engaged_distance_m: float = 3.0  # a face this close counts as engagement
     social_fixation_s: float = 2.0  # how long social mode stays on a person at least
     voice_face_match: float = math.radians(15.0)  # a face this close to a voice is the speaker
+    engagement_mode: str = "unengaged"  # unengaged (D5.3), semi (glances), full (stays)
+    glance_s: float = 1.0  # semi-engaged: how long a glance at a new stimulus lasts
+    engagement_lost_s: float = 3.0  # engaged: the person unseen this long is lost
+    voice_outside_view: str = "spec"  # spec (D5.3: ignored while faces are seen) or orient
+    voice_persist_readings: int = 2  # orient: this many readings of one voice...
+    voice_persist_s: float = 0.6  # ...within this window, from within voice_persist_spread
+    voice_persist_spread: float = math.radians(25.0)
+    # stimuli that can be switched off at run time
+    face_stimulus: bool = True
+    voice_stimulus: bool = True
+    saliency_stimulus: bool = True
+    motion_stimulus: bool = True
     # seeking
     seek_head_angles: tuple[float, ...] = tuple(math.radians(a) for a in (-40.0, 0.0, 40.0, 0.0))
     seek_pitch: float = -0.2  # the neutral pitch; see seekingHeadPitch in the .ini
@@ -414,6 +428,32 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
         "voice_face_match",
         _angle(0, 90, "sound localisation is good to about 20 deg", open_low=True),
     ),
+    "engagementMode": ("engagement_mode", _one_of(ENGAGEMENT_MODES)),
+    "glanceTime": (
+        "glance_s",
+        _in_range(0, 5.0, "s", "a longer glance is a change of whom it attends", open_low=True),
+    ),
+    "engagementLostTime": (
+        "engagement_lost_s",
+        _in_range(0, 30.0, "s", "longer waits for someone long gone", open_low=True),
+    ),
+    "voiceOutsideView": ("voice_outside_view", _one_of(VOICE_POLICIES)),
+    "voicePersistReadings": (
+        "voice_persist_readings",
+        _count(1, 20, "readings", "more than 4 s of them at 5 Hz"),
+    ),
+    "voicePersistTime": (
+        "voice_persist_s",
+        _in_range(0, 5.0, "s", "a longer window hears old voices", open_low=True),
+    ),
+    "voicePersistSpread": (
+        "voice_persist_spread",
+        _angle(0, 90, "sound localisation is good to about 20 deg", open_low=True),
+    ),
+    "faceStimulus": ("face_stimulus", _parse_bool),
+    "voiceStimulus": ("voice_stimulus", _parse_bool),
+    "saliencyStimulus": ("saliency_stimulus", _parse_bool),
+    "motionStimulus": ("motion_stimulus", _parse_bool),
     "seekingHeadAngles": (
         "seek_head_angles",
         AngleList(_angle(_YAW_MIN_DEG, _YAW_MAX_DEG, _HEAD_YAW), 16),

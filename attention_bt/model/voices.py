@@ -1,0 +1,61 @@
+"""A voice that persists: several readings of one direction, smoothed.
+
+One concept: one sound direction is a guess (Pepper's localisation is good to about
+±20°, and a door slams once); a voice is someone talking: several readings within a
+short window, from about one direction. :class:`VoiceTrack` keeps the recent readings
+(world frame, capture times) and says whether they make a persisting voice, and
+where: their circular mean, which averages the localiser's noise away.
+
+Angles in radians (world / odometry frame, yaw positive LEFT), times in seconds.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+from attention_bt.model.geometry import wrap_angle
+
+SILENCE_S = 1.0
+"""A reading after this much silence starts a new voice."""
+
+
+@dataclass
+class VoiceTrack:
+    """The sound directions heard lately."""
+
+    readings: deque[tuple[float, float]] = field(default_factory=lambda: deque(maxlen=64))
+    _onset: float | None = None
+
+    def add(self, stamp: float, world_yaw: float) -> None:
+        """A reading heard at ``stamp``; one older than the newest (or equal) is ignored."""
+        if not (math.isfinite(stamp) and math.isfinite(world_yaw)):
+            return
+        if self.readings and stamp <= self.readings[-1][0]:
+            return
+        if not self.readings or stamp - self.readings[-1][0] >= SILENCE_S:
+            self._onset = stamp
+        self.readings.append((stamp, wrap_angle(world_yaw)))
+
+    def persisting(
+        self, now: float, count: int, window_s: float, spread: float
+    ) -> float | None:
+        """The smoothed direction of a voice heard ``count`` times or more within the
+        last ``window_s`` seconds, every reading within ``spread`` of their mean; None
+        if there is no such voice (too few readings, or from all over)."""
+        recent = [yaw for stamp, yaw in self.readings if now - stamp <= window_s]
+        if len(recent) < count or not recent:
+            return None
+        mean = math.atan2(sum(math.sin(y) for y in recent), sum(math.cos(y) for y in recent))
+        if any(abs(wrap_angle(y - mean)) > spread for y in recent):
+            return None
+        return mean
+
+    def onset(self, now: float) -> float | None:
+        """When the voice being heard now began (its first reading after
+        :data:`SILENCE_S` of silence); None if nothing was heard in the last
+        :data:`SILENCE_S` (the voice has ended)."""
+        if not self.readings or now - self.readings[-1][0] > SILENCE_S:
+            return None
+        return self._onset
