@@ -265,13 +265,21 @@ def aim_at_seen(
     does; the result is exact for a point at that distance. Beyond the joints' reach
     the angles are clamped (no base turn: the caller looks as far as it can).
     """
-    c, s = math.cos(dpitch), math.sin(dpitch)
-    seen = np.array(
-        [distance * c * math.cos(dyaw), distance * c * math.sin(dyaw), -distance * s, 1.0]
-    )
-    origin = Pose2D(0.0, 0.0, 0.0)
-    x, y, z, _ = camera_transform(head, origin, kinematics=kinematics) @ seen
     kin = kinematics
+    # the seen point in the head's frame (the camera's axes are the head's): the camera
+    # offset plus the ray; then through HeadPitch (about y) and HeadYaw (about z), by
+    # hand: this runs for every face every tick (camera_transform does the same with
+    # 4x4 matrices, 30 times slower)
+    cp = math.cos(dpitch)
+    vx = kin.camera_forward + distance * cp * math.cos(dyaw)
+    vy = distance * cp * math.sin(dyaw)
+    vz = kin.camera_up - distance * math.sin(dpitch)
+    ct, st = math.cos(head.pitch), math.sin(head.pitch)
+    rx, rz = vx * ct + vz * st, -vx * st + vz * ct
+    cy, sy = math.cos(head.yaw), math.sin(head.yaw)
+    x = kin.pivot_forward + rx * cy - vy * sy
+    y = rx * sy + vy * cy
+    z = kin.pivot_height + rz
     px, py = x - kin.pivot_forward, y
     d = math.hypot(px, py)
     h = z - kin.pivot_height
