@@ -83,7 +83,7 @@ def _read(path: Path) -> str:
 
 @pytest.fixture
 def rig(request: pytest.FixtureRequest) -> Iterator[Rig]:
-    scenario = getattr(request, "param", "one_person.yaml")
+    scenario, *node_params = getattr(request, "param", "one_person.yaml").split()
     with RosMaster.private() as ros:
         ros.start_master()
         log = ros.log_dir
@@ -119,7 +119,8 @@ def rig(request: pytest.FixtureRequest) -> Iterator[Rig]:
             "sim",
         )
         node_log = log / "node.log"
-        ros.start([str(VENV_BIN / "attention-node"), "_platform:=simulator"], "node")
+        node = [str(VENV_BIN / "attention-node"), "_platform:=simulator", *node_params]
+        ros.start(node, "node")
         rig = Rig(ros, truth, joints, faces, node_log)
         wait_for("the relays", lambda: _read(log / "relay-faces.log").count("ready") == 1, 20)
         wait_for(
@@ -135,13 +136,17 @@ def wait_wall(seconds: float) -> None:
     time.sleep(seconds)
 
 
+# a slow head (60 deg/s): the moves last seconds, so "mid-move" holds on a busy machine
+@pytest.mark.parametrize("rig", ["one_person.yaml _peakHeadVelocity:=60"], indirect=True)
 def test_lost_joint_states_hold_the_head_and_it_moves_again_within_half_a_second(
     rig: Rig,
 ) -> None:
-    rig.set_mode("location", 1.5, 1.2, 1.0)  # ahead-left
+    rig.set_mode("location", 1.5, 1.2, 1.0)  # ahead-left (39 deg)
     wait_for("the first move", lambda: rig.goals() >= 1, 20)
-    wait_wall(2.0)
-    rig.set_mode("location", 1.5, -1.2, 1.0)  # ahead-right: a move of 75 deg, 0.7 s
+    wait_wall(3.5)
+    first = rig.goals()
+    rig.set_mode("location", 1.5, -1.2, 1.0)  # ahead-right: a move of 77 deg, 2.4 s
+    wait_for("the move right", lambda: rig.goals() > first, 10)
     rig.joints.send_signal(signal.SIGUSR1)  # mid-move, /joint_states falls silent
     wait_wall(0.2)
     moving = rig.goals()
