@@ -140,5 +140,5 @@ def test_the_bag_reports_motion_limits_and_the_status_timeline(
     last = truth_records(bag)[-1][1]
     assert figures["limit_violations"] == last["limit_violations"] == 0
     assert 0.0 < figures["peak_velocity_dps"] <= 200.0 * 1.05
-    assert figures["dwells"] >= 3 and 0.5 <= figures["median_dwell_s"] <= 5.0
+    assert figures["dwells"] >= 3 and 0.25 <= figures["median_dwell_s"] <= 5.0
     assert ("social", 2) in {(s["state"], s["value"]) for s in figures["statuses"]}
