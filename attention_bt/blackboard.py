@@ -209,6 +209,15 @@ KEYS: tuple[Key, ...] = (
         "saliency map, mask and winner for the verbose images",
     ),
     Key(
+        "motion",
+        "MotionBlob | None",
+        "rad, s",
+        ("BeginScanning", "UpdateSaliency"),
+        (),
+        "the strongest fresh motion in view while scanning (base-frame direction at its "
+        "capture, strength 0..1, capture stamp; attention_bt.model.movement), else None",
+    ),
+    Key(
         "social_state",
         "SocialState",
         "-",

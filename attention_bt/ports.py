@@ -36,10 +36,11 @@ class HeadPort(Protocol):
         number (each send a new one)."""
         ...
 
-    def cancel(self, move: int | None = None) -> None:
+    def cancel(self, move: int | None = None) -> bool:
         """Stop the move under way, if any; with ``move``, only if that move is still
         the one under way (a behaviour cancels its own move, never a newer one that
-        another behaviour sent in the same tick)."""
+        another behaviour sent in the same tick). False when it was not the caller's
+        to cancel (a newer move is under way)."""
         ...
 
     def status(self) -> MoveStatus:

@@ -16,7 +16,7 @@ the master, the node and the helpers are stopped):
   (:class:`attention_bt.sim.head.HeadModel`), honours preemption, and publishes
   ``/joint_states`` from that model at 50 Hz, so the node plans from where the head is
   (all 20 joints of a Pepper in each message, as naoqi_driver publishes them);
-- a camera helper (``--helper camera``, scanning phase only): 640x480 rgb8 frames at
+- a camera helper (``--helper camera``, the last two phases): 640x480 rgb8 frames at
   30 Hz, the view of a panorama of scikit-image's photographs where the head looks,
   shifted a few pixels each frame so that no two frames are equal;
 - this process, a rospy node that publishes faces and sound, timestamps the head goals
@@ -42,6 +42,9 @@ that benchmarks of other people on this machine do not run at the same time):
    published at 10 Hz as the camera would see them from the current head pose: CPU,
    peak memory, jitter.
 5. scanning: the camera helper's frames at 30 Hz: CPU, peak memory, jitter.
+6. disabled + camera: mode disabled while the camera helper goes on streaming: CPU
+   (the node subscribes to the camera only in a mode that reads frames, so this should
+   cost what idle + joints does: ``cpu_disabled_camera``, target <= 1.2x).
 
 CPU is the node process's (utime + stime) delta over the wall time of the phase, as a
 fraction of one core; peak memory is the node's ``VmHWM`` (peak resident set). Jitter
@@ -102,6 +105,7 @@ TARGETS = {
     "latency_ms_p99": 55.0,  # one tick period + 5 ms
     "cpu_social": 0.05,
     "cpu_scanning": 0.15,
+    "disabled_camera_vs_idle_joints": 1.2,  # a mode that reads no frame pays for none
 }
 
 
@@ -712,6 +716,13 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     time.sleep(2.0)
     log(f"scanning: 640x480 rgb8 at 30 Hz, {args.load_s:.0f} s")
     phases["scanning"] = measure("scanning", args.load_s, node.pid, probe, [head.pid, cam.pid])
+
+    set_mode("disabled")  # the camera helper streams on; the node should stop listening
+    time.sleep(2.0)  # the head centres, the camera subscription goes
+    log(f"disabled with the camera streaming: {args.load_s:.0f} s")
+    phases["disabled_camera"] = measure(
+        "disabled+cam", args.load_s, node.pid, probe, [head.pid, cam.pid]
+    )
     if node.poll() is not None:
         raise RuntimeError(f"the node exited: {log_of(launcher, 'node')[-3000:]}")
     extras = {"social_faces_in_view_mean": round(sum(in_view) / max(len(in_view), 1), 2)}
@@ -737,6 +748,7 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         "tick_period_ms": round(sum(periods) / len(periods), 3) if periods else math.nan,
         "cpu_social": round(phases["social"].cpu, 4),
         "cpu_scanning": round(phases["scanning"].cpu, 4),
+        "cpu_disabled_camera": round(phases["disabled_camera"].cpu, 4),
         "jitter_ms_p99": round(percentile(jitter, 99), 2),
         "peak_rss_mb": round(peak, 1),
         "latency_n": len(lat),
@@ -750,6 +762,11 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         "latency_extra_goals": extra,
         "cpu_idle": round(phases["idle"].cpu, 4),
         "cpu_idle_joints": round(phases["idle_joints"].cpu, 4),
+        "disabled_camera_vs_idle_joints": round(
+            phases["disabled_camera"].cpu / phases["idle_joints"].cpu, 2
+        )
+        if phases["idle_joints"].cpu > 0
+        else math.nan,
         "cpu_latency_phase": round(phases["latency"].cpu, 4),
         "rss_mb_social": round(phases["social"].rss_mb, 1),
         "rss_mb_scanning": round(phases["scanning"].rss_mb, 1),
@@ -800,9 +817,15 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         ("latency p99 <= 55 ms", out["latency_ms_p99"], TARGETS["latency_ms_p99"], "ms"),
         ("cpu social <= 5 %", out["cpu_social"], TARGETS["cpu_social"], ""),
         ("cpu scanning <= 15 %", out["cpu_scanning"], TARGETS["cpu_scanning"], ""),
+        (
+            "disabled+cam <= 1.2x idle+joints",
+            out["disabled_camera_vs_idle_joints"],
+            TARGETS["disabled_camera_vs_idle_joints"],
+            "",
+        ),
     )
     for what, value, limit, _unit in checks:
-        print(f"  {what:<22} {value:>8} {'ok' if value <= limit else 'MISSED'}")
+        print(f"  {what:<32} {value:>8} {'ok' if value <= limit else 'MISSED'}")
     print(
         f"\npython {platform.python_version()}, {os.cpu_count()} CPUs, "
         f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}"

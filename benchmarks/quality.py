@@ -17,6 +17,9 @@ Runs (seeds 1..N each):
 - ``social_three``: scenarios/three_talking.yaml, 24 s: three people taking turns;
   orienting to a voice, time on faces, share per person, dwell times;
 - ``social_side``: scenarios/voice_side.yaml, 22 s: voices from outside the view;
+  with social_three, the gaze shifts onto faces (reversals, settled aim);
+- ``social_walker``: scenarios/walker.yaml, 20 s: one person walking across and back
+  (pursuit lag);
 - ``scan``: scenarios/scan_face_appears.yaml, 52 s: an empty room for 34 s (directions,
   revisits), then two people appear one after the other (time to fixate each);
 - ``seek_found``: scenarios/behind.yaml: someone silent behind the robot, looking at it;
@@ -97,9 +100,10 @@ def plan(quick: bool) -> list[Run]:
                 "social",
                 "three_talking.yaml",
                 24.0,
-                ("orient", "social", "persons"),
+                ("orient", "social", "persons", "shifts"),
             ),
-            Run("social_side", "social", "voice_side.yaml", 22.0, ("orient", "social")),
+            Run("social_side", "social", "voice_side.yaml", 22.0, ("orient", "social", "shifts")),
+            Run("social_walker", "social", "walker.yaml", 20.0, ("pursuit",)),
             Run(
                 "scan",
                 "scanning",
@@ -120,13 +124,21 @@ def plan(quick: bool) -> list[Run]:
                 hold_s=3.0,
             ),
         ]
-    # Quick: one short run of each kind, for tests/ros/test_quality_short.py. The seek
+    # Quick: one short run of each kind, for tests/ros/test_quality_short.py (the walker
+    # for 6 s: one crossing and a turn, about 15 s with the node's start). The seek
     # runs use a short dwell (_seekingDwellTime:=0.6 instead of 1.5 s at each head
     # angle): the search is the same sequence of poses and base turns, only faster, so
     # "found when someone looks" and "failure reported when nobody is there" hold alike.
     short_seek = ("_seekingDwellTime:=0.6",)
     return [
-        Run("social_three", "social", "three_talking.yaml", 10.0, ("orient", "social", "persons")),
+        Run(
+            "social_three",
+            "social",
+            "three_talking.yaml",
+            10.0,
+            ("orient", "social", "persons", "shifts"),
+        ),
+        Run("social_walker", "social", "walker.yaml", 6.0, ("pursuit",)),
         Run(
             "seek_found",
             "seeking",
@@ -539,7 +551,179 @@ def plots(traces: Sequence[Trace], summary: Summary, out: Path) -> list[Path]:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     written.append(path)
+
+    # 4. pursuit of the walker: camera yaw and the person's direction over time
+    walker = next((t for t in traces if "pursuit" in t.roles), None)
+    if walker is not None:
+        written.append(pursuit_plot(walker, out))
+    # 5. smooth retargeting: the commanded yaw velocity through a run of retargets
+    written.append(retarget_plot(out))
     return written
+
+
+def pursuit_plot(tr: Trace, out: Path) -> Path:
+    """Camera world yaw (joint rate) and the walking person's direction seen from the
+    camera (ground truth), with the off-axis angle below and the steady samples the
+    pursuit lag counts marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from attention_bt.metrics import dense_view
+    from attention_bt.metrics.pursuit import pursuit_samples
+
+    d = dense_view(tr)
+    out.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(2, 1, figsize=(10, 5.2), sharex=True)
+    ax = axes[0]
+    ax.plot(d.t - tr.start, d.world_yaw_deg, "k-", lw=1.0, label="camera world yaw")
+    ids = sorted({str(p["id"]) for r in tr.truth for p in r.get("people", [])})
+    from attention_bt.metrics.trace import off_axis_deg
+
+    for i, pid in enumerate(ids):
+        ts, seen, off = [], [], []
+        for r in tr.truth:
+            for p in r.get("people", []):
+                if str(p["id"]) == pid:
+                    ts.append(r["wall"] - tr.start)
+                    seen.append(r["camera"]["world_yaw_deg"] + p["camera_yaw_deg"])
+                    off.append(off_axis_deg(p["camera_yaw_deg"], p["camera_pitch_deg"]))
+        colour = ["tab:blue", "tab:orange", "tab:green"][i % 3]
+        ax.plot(ts, seen, ".", ms=3, color=colour, label=f"person {pid} (from the camera)")
+        axes[1].plot(ts, off, "-", lw=0.8, color=colour, label=f"person {pid}: off-axis angle")
+    steady = pursuit_samples(tr)
+    axes[1].plot(
+        [s.t - tr.start for s in steady],
+        [s.off_deg for s in steady],
+        "o",
+        ms=3,
+        mfc="none",
+        color="tab:red",
+        label="counted (walking steadily)",
+    )
+    if steady:
+        med = float(np.median([s.off_deg for s in steady]))
+        axes[1].axhline(med, color="tab:red", ls="--", lw=1, label=f"median {med:.1f} deg")
+    axes[1].axhline(5.0, color="grey", ls=":", lw=1, label="target 5 deg")
+    ax.set_ylabel("world yaw (deg)")
+    ax.set_title(f"{tr.name} ({tr.mode}, {tr.scenario}): pursuit of a walking person", fontsize=9)
+    axes[1].set_ylabel("off-axis (deg)")
+    axes[1].set_xlabel("time since the mode request (s)")
+    for a in axes:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7, loc="upper right")
+    axes[1].set_xlim(0, tr.end - tr.start)
+    fig.tight_layout()
+    path = out / "quality_pursuit.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+RETARGETS_DEG: tuple[tuple[float, float], ...] = (
+    # (time s, target yaw deg): a shift to a face 30 deg left, refined twice as frames
+    # taken during the move place it better; a voice 60 deg away at 0.45 s; the target
+    # re-aimed 0.15 s later; then a person walking past at 29 deg/s, a new target each
+    # 0.1 s face message (the node's pursuit), who turns round at 3.2 s
+    (0.0, 30.0),
+    (0.15, 33.0),
+    (0.3, 31.5),
+    (0.45, -30.0),
+    (0.6, -26.0),
+    *((1.2 + 0.1 * k, -26.0 + 2.9 * (k + 1)) for k in range(20)),
+    *((3.2 + 0.1 * k, -26.0 + 2.9 * 20 - 2.9 * (k + 1)) for k in range(8)),
+)
+
+
+def retarget_commands(
+    law: str, peak: float, rate_hz: float = 50.0, end_s: float = 4.6
+) -> tuple[list[float], list[float], list[float]]:
+    """The commanded yaw (deg) and yaw velocity (deg/s) at ``rate_hz`` through the run
+    of :data:`RETARGETS_DEG`, each new target preempting the move under way (the same
+    targets for both laws, the dead band applied alike): ``before``, each move from
+    rest at the commanded position (``minimum_jerk``, the law before retargeting);
+    ``after``, each from the commanded position, velocity and acceleration
+    (``retarget(trajectory.state_at(t), target, peak)``)."""
+    from attention_bt.model.config import AttentionConfig
+    from attention_bt.model.geometry import HeadAngles
+    from attention_bt.model.motion import MotionState, minimum_jerk, retarget
+
+    dead_band = AttentionConfig().retarget_dead_band
+    pitch = -0.2
+    traj = None
+    sent_at = 0.0
+    sent: float | None = None
+    here = HeadAngles(0.0, pitch)
+    times, yaws, vels = [], [], []
+    pending = list(RETARGETS_DEG)
+    for k in range(round(end_s * rate_hz) + 1):
+        now = k / rate_hz
+        while pending and pending[0][0] <= now + 1e-9:
+            _, yaw_deg = pending.pop(0)
+            target = HeadAngles(math.radians(yaw_deg), pitch)
+            if sent is not None and abs(target.yaw - sent) <= dead_band:
+                continue
+            state = MotionState.at_rest(here) if traj is None else traj.state_at(now - sent_at)
+            if law == "before":
+                traj = minimum_jerk(state.angles, target, peak)
+            else:
+                traj = retarget(state, target, peak)
+            sent, sent_at = target.yaw, now
+        if traj is None:
+            yaw, vel = here.yaw, 0.0
+        else:
+            st = traj.state_at(now - sent_at)
+            yaw, vel = float(st.positions[1]), float(st.velocities[1])
+        times.append(now)
+        yaws.append(math.degrees(yaw))
+        vels.append(math.degrees(vel))
+    return times, yaws, vels
+
+
+def retarget_plot(out: Path) -> Path:
+    """The commanded yaw and yaw velocity through :data:`RETARGETS_DEG`, before
+    (every move from rest) and after (retargets from the commanded state)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from attention_bt.model.config import AttentionConfig
+
+    peak = AttentionConfig().peak_head_velocity
+    out.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(2, 1, figsize=(10, 5.2), sharex=True)
+    for law, colour, label in (
+        ("before", "tab:red", "before: each move from rest (minimum_jerk)"),
+        ("after", "tab:blue", "after: from the commanded state (retarget)"),
+    ):
+        t, yaw, vel = retarget_commands(law, peak)
+        axes[0].plot(t, yaw, "-", lw=1.2, color=colour, label=label)
+        axes[1].plot(t, vel, "-", lw=1.2, color=colour, label=label)
+    axes[0].plot(
+        [a for a, _ in RETARGETS_DEG],
+        [b for _, b in RETARGETS_DEG],
+        "k.",
+        ms=5,
+        label="targets (as they arrive)",
+    )
+    axes[0].set_ylabel("commanded yaw (deg)")
+    axes[1].set_ylabel("commanded yaw velocity (deg/s)")
+    axes[1].set_xlabel("time (s)")
+    axes[0].set_title(
+        "the same run of retargets planned with the old law and the new one (50 Hz, 200 deg/s)",
+        fontsize=9,
+    )
+    for a in axes:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    path = out / "quality_retarget_velocity.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 # ----------------------------------------------------------------------------------
@@ -609,7 +793,10 @@ def main(argv: list[str] | None = None) -> int:
     cfg = AttentionConfig()
     window = (cfg.habituation_frames + cfg.ior_frames) / 10.0  # frames at the 10 Hz camera
     summary = summarise(
-        traces, inhibition_window_s=window, half_hfov_deg=math.degrees(cfg.camera_spec().hfov) / 2
+        traces,
+        inhibition_window_s=window,
+        half_hfov_deg=math.degrees(cfg.camera_spec().hfov) / 2,
+        peak_velocity=cfg.peak_head_velocity,
     )
     print(
         f"attention quality: {len(traces)} runs, seeds {seeds[0]}..{seeds[-1]}, "

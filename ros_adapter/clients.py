@@ -5,6 +5,12 @@
 - :class:`WaitForAttentionStatus` waits for ``/overtAttention/mode`` to show a value,
   with a timeout; :func:`is_mutual_gaze_discovered`, :func:`is_visitor_discovered` and
   :func:`is_visitor_present` are the checks behaviorController makes.
+- :class:`WaitForAttentionEvent` waits for an event on ``/overtAttention/events``
+  (``attention_msgs/AttentionEvent``: a person tracked or lost, engaged or not, a gaze
+  shift started or done, a search's outcome), of one person if asked, with a timeout;
+  :func:`wait_for_person_tracked`, :func:`wait_for_person_lost`,
+  :func:`wait_for_engaged`, :func:`wait_for_gaze_done` and :func:`wait_for_seek_outcome`
+  build the usual ones.
 
 The controller initialises rospy (``rospy.init_node``) before ``tree.setup()``;
 ``setup()`` raises if the node's service does not appear within its timeout.
@@ -16,13 +22,27 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections import deque
 from typing import Any
 
 import py_trees
 from py_trees.common import Status
 
+from attention_bt.events import (
+    ENGAGED,
+    GAZE_SHIFT_DONE,
+    KINDS,
+    PERSON_LOST,
+    PERSON_TRACKED,
+    SEEK_FAILED,
+    SEEK_FOUND,
+    AttentionEvent,
+)
+from attention_bt.model.geometry import HeadAngles
+
 SET_MODE = "/overtAttention/set_mode"
 MODE_TOPIC = "/overtAttention/mode"
+EVENTS_TOPIC = "/overtAttention/events"
 
 
 class SetAttentionMode(py_trees.behaviour.Behaviour):
@@ -159,3 +179,132 @@ def is_visitor_discovered(timeout_s: float = math.inf) -> WaitForAttentionStatus
 def is_visitor_present(timeout_s: float = 10.0) -> WaitForAttentionStatus:
     """behaviorController's check: social/2 within 10 s (engaged with a person)."""
     return WaitForAttentionStatus("social", (2,), (), timeout_s, "Visitor present?")
+
+
+def event_from_msg(msg: Any) -> AttentionEvent:
+    """The core event an ``attention_msgs/AttentionEvent`` carries."""
+    stamp = msg.header.stamp.to_sec()
+    direction = HeadAngles(float(msg.yaw), float(msg.pitch))
+    return AttentionEvent(str(msg.kind), stamp, str(msg.person), direction)
+
+
+class WaitForAttentionEvent(py_trees.behaviour.Behaviour):
+    """RUNNING until an event of ``kind`` (of ``person``, if given) arrives on
+    ``/overtAttention/events`` after the behaviour started: SUCCESS, the event in
+    :attr:`event`. An event of a kind in ``failure`` (of that person, if given) first is
+    FAILURE (also in :attr:`event`), and so is ``timeout_s`` without either. Events are
+    cached by the subscriber's callback under a lock and consumed in ``update()``: a
+    tick never waits. Events that arrived before ``initialise()`` do not count.
+    """
+
+    CACHE = 200  # events kept between two ticks (the node publishes a few a second)
+
+    def __init__(
+        self,
+        kind: str,
+        person: str | None = None,
+        timeout_s: float = math.inf,
+        failure: tuple[str, ...] = (),
+        name: str | None = None,
+    ) -> None:
+        unknown = [k for k in (kind, *failure) if k not in KINDS]
+        if unknown:
+            raise ValueError(f"WaitForAttentionEvent: unknown kind {unknown[0]!r}: not in {KINDS}")
+        of = f" of {person}" if person else ""
+        super().__init__(name=name or f"Wait for {kind}{of}")
+        self.kind = kind
+        self.person = person
+        self.timeout_s = timeout_s
+        self.failure = failure
+        self.event: AttentionEvent | None = None
+        self._lock = threading.Lock()
+        self._cache: deque[tuple[float, AttentionEvent]] = deque(maxlen=self.CACHE)
+        self._started = 0.0
+        self._seen = 0
+        self._last: AttentionEvent | None = None
+        self._subscriber: Any = None
+
+    def setup(self, **kwargs: Any) -> None:
+        import rospy
+        from attention_msgs.msg import AttentionEvent as EventMsg
+
+        self._subscriber = rospy.Subscriber(
+            EVENTS_TOPIC, EventMsg, self._on_event, queue_size=self.CACHE
+        )
+
+    def _on_event(self, msg: Any) -> None:
+        event = event_from_msg(msg)
+        with self._lock:
+            self._cache.append((time.monotonic(), event))
+
+    def initialise(self) -> None:
+        self._started = time.monotonic()
+        self.event = None
+        self._seen = 0
+        self._last = None
+        with self._lock:
+            self._cache.clear()
+
+    def _concerns(self, event: AttentionEvent) -> bool:
+        return self.person is None or event.person == self.person
+
+    def update(self) -> Status:
+        with self._lock:
+            arrived = [e for t, e in self._cache if t >= self._started]
+            self._cache.clear()
+        waited = time.monotonic() - self._started
+        for event in arrived:
+            self._seen += 1
+            self._last = event
+            if event.kind == self.kind and self._concerns(event):
+                self.event = event
+                self.feedback_message = f"{event.describe()} after {waited:.1f} s"
+                return Status.SUCCESS
+            if event.kind in self.failure and self._concerns(event):
+                self.event = event
+                self.feedback_message = f"{event.describe()} first: failed after {waited:.1f} s"
+                return Status.FAILURE
+        of = f" of {self.person}" if self.person else ""
+        others = f"{self._seen} other event{'' if self._seen == 1 else 's'}"
+        if self._last is not None:
+            others += f", last {self._last.describe()}"
+        if waited > self.timeout_s:
+            self.feedback_message = f"no {self.kind}{of} within {self.timeout_s:g} s ({others})"
+            return Status.FAILURE
+        self.feedback_message = f"waiting for {self.kind}{of} ({waited:.1f} s; {others})"
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID:
+            self.feedback_message = "stopped waiting"
+
+
+def wait_for_person_tracked(
+    person: str | None = None, timeout_s: float = math.inf
+) -> WaitForAttentionEvent:
+    """SUCCESS when a face (``person``'s, if given) is first seen."""
+    return WaitForAttentionEvent(PERSON_TRACKED, person, timeout_s, name="Person tracked?")
+
+
+def wait_for_person_lost(
+    person: str | None = None, timeout_s: float = math.inf
+) -> WaitForAttentionEvent:
+    """SUCCESS when a tracked face (``person``'s, if given) has been unseen for 1 s."""
+    return WaitForAttentionEvent(PERSON_LOST, person, timeout_s, name="Person lost?")
+
+
+def wait_for_engaged(person: str | None = None, timeout_s: float = 10.0) -> WaitForAttentionEvent:
+    """SUCCESS when social mode engages with someone (``person``, if given)."""
+    return WaitForAttentionEvent(ENGAGED, person, timeout_s, name="Engaged?")
+
+
+def wait_for_gaze_done(timeout_s: float = 10.0) -> WaitForAttentionEvent:
+    """SUCCESS when the next head move ends (arrived, or cancelled by a mode switch)."""
+    return WaitForAttentionEvent(GAZE_SHIFT_DONE, None, timeout_s, name="Gaze shift done?")
+
+
+def wait_for_seek_outcome(timeout_s: float = 120.0) -> WaitForAttentionEvent:
+    """Seeking's end: ``seek_found`` SUCCESS, ``seek_failed`` FAILURE."""
+    return WaitForAttentionEvent(
+        SEEK_FOUND, None, timeout_s, failure=(SEEK_FAILED,), name="Seek found?"
+    )

@@ -372,8 +372,11 @@ def trajectory_to_goal(traj: HeadTrajectory, limits: JointLimits = PEPPER_HEAD) 
 
     Every position is passed through :func:`attention_bt.model.limits.clamp_head` once more
     (defence in depth: the head is never driven outside its limits, whatever made the
-    trajectory). ``time_from_start`` is a genpy.Duration; the header stamp is zero,
-    which the controller reads as "start now".
+    trajectory). ``time_from_start`` is a genpy.Duration. The header stamp is the
+    trajectory's ``start_time`` (the tick that planned it: a controller that gets the
+    goal later skips the points already past, as ros_control's trajectory controller
+    does, and the move is not shifted by the delivery time), or zero, "start now",
+    when it has none.
     """
     yaw_col, pitch_col = traj.joint_names.index("HeadYaw"), traj.joint_names.index("HeadPitch")
     points = []
@@ -392,6 +395,8 @@ def trajectory_to_goal(traj: HeadTrajectory, limits: JointLimits = PEPPER_HEAD) 
             )
         )
     trajectory = JointTrajectory(joint_names=list(traj.joint_names), points=points)
+    if traj.start_time is not None and traj.start_time > 0.0:
+        trajectory.header.stamp = genpy.Time.from_sec(traj.start_time)
     return FollowJointTrajectoryGoal(trajectory=trajectory)
 
 

@@ -206,26 +206,27 @@ class ActionHeadPort:
         self.last_reason = reason
         self._goal = None  # an older goal is not ours to track any more
 
-    def cancel(self, move: int | None = None) -> None:
+    def cancel(self, move: int | None = None) -> bool:
         """Cancel the goal under way, if any (publishes the cancel; never blocks); with
         ``move``, only if that move is still the latest one sent."""
         with self._lock:
             if move is not None and move != self._moves:
-                return
+                return False
             if self._goal is None:
                 self._failed = False
-                return
+                return True
             if self._cancelled or self._goal_done():
                 # Never cancel twice or cancel a finished goal: Python actionlib then
                 # moves DONE -> WAITING_FOR_CANCEL_ACK and logs errors (actionlib#126).
-                return
+                return True
             try:
                 self._goal.cancel()
             except (rospy.ROSException, OSError) as err:
                 self.last_reason = f"cancelling the head goal failed: {err}"
-                return
+                return True
             self._cancelled = True
             self.last_reason = "move cancelled"
+            return True
 
     def _goal_done(self) -> bool:
         """The tracked goal has finished (result or terminal status); lock held."""

@@ -1,10 +1,18 @@
 """Generate the node's ROS interface types into importable Python, without catkin.
 
 The definitions live in the repository under ``msg/<package>/{msg,srv,action}``:
-``cssr_system`` (Status, setMode, face_detection_msg_file) and ``control_msgs``
-(FollowJointTrajectory action, JointTolerance). genpy's own generators turn them into
-Python modules; Debian ships no genaction, so an ``.action`` file is expanded here into
-its seven messages exactly as catkin's genaction does (the md5sums then match catkin's).
+``cssr_system`` (Status, setMode, face_detection_msg_file), ``control_msgs``
+(FollowJointTrajectory action, JointTolerance), and ``py_trees_msgs`` (Behaviour,
+BehaviourTree, for rqt_py_trees) with the ``uuid_msgs`` (UniqueID) it needs. genpy's own
+generators turn them into Python modules; Debian ships no genaction, so an ``.action``
+file is expanded here into its seven messages exactly as catkin's genaction does (the
+md5sums then match catkin's).
+
+Packages are generated in dependency order (``<depend>`` and friends in each
+``package.xml``: uuid_msgs before py_trees_msgs), and a package's ``.msg`` dependencies
+resolve from what was generated, then ``/usr/share``, then our own definitions (so
+py_trees_msgs still generates when an installed uuid_msgs, with the same md5sum, was
+left alone).
 
 Never shadow a real package. Before generating a package, this module asks a clean
 ``/usr/bin/python3`` (the interpreter rostopic and rosservice run under, with our output
@@ -26,6 +34,7 @@ import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from xml.etree import ElementTree
 
 REPO = Path(__file__).resolve().parent.parent
 SOURCES = REPO / "msg"
@@ -98,9 +107,11 @@ def installed_elsewhere(package: str, out: Path) -> str | None:
 
 
 def search_path(share: Path) -> dict[str, list[str]]:
-    """Where genmsg resolves each package's ``.msg`` dependencies from."""
+    """Where genmsg resolves each package's ``.msg`` dependencies from: the generated
+    packages first, then the system's, then our own definitions (the last only reads a
+    definition to compute an md5sum; nothing is generated for it)."""
     paths: dict[str, list[str]] = {}
-    for root in (share, SYSTEM_MSG_ROOT):
+    for root in (share, SYSTEM_MSG_ROOT, SOURCES):
         if not root.is_dir():
             continue
         for pkg_dir in sorted(root.iterdir()):
@@ -108,6 +119,32 @@ def search_path(share: Path) -> dict[str, list[str]]:
             if msg_dir.is_dir() and any(msg_dir.glob("*.msg")):
                 paths.setdefault(pkg_dir.name, []).append(str(msg_dir))
     return paths
+
+
+DEPEND_TAGS = ("depend", "build_depend", "exec_depend", "build_export_depend")
+
+
+def package_depends(package_xml: Path) -> set[str]:
+    """The packages a ``package.xml`` depends on (any kind of dependency)."""
+    root = ElementTree.parse(package_xml).getroot()
+    return {(e.text or "").strip() for tag in DEPEND_TAGS for e in root.iter(tag)} - {""}
+
+
+def generation_order(sources: Path = SOURCES) -> list[str]:
+    """Our packages, each after the ones of ours it depends on (by name otherwise)."""
+    packages = sorted(p.name for p in sources.iterdir() if p.is_dir())
+    depends = {
+        name: (package_depends(sources / name / "package.xml") & set(packages)) - {name}
+        for name in packages
+    }
+    order: list[str] = []
+    while len(order) < len(packages):
+        ready = [n for n in packages if n not in order and depends[n] <= set(order)]
+        if not ready:
+            left = sorted(set(packages) - set(order))
+            raise ValueError(f"{sources}: packages that depend on each other: {left}")
+        order.append(ready[0])
+    return order
 
 
 def generate_package(package: str, out: Path) -> PackageResult:
@@ -168,15 +205,15 @@ def source_digest() -> str:
 def generate_all(out: Path = DEFAULT_OUT) -> list[PackageResult]:
     results = []
     out.mkdir(parents=True, exist_ok=True)
-    for src in sorted(p for p in SOURCES.iterdir() if p.is_dir()):
-        where = installed_elsewhere(src.name, out)
+    for package in generation_order():
+        where = installed_elsewhere(package, out)
         if where is not None:
-            stale = out / "python" / src.name
+            stale = out / "python" / package
             if stale.exists():
                 shutil.rmtree(stale)
-            results.append(PackageResult(src.name, False, f"installed at {where}: not generated"))
+            results.append(PackageResult(package, False, f"installed at {where}: not generated"))
             continue
-        results.append(generate_package(src.name, out))
+        results.append(generate_package(package, out))
     (out / "digest").write_text(source_digest(), encoding="utf-8")
     return results
 

@@ -40,6 +40,7 @@ NODE_NAME = "overtAttention"
 TREE_TOPIC = "/overtAttention/tree"
 HEARTBEAT_S = 10.0
 SNAPSHOT_PERIOD_S = 0.2
+EVENTS_TOPIC = "/overtAttention/events"
 
 
 class RosClock:
@@ -124,6 +125,37 @@ class InputGaps:
         return None
 
 
+class EventPublisher:
+    """``/overtAttention/events``: the events :class:`attention_bt.events.EventWatch`
+    sees after each tick, as ``attention_msgs/AttentionEvent`` (queue 50, not latched).
+    Nothing is logged per event; ``sent`` counts them for the heartbeat."""
+
+    def __init__(self, config: AttentionConfig) -> None:
+        from attention_bt.events import EventWatch
+
+        self.watch = EventWatch(config)
+        self.sent = 0
+        self._pub: Any = None
+        self._msg: Any = None
+        self._time: Any = None
+
+    def start(self) -> EventPublisher:
+        import rospy
+        from attention_msgs.msg import AttentionEvent
+
+        self._msg, self._time = AttentionEvent, rospy.Time
+        self._pub = rospy.Publisher(EVENTS_TOPIC, AttentionEvent, queue_size=50)
+        return self
+
+    def after_tick(self) -> None:
+        for event in self.watch.after_tick():
+            msg = self._msg(kind=event.kind, person=event.person)
+            msg.yaw, msg.pitch = event.direction.yaw, event.direction.pitch
+            msg.header.stamp = self._time.from_sec(max(event.stamp, 0.0))
+            self._pub.publish(msg)
+            self.sent += 1
+
+
 def load_settings(
     config_path: Path, overrides: dict[str, Any], platform: str | None
 ) -> tuple[AttentionConfig, TopicMap]:
@@ -138,7 +170,8 @@ def load_settings(
 
 
 def unknown_parameters(overrides: dict[str, Any]) -> list[str]:
-    return sorted(k for k in overrides if k not in KEYS and k not in ("config", "platform"))
+    own = ("config", "platform", "diagnostic_period")  # the last: diagnostic_updater's
+    return sorted(k for k in overrides if k not in KEYS and k not in own)
 
 
 class AttentionNode:
@@ -159,12 +192,17 @@ class AttentionNode:
         from .base import TwistBasePort
         from .diagnostics import DiagnosticPublisher
         from .head import ActionHeadPort
+        from .health import NodeHealth
+        from .look_at import LookAtInput
         from .mode_service import ModeService, StatusPublisher
         from .sensors import RosSensorSource
+        from .tree_topics import TreePublishers
+        from .tuning import LiveTuning
 
         self.clock = RosClock()
         self.inbox = ModeInbox()
-        self.sensors = RosSensorSource(self.topics, self.config, self.clock.now).start()
+        sensors = RosSensorSource(self.topics, self.config, self.clock.now)
+        self.sensors = sensors.start(camera=False)  # the camera when needed: _want_camera
         self.head = ActionHeadPort(self.topics.get("Head")).start()
         self.base = TwistBasePort(
             self.topics.get("Wheels"),
@@ -172,13 +210,21 @@ class AttentionNode:
             self.config.base_angular_velocity,
         ).start()
         self.service = ModeService(self.inbox).start()
+        self.look_at = LookAtInput(self.inbox, self.config.world_frame).start()
         self.status_pub = StatusPublisher().start()
+        self.events = EventPublisher(self.config).start()
         self.tree_pub = rospy.Publisher(TREE_TOPIC, String, queue_size=1, latch=True)
         self.diagnostics = DiagnosticPublisher(self.config) if self.config.verbose_mode else None
         ports = Ports(self.head, self.base, self.sensors, self.clock, self.inbox)
         self.root = create_attention_tree(self.config, ports)
         self.tree = py_trees.trees.BehaviourTree(self.root)
         self.tree.setup(timeout=5.0)
+        self.tree_topics = TreePublishers(self.clock.now).start()  # for rqt_py_trees
+        self.tree.add_visitor(self.tree_topics.visitor)
+        self.health = NodeHealth(
+            self.config, self.sensors, self.head, self.clock.now, self._blackboard
+        )
+        self.tuning = LiveTuning(self.config).start()  # dynamic_reconfigure: ~set_parameters
         rospy.loginfo(
             "%s: camera %s, %s strategy, %.0f Hz, head %s, wheels %s (%s)",
             NODE_NAME,
@@ -205,26 +251,35 @@ class AttentionNode:
         next_waiting = started
         ticks = 0
         while not rospy.is_shutdown() and not stop.is_set():
+            self.tuning.apply()  # a reconfigure request accepted since the last tick
             back = clock_watch.jumped_back(self.clock.now())
             if back is not None:
                 self._restart_after_clock_jump(back)
             self.tree.tick()
             ticks += 1
+            self._want_camera()
+            self.health.update()  # /diagnostics, at the updater's own period
             self._report_gaps(gaps)
             status = self.root_status()
             if status is not None:
                 self.status_pub.publish(status)
+            self.events.after_tick()  # /overtAttention/events
+            self.look_at.publish(self._blackboard("mode"), status)  # while look_at runs
             wall = time.monotonic()
             if wall >= next_snapshot:
                 next_snapshot = wall + SNAPSHOT_PERIOD_S
                 self.tree_pub.publish(String(data=json.dumps(snapshot(self.root))))
+                self.tree_topics.publish(self.root)
                 if self.diagnostics is not None:
                     self.diagnostics.publish()
             next_waiting = self._report_waiting(wall, next_waiting)
             if wall >= next_beat:
                 next_beat = wall + HEARTBEAT_S
                 state = f"{status.state}/{status.value}" if status else "no status"
-                rospy.loginfo("%s: running (%d ticks, %s)", NODE_NAME, ticks, state)
+                events = self.events.sent
+                rospy.loginfo(
+                    "%s: running (%d ticks, %s, %d events)", NODE_NAME, ticks, state, events
+                )
             try:
                 rate.sleep()
             except rospy.ROSInterruptException:
@@ -241,12 +296,19 @@ class AttentionNode:
             location = getattr(mode, "location", None) or (0.0, 0.0, 0.0)
             self.inbox.put(state, *location)
         rospy.logwarn(
-            "%s: the clock jumped back %.2f s (simulator reset?): readings forgotten, "
-            "%s restarted",
+            "%s: the clock jumped back %.2f s (simulator reset?): readings forgotten, %s restarted",
             NODE_NAME,
             back,
             state or "no mode",
         )
+
+    def _want_camera(self) -> None:
+        """Subscribe to the camera only while the requested or running mode reads frames."""
+        from .sensors import camera_needed
+
+        states = [getattr(self._blackboard(k), "state", None) for k in ("mode", "running")]
+        needed = camera_needed(states, self.config.verbose_mode)
+        self.sensors.want_camera(needed, states[0] or "no mode")
 
     def _report_gaps(self, gaps: InputGaps) -> None:
         import rospy
@@ -294,6 +356,8 @@ class AttentionNode:
         except Exception as err:  # shutting down: report, never raise
             rospy.logwarn("%s: could not centre the head on shutdown: %s", NODE_NAME, err)
         self.service.shutdown()
+        self.tuning.shutdown()
+        self.look_at.shutdown()
         self.head.shutdown()
 
 

@@ -19,12 +19,22 @@ instant by :class:`attention_bt.model.capture.SensorCache`: a face message by
 
 Problems with incoming data are logged per topic at most once per ``problem_period_s``
 (with a count of what was suppressed), never once per message.
+
+The camera is subscribed only while it is needed (:meth:`RosSensorSource.want_camera`,
+decided by the node every tick from the mode: :func:`camera_needed`), as image_transport
+users expect: with no subscriber the driver sends nothing and no frame is decoded. The
+subscription changes on a thread of its own, since rospy's registration with the master
+blocks (and retries for as long as the master is away): never on the tick thread.
+
+Every arrival is also kept in a short window (:meth:`RosSensorSource.arrival_rate`), for
+the rates on ``/diagnostics`` (:mod:`ros_adapter.health`).
 """
 
 from __future__ import annotations
 
 import threading
 import time
+from collections import deque
 from collections.abc import Callable, Iterable
 from typing import Any
 
@@ -49,6 +59,22 @@ INPUT_KEYS = ("JointStates", "FaceDetection", "SoundLocalization", "RobotPose")
 """Topic-file keys of the inputs besides the camera (whose key is the configured camera)."""
 
 _SOUND_TYPES: dict[str, type[Any]] = {Float32._type: Float32, Float64._type: Float64}
+
+CAMERA_MODES = frozenset({"scanning"})
+"""The modes whose behaviours read camera frames (the ``image`` key: ``UpdateSaliency``)."""
+
+ARRIVALS_KEPT = 2048
+"""Arrival times kept per topic for its rate: 5 s of a topic at up to 400 Hz."""
+
+
+def camera_needed(states: Iterable[str | None], verbose: bool) -> bool:
+    """Whether the camera is needed: one of ``states`` (the newest request and the one
+    running) reads frames, or verbose mode draws on them (``/overtAttention/annotated``).
+
+    Both states count, so a restart of scanning (``running`` is None for one tick) or
+    a switch under way never drops the subscription for a tick.
+    """
+    return verbose or any(state in CAMERA_MODES for state in states)
 
 
 class _ProblemLog:
@@ -117,33 +143,41 @@ class RosSensorSource:
         )
         self._first: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
         self._last: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
+        self._window: dict[str, deque[float]] = {
+            topic: deque(maxlen=ARRIVALS_KEPT) for topic in self.topic_of.values()
+        }
+        self._since: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
         self._subscribers: list[Any] = []
+        self._verbose = config.verbose_mode
+        self._camera_sub: Any = None
+        self._camera_wanted: bool | None = None  # None: not decided yet
+        self._camera_mode = ""
+        self._camera_switch = threading.Lock()  # serialises (un)subscribing the camera
         self._problems = _ProblemLog(problem_period_s, lambda text: rospy.logwarn(text))
         self.started_at: float | None = None
 
     # --- lifecycle -----------------------------------------------------------------
 
-    def start(self) -> RosSensorSource:
-        """Subscribe to every input; returns self. Call once, after ``rospy.init_node``."""
+    def start(self, *, camera: bool = True) -> RosSensorSource:
+        """Subscribe to every input (the camera too unless ``camera`` is False: then
+        :meth:`want_camera` decides); returns self. Call once, after ``rospy.init_node``."""
         if self._subscribers:
             return self
         self.started_at = self._now()
         t = self.topic_of
-        width, height = self._camera.width, self._camera.height
-        image_buffer = 2 * max(REFERENCE_FRAME_BYTES, width * height * 4) + 65536
+        with self._lock:
+            for key in INPUT_KEYS:
+                self._since[t[key]] = self.started_at
         self._subscribers = [
             rospy.Subscriber(t["JointStates"], JointState, self._on_joints, queue_size=10),
             rospy.Subscriber(t["FaceDetection"], rospy.AnyMsg, self._on_faces, queue_size=10),
             rospy.Subscriber(t["SoundLocalization"], rospy.AnyMsg, self._on_sound, queue_size=10),
             rospy.Subscriber(t["RobotPose"], Pose2DMsg, self._on_pose, queue_size=10),
-            rospy.Subscriber(
-                t[self._camera_key],
-                Image,
-                self._on_image,
-                queue_size=1,
-                buff_size=image_buffer,
-            ),
         ]
+        if camera:
+            with self._lock:
+                self._camera_wanted = True
+            self._apply_camera()
         return self
 
     def stop(self) -> None:
@@ -151,6 +185,59 @@ class RosSensorSource:
         subscribers, self._subscribers = self._subscribers, []
         for sub in subscribers:
             sub.unregister()
+        with self._lock:
+            self._camera_wanted = False
+        self._apply_camera()
+
+    # --- the camera, on demand -------------------------------------------------------
+
+    @property
+    def camera_topic(self) -> str:
+        return self.topic_of[self._camera_key]
+
+    def camera_wanted(self) -> tuple[bool, str]:
+        """Whether the camera is wanted now, and the mode that decided it."""
+        with self._lock:
+            return bool(self._camera_wanted), self._camera_mode
+
+    def want_camera(self, needed: bool, mode: str) -> None:
+        """Subscribe to the camera if ``needed`` (in ``mode``), else unsubscribe.
+
+        Cheap when nothing changes (call it every tick); a change is logged once and
+        carried out on a short-lived thread (rospy's registration blocks).
+        """
+        with self._lock:
+            self._camera_mode = mode
+            if needed == self._camera_wanted:
+                return
+            self._camera_wanted = needed
+        topic = self.camera_topic
+        if needed:
+            why = f"{mode} reads frames" if mode in CAMERA_MODES else "verbose mode draws on them"
+            rospy.loginfo("camera %s: subscribing (%s)", topic, why)
+        else:
+            rospy.loginfo("camera %s: not subscribed (not needed in %s)", topic, mode)
+        threading.Thread(target=self._apply_camera, name="camera subscription", daemon=True).start()
+
+    def _apply_camera(self) -> None:
+        """Make the camera subscription match the newest wish (one change at a time)."""
+        topic = self.camera_topic
+        with self._camera_switch:
+            with self._lock:
+                wanted = bool(self._camera_wanted)
+            if wanted and self._camera_sub is None:
+                width, height = self._camera.width, self._camera.height
+                image_buffer = 2 * max(REFERENCE_FRAME_BYTES, width * height * 4) + 65536
+                with self._lock:
+                    self._since[topic] = self._now()
+                self._camera_sub = rospy.Subscriber(
+                    topic, Image, self._on_image, queue_size=1, buff_size=image_buffer
+                )
+            elif not wanted and self._camera_sub is not None:
+                sub, self._camera_sub = self._camera_sub, None
+                with self._lock:
+                    self._since[topic] = None
+                sub.unregister()
 
     # --- SensorSource ----------------------------------------------------------------
 
@@ -160,6 +247,9 @@ class RosSensorSource:
     def forget_all(self) -> None:
         """Drop every cached reading and pose history (after the clock jumped back)."""
         self._cache.forget()
+        with self._lock:
+            for window in self._window.values():
+                window.clear()
 
     # --- start-up reporting ----------------------------------------------------------
 
@@ -174,9 +264,34 @@ class RosSensorSource:
             return dict(self._first)
 
     def waiting_for(self) -> list[str]:
-        """Topics that have sent nothing yet, in a stable order."""
+        """Topics subscribed to that have sent nothing yet, in a stable order (the
+        camera only while it is wanted)."""
         with self._lock:
-            return [topic for topic, t in self._first.items() if t is None]
+            return [
+                topic
+                for topic, t in self._first.items()
+                if t is None and (topic != self.camera_topic or self._camera_wanted)
+            ]
+
+    def subscribed_since(self, topic: str) -> float | None:
+        """Clock time the topic was (last) subscribed to; None while it is not."""
+        with self._lock:
+            return self._since.get(topic)
+
+    def arrival_rate(self, topic: str, now: float, window_s: float = 5.0) -> float:
+        """Messages a second over the last ``window_s`` since subscribing: the intervals
+        from the first of them to ``now`` (so it falls when messages stop); 0 with
+        fewer than two."""
+        with self._lock:
+            since = self._since.get(topic)
+            times = list(self._window.get(topic, ()))
+        if since is None:
+            return 0.0
+        start = max(now - window_s, since)
+        recent = [t for t in times if start <= t <= now]
+        if len(recent) < 2 or now <= recent[0]:
+            return 0.0
+        return (len(recent) - 1) / (now - recent[0])
 
     def log_waiting(self) -> list[str]:
         """Log ``waiting for /a, /b ...`` if anything is still silent; return those topics."""
@@ -199,9 +314,11 @@ class RosSensorSource:
     def _arrived(self, topic: str, now: float) -> None:
         """Record an arrival; call with the lock held. Logs a first arrival."""
         self._last[topic] = now
+        self._window[topic].append(now)
         if self._first.get(topic) is None:
             self._first[topic] = now
-            since = now - self.started_at if self.started_at is not None else 0.0
+            start = self._since.get(topic) or self.started_at
+            since = now - start if start is not None else 0.0
             rospy.loginfo("got %s after %.1f s", topic, since)
 
     def _decode(self, topic: str, raw: Any, classes: Iterable[type[Any]]) -> Any | None:

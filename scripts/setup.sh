@@ -14,7 +14,9 @@ ros_packages=(python3-venv python3-rospy python3-roslaunch python3-rosmaster pyt
   python3-rosservice python3-rosmsg python3-actionlib python3-actionlib-msgs python3-std-msgs
   python3-sensor-msgs python3-geometry-msgs python3-trajectory-msgs python3-genpy python3-genmsg
   python3-diagnostic-updater python3-diagnostic-msgs python3-rosbag python3-rosgraph-msgs
-  ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-trajectory-msgs ros-sensor-msgs)
+  python3-tf2-ros python3-tf2-geometry-msgs python3-tf2-msgs
+  python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev
+  ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-trajectory-msgs ros-sensor-msgs ros-tf2-msgs)
 
 missing=()
 for pkg in "${ros_packages[@]}"; do
@@ -42,6 +44,7 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
 fi
 
 .venv/bin/python -m ros_adapter.msggen --if-changed
+.venv/bin/python -m ros_adapter.cfggen --if-changed  # config/Attention.cfg -> attention_cfg
 
 # Let the venv's python find the generated types with no environment set; appended
 # after site-packages, so a sourced catkin workspace on PYTHONPATH still wins.

@@ -135,6 +135,7 @@ NOT_NUMBERS = {
     "voiceStimulus",
     "saliencyStimulus",
     "motionStimulus",
+    "worldFrame",
 }
 
 

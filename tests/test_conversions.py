@@ -369,6 +369,21 @@ def test_trajectory_goal_is_in_joint_order_and_within_limits() -> None:
     assert last == pytest.approx({"HeadPitch": 0.3, "HeadYaw": 1.0})
 
 
+def test_trajectory_goal_is_stamped_with_the_tick_that_planned_it() -> None:
+    """A planned move carries its start time, so a controller that gets it late skips
+    what is past; a move without one starts when it arrives (stamp zero)."""
+    from attention_bt.model.superposition import GazePlan
+
+    config = AttentionConfig()
+    plan = GazePlan.at(HeadAngles(0.0, 0.0)).retarget(
+        1234.5, HeadAngles(0.5, 0.0), config.peak_head_velocity
+    )
+    stamped = round_trip(cv.trajectory_to_goal(plan.trajectory(1234.5)))
+    assert stamped.trajectory.header.stamp.to_sec() == pytest.approx(1234.5, abs=1e-6)
+    unstamped = minimum_jerk(HeadAngles(0.0, 0.0), HeadAngles(0.5, 0.0), 3.0)
+    assert round_trip(cv.trajectory_to_goal(unstamped)).trajectory.header.stamp.is_zero()
+
+
 def test_trajectory_goal_clamps_positions_outside_the_limits() -> None:
     """Defence in depth: a trajectory built by hand past the limits is clamped."""
     n = 3

@@ -16,13 +16,29 @@ from typing import Any
 import numpy as np
 import pytest
 
-from attention_bt.metrics.motion import counter_delta, head_motion
+from attention_bt.metrics.motion import (
+    counter_delta,
+    head_motion,
+    largest_move,
+    peak_jerk_ratio,
+    smooth_move_peak_jerk,
+    velocity_steps,
+)
+from attention_bt.metrics.pursuit import pursuit_samples, turn_times
 from attention_bt.metrics.scanning import distinct_directions, fixations, revisits
 from attention_bt.metrics.search import SeekResult, location_aims, seek_result
-from attention_bt.metrics.social import dwells, orient_events, social_shares, speech_onsets
+from attention_bt.metrics.social import (
+    dwells,
+    gaze_shifts,
+    orient_events,
+    settled_aims,
+    sign_changes,
+    social_shares,
+    speech_onsets,
+)
 from attention_bt.metrics.summary import format_table, summarise
 from attention_bt.metrics.trace import WARMUP_S, Trace, off_axis_deg, truth_offset
-from attention_bt.model.geometry import Pose2D
+from attention_bt.model.geometry import HeadAngles, Pose2D
 from attention_bt.model.kinematics import aim_at_point
 
 T0 = 1000.0  # wall time of the mode request in every synthetic trace
@@ -353,6 +369,28 @@ def test_head_motion_prefers_published_velocities_over_jittery_stamps() -> None:
     assert head_motion(joints).peak_velocity_deg_s == pytest.approx(150.0, rel=1e-6)
 
 
+def test_head_motion_places_a_velocity_in_the_middle_of_its_step() -> None:
+    # a constant acceleration of 1000 deg/s^2 (no jerk at all), published as the
+    # simulator does: each sample's velocity is the mean over the step that ends at
+    # its stamp, a (t_prev + t) / 2; one step comes 14 ms late and the next 14 ms early
+    stamps = [0.02 * k for k in range(40)]
+    stamps[20] += 0.014
+    joints = []
+    for k in range(1, 40):
+        t0, t1 = stamps[k - 1], stamps[k]
+        v = 1000.0 * (t0 + t1) / 2.0
+        q = 500.0 * t1 * t1
+        joints.append((T0 + t1, math.radians(q), 0.0, math.radians(v), 0.0))
+    motion = head_motion(joints)
+    assert motion.peak_jerk_deg_s3 < 1.0  # a straight line, resampled exactly
+    # placed at their stamps, the late one reads 7 ms early: 7 deg/s off a straight
+    # line, a second difference of about 7 / 0.02^2 = 17 500 deg/s^3
+    at_stamps = np.array([j[3] for j in joints])
+    grid = np.arange(joints[0][0], joints[-1][0], 0.02)
+    v = np.degrees(np.interp(grid, [j[0] for j in joints], at_stamps))
+    assert np.max(np.abs(np.diff(v, n=2))) / 0.02**2 > 10_000.0
+
+
 def test_head_motion_sees_a_velocity_jump_as_a_jerk_spike() -> None:
     joints = []
     q = 0.0
@@ -383,6 +421,278 @@ def test_counter_delta_and_limit_violations_in_the_summary() -> None:
     assert summary.json["limit_violations"] == 2
     row = next(r for r in summary.rows if r.key == "limit_violations")
     assert row.ok is False and "velocity-limit 2" in row.detail
+
+
+# -- smoothness: jerk against a single smooth move, velocity steps --------------------
+
+PEAK = math.radians(200.0)  # the node's default peak head velocity
+
+
+def quintic_velocity(amplitude: float, duration: float, t: float) -> float:
+    """Velocity of the minimum-jerk move x = A (10 s^3 - 15 s^4 + 6 s^5), s = t / T:
+    A / T * 30 s^2 (1 - s)^2, zero outside the move."""
+    s = min(max(t / duration, 0.0), 1.0)
+    return amplitude / duration * 30.0 * s * s * (1.0 - s) ** 2
+
+
+def quintic_position(amplitude: float, duration: float, t: float) -> float:
+    s = min(max(t / duration, 0.0), 1.0)
+    return amplitude * (10 * s**3 - 15 * s**4 + 6 * s**5)
+
+
+def thirty_degree_move(rest_s: float = 0.5) -> tuple[list[tuple[float, ...]], float]:
+    """A 30 deg yaw move as the controller's law makes it, written out by hand: the
+    jerk ceiling (240 rad/s^3) sets its duration, cbrt(60 A / 240) = 0.508 s for A =
+    30 deg (the velocity floor, 1.875 A / 200 deg/s = 0.281 s, and the acceleration
+    floor, 0.240 s, are shorter), rounded up to whole 20 ms samples: 0.52 s. Samples
+    at 50 Hz (stamp, yaw, pitch, yaw velocity, pitch velocity), ``rest_s`` at rest
+    before and after. Returns the samples and the hand-computed peak jerk (deg/s^3)
+    their velocities' second difference shows."""
+    amplitude = 30.0
+    duration = math.ceil(50.0 * (60.0 * math.radians(amplitude) / 240.0) ** (1 / 3)) / 50.0
+    assert duration == pytest.approx(0.52)
+    n_rest = round(rest_s * 50)
+    n_move = round(duration * 50)
+    rows: list[tuple[float, ...]] = []
+    velocities: list[float] = []
+    for k in range(2 * n_rest + n_move + 1):
+        t = (k - n_rest) / 50.0  # the move runs from t = 0 to t = duration
+        q = quintic_position(amplitude, duration, t)
+        v = quintic_velocity(amplitude, duration, t)
+        rows.append((T0 + k / 50.0, math.radians(q), -0.2, math.radians(v), 0.0))
+        velocities.append(v)
+    jerk = max(
+        abs(velocities[k + 1] - 2 * velocities[k] + velocities[k - 1]) * 50.0**2
+        for k in range(1, len(velocities) - 1)
+    )
+    return rows, jerk
+
+
+def test_a_single_smooth_move_is_measured_like_a_run() -> None:
+    rows, hand_jerk = thirty_degree_move()
+    # near 60 A / T^3 = 12 800 deg/s^3, read lower at 50 Hz (about 10 000)
+    assert 0.7 * 60 * 30.0 / 0.52**3 < hand_jerk < 60 * 30.0 / 0.52**3
+    start, end = HeadAngles(0.0, -0.2), HeadAngles(math.radians(30.0), -0.2)
+    assert smooth_move_peak_jerk(start, end, PEAK) == pytest.approx(hand_jerk, rel=1e-6)
+    assert head_motion(rows).peak_jerk_deg_s3 == pytest.approx(hand_jerk, rel=1e-6)
+
+
+def test_peak_jerk_ratio_is_one_for_the_smooth_move_and_counts_a_velocity_jump() -> None:
+    rows, hand_jerk = thirty_degree_move()
+    move = largest_move(rows)
+    # a rest position is the fixation's mean, which takes in the first slow samples
+    # of the move (under 3 deg/s): 0.0006 deg
+    assert move is not None and move.amplitude_deg == pytest.approx(30.0, abs=0.001)
+    ratio = peak_jerk_ratio(rows, PEAK)
+    assert ratio is not None and ratio.ratio == pytest.approx(1.0, rel=1e-4)
+    # then 10 deg back at once: -100 deg/s for 0.1 s, from and to rest. Its second
+    # difference is 100 deg/s / (0.02 s)^2 = 250 000 deg/s^3, against the 30 deg
+    # move's (the run's largest) smooth jerk
+    q, t = 30.0, rows[-1][0]
+    for k in range(1, 51):
+        v = -100.0 if 1 <= k <= 5 else 0.0
+        q += v / 50.0
+        rows.append((t + k / 50.0, math.radians(q), -0.2, math.radians(v), 0.0))
+    ratio = peak_jerk_ratio(rows, PEAK)
+    assert ratio is not None
+    assert ratio.amplitude_deg == pytest.approx(30.0, abs=0.001)
+    assert ratio.peak_jerk_deg_s3 == pytest.approx(250_000.0, rel=1e-6)
+    assert ratio.ratio == pytest.approx(250_000.0 / hand_jerk, rel=1e-4)
+
+
+def test_largest_move_counts_a_head_that_goes_out_and_back_without_resting() -> None:
+    # at rest at 0, out to 60 deg and straight back at 100 deg/s (as a turn to a voice
+    # followed at once by the realignment's counter-rotation), at rest at 0 again:
+    # the two rest positions are the same, the move was 60 deg
+    yaws = [0.0] * 25 + [2.0 * k for k in range(1, 31)] + [60.0 - 2.0 * k for k in range(1, 31)]
+    yaws += [0.0] * 25
+    joints = [(T0 + k / 50.0, math.radians(y), -0.2) for k, y in enumerate(yaws)]
+    move = largest_move(joints)
+    assert move is not None
+    assert move.start.yaw_deg == pytest.approx(0.0, abs=1e-9)
+    assert (move.yaw_deg, move.amplitude_deg) == pytest.approx((60.0, 60.0))
+
+
+def test_velocity_steps_beyond_the_acceleration_ceiling() -> None:
+    # 3000 deg/s^2 over 20 ms is 60 deg/s, 66 deg/s with the 10 % tolerance
+    yaw_v = [0.0, 30.0, 60.0, 90.0, 0.0, 0.0, 65.0, 0.0, 0.0, 100.0, 100.0]
+    pitch_v = [0.0, 0.0, 70.0, 70.0, 70.0, 70.0, 70.0, 70.0, 70.0, 70.0, 70.0]
+    stamps = [0.02 * k for k in range(9)] + [0.16 + 0.04, 0.24]  # the 10th is 40 ms late
+    joints = [
+        (T0 + t, 0.0, 0.0, math.radians(vy), math.radians(vp))
+        for t, vy, vp in zip(stamps, yaw_v, pitch_v, strict=True)
+    ]
+    found = velocity_steps(joints)
+    # 90 -> 0 (yaw, 20 ms) and 0 -> 70 (pitch, 20 ms); not 0 -> 65 and 65 -> 0 (under
+    # 66), nor 0 -> 100 over 40 ms (132 deg/s allowed)
+    assert [(s.joint, round(s.before), round(s.after)) for s in found] == [
+        ("pitch", 0, 70),
+        ("yaw", 90, 0),
+    ]
+    assert velocity_steps([j[:3] for j in joints]) == []  # no velocities, no steps
+
+
+# -- gaze shifts and settled aims ---------------------------------------------------
+
+
+def shifting_trace() -> Trace:
+    """Two faces 1.5 m away, A straight ahead and B 30 deg to the left; the head
+    moves at 100 deg/s between 1 s rests (50 Hz joint samples, with velocities):
+    rest on A; to B overshooting by 5 deg and back (one reversal); rest on B; to A
+    directly (none); rest on A; to B past it by 5 deg, back 8 deg, on again by 3 deg
+    (two reversals); rest 1.5 deg of yaw beside B; to -30 deg where nobody is
+    (not a shift onto a face); rest there."""
+    pose = Pose2D(0.0, 0.0, 0.0)
+    ax, ay = 1.5, 0.0
+    bx, by = 1.5 * math.cos(math.radians(30)), 1.5 * math.sin(math.radians(30))
+    aim_a, aim_b = aim_at_point(ax, ay, 1.6, pose), aim_at_point(bx, by, 1.6, pose)
+    ya, yb = math.degrees(aim_a.yaw), math.degrees(aim_b.yaw)
+
+    def pitch(yaw_deg: float) -> float:
+        """The pitch that aims at A at A's yaw and at B at B's (the camera sits off the
+        pivot, so the two differ by 0.05 deg), linear in between."""
+        return aim_a.pitch + (yaw_deg - ya) / (yb - ya) * (aim_b.pitch - aim_a.pitch)
+
+    legs: list[float | tuple[str, float]] = [  # a rest (seconds) or a move (to yaw)
+        1.0,
+        ("to", yb + 5.0),
+        ("to", yb),
+        1.0,
+        ("to", ya),
+        1.0,
+        ("to", yb + 5.0),
+        ("to", yb - 3.0),
+        ("to", yb),
+        ("to", yb + 1.5),
+        1.0,
+        ("to", -30.0),
+        1.0,
+    ]
+    joints: list[tuple[float, ...]] = []
+    t, q = T0, ya
+    for leg in legs:
+        if isinstance(leg, float):
+            for _ in range(round(leg * 50)):
+                joints.append((t, math.radians(q), pitch(q), 0.0, 0.0))
+                t += 0.02
+            continue
+        target = leg[1]
+        step = math.copysign(2.0, target - q)  # 100 deg/s at 50 Hz
+        while abs(target - q) > 1e-9:
+            q = q + step if abs(target - q) > 2.0 else target
+            joints.append(
+                (t, math.radians(q), pitch(q), math.radians(100.0 * math.copysign(1, step)), 0.0)
+            )
+            t += 0.02
+    truth = [
+        record(T0 + k / 10.0, [person("A", ax, ay), person("B", bx, by, yaw=30.0)])
+        for k in range(int((t - T0) * 10) + 2)
+    ]
+    return trace(joints=joints, truth=truth, start=T0 - WARM, end=t)
+
+
+def test_gaze_shifts_count_yaw_reversals_onto_faces() -> None:
+    shifts = gaze_shifts(shifting_trace())
+    assert [(g.person, g.reversals) for g in shifts] == [("B", 1), ("A", 0), ("B", 2)]
+    # past B by 5 deg; straight to A; past B + 1.5 (where it ends) by 3.5 deg
+    assert [g.overshoot_deg for g in shifts] == pytest.approx([5.0, 0.0, 3.5], abs=1e-6)
+    assert [math.copysign(1, g.amplitude_deg) for g in shifts] == [1, -1, 1]
+
+
+def test_settled_aim_is_the_angle_from_the_face_at_the_end_of_each_fixation() -> None:
+    aims = settled_aims(shifting_trace())
+    assert [a.person for a in aims] == ["A", "B", "A", "B"]  # not the rest at -30 deg
+    assert [a.off_deg for a in aims[:3]] == pytest.approx([0.0, 0.0, 0.0], abs=1e-3)
+    # 1.5 deg of head yaw with the head pitched 16 deg down is 1.5 cos(16 deg) = 1.44
+    # deg of arc, a little more as the camera sits in front of the pivot
+    assert 1.44 < aims[3].off_deg < 1.6
+
+
+def test_sign_changes_ignore_a_velocity_that_hovers_around_zero() -> None:
+    velocity = np.array([0.0, 5.0, 10.0, -1.0, 2.0, -5.0, -10.0, 2.9, -2.9, 4.0, 8.0])
+    assert sign_changes(velocity) == 2  # + -> - -> +, the small values not counting
+    assert sign_changes(velocity, dead_band=6.0) == 2
+    assert sign_changes(velocity, dead_band=20.0) == 0
+
+
+# -- pursuit ------------------------------------------------------------------------
+
+
+def walker_trace() -> Trace:
+    """A person on a 2 m circle round the robot: left from -40 to +40 deg at 20 deg/s
+    (4 s), back to -40 at 40 deg/s (2 s), then left again at 5 deg/s (2 s). The camera
+    is 3 deg behind them on the way out (they are 3 deg to its left) and 1 deg ahead
+    on the way back (they are still 1 deg to its left), 10 Hz ground truth."""
+    truth = []
+    for k in range(81):
+        t = k / 10.0
+        if t <= 4.0:
+            bearing, yaw = -40.0 + 20.0 * t, 3.0
+        elif t <= 6.0:
+            bearing, yaw = 40.0 - 40.0 * (t - 4.0), 1.0
+        else:
+            bearing, yaw = -40.0 + 5.0 * (t - 6.0), 1.0
+        b = math.radians(bearing)
+        truth.append(record(T0 + t, [person("1", 2 * math.cos(b), 2 * math.sin(b), yaw=yaw)]))
+    return trace(truth=truth, start=T0 - WARM, end=T0 + 8.0)
+
+
+def test_turn_times_are_where_the_bearing_reverses() -> None:
+    t = np.arange(0.0, 8.05, 0.1)
+    bearing = np.interp(t, [0.0, 4.0, 6.0, 8.0], [-40.0, 40.0, -40.0, -30.0])
+    assert turn_times(t, bearing) == pytest.approx([4.0, 6.0])
+
+
+def test_pursuit_lag_counts_steady_walking_away_from_the_turns() -> None:
+    samples = pursuit_samples(walker_trace())
+    times = [round(s.t - T0, 2) for s in samples]
+    # out: 0.0-3.4 s (3.4 < 4 - 0.6); back: 4.6-5.4 s (0.6 s clear of both turns); the
+    # slow walk (5 deg/s) never
+    assert times == [round(0.1 * k, 2) for k in range(35)] + [
+        4.6,
+        4.7,
+        4.8,
+        4.9,
+        5.0,
+        5.1,
+        5.2,
+        5.3,
+        5.4,
+    ]
+    out, back = samples[:35], samples[35:]
+    assert all(s.speed_deg_s == pytest.approx(20.0, abs=1e-3) for s in out[1:])
+    assert all(s.speed_deg_s == pytest.approx(-40.0, abs=1e-3) for s in back)
+    assert [s.off_deg for s in out] == pytest.approx([3.0] * 35, abs=1e-3)
+    assert [s.behind_deg for s in out] == pytest.approx([3.0] * 35)
+    assert [s.behind_deg for s in back] == pytest.approx([-1.0] * 9)  # ahead
+    tr = walker_trace()
+    tr.roles = ("pursuit",)
+    summary = summarise([tr])
+    assert summary.json["pursuit_lag_deg"] == pytest.approx(3.0, abs=1e-3)
+    # p90 by nearest rank: the 40th of 44 sorted values (9 of 1 deg, 35 of 3 deg)
+    assert summary.json["pursuit_lag_p90_deg"] == pytest.approx(3.0, abs=1e-3)
+
+
+def test_summary_reports_peak_jerk_steps_and_the_new_figures() -> None:
+    rows, hand_jerk = thirty_degree_move()
+    q, t = 30.0, rows[-1][0]
+    for k in range(1, 51):
+        v = -100.0 if 1 <= k <= 5 else 0.0
+        q += v / 50.0
+        rows.append((t + k / 50.0, math.radians(q), -0.2, math.radians(v), 0.0))
+    tr = trace(joints=rows, end=rows[-1][0])
+    summary = summarise([tr], peak_velocity=PEAK)
+    assert summary.json["peak_jerk_dps3"] == 250_000
+    assert summary.json["peak_jerk_ratio"] == pytest.approx(250_000.0 / hand_jerk, abs=1e-3)
+    assert summary.json["velocity_steps"] == 2  # 0 -> -100 and -100 -> 0 deg/s
+    st = shifting_trace()
+    st.roles = ("shifts",)
+    summary = summarise([st])
+    assert summary.json["reversals_per_shift"] == 2
+    assert summary.json["settled_aim_deg"] == pytest.approx(0.0, abs=1e-3)  # 0, 0, 0, 1.5
+    assert 1.44 < (summary.json["settled_aim_p90_deg"] or 0.0) < 1.6
+    row = next(r for r in summary.rows if r.key == "reversals_per_shift")
+    assert row.ok is False and "1 over" in row.miss
 
 
 # -- the summary ----------------------------------------------------------------------

@@ -17,8 +17,9 @@ from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.limits import PEPPER_HEAD, clamp_head
-from attention_bt.model.motion import HeadTrajectory, MotionState, retarget
+from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.realignment import plan_realignment
+from attention_bt.model.superposition import GazePlan
 from attention_bt.ports import MoveStatus
 
 
@@ -47,10 +48,11 @@ class LookAt(AttentionBehaviour):
     head counter-rotates, and SUCCESS comes when that is done too. Cancels the move in
     ``terminate()`` when preempted.
 
-    A new trajectory starts where the head is commanded to be now, moving as it is:
-    on the one under way, if any (the controller's own plan, which the joints follow),
-    with its velocity and acceleration, so a retarget never steps either
-    (:func:`~attention_bt.model.motion.retarget`); else at rest at the joint reading.
+    A new target while the head moves adds a minimum-jerk move over the difference to
+    the plan under way (:class:`~attention_bt.model.superposition.GazePlan`, the way
+    people correct a reach), so a retarget steps neither velocity nor acceleration
+    and adds only the jerk of its own small move; from rest, the move starts at the
+    joint reading.
     Without fresh joint states (``joints`` None: /joint_states paused or stopped)
     nothing is planned from a position that may be stale: the move under way is
     cancelled and the head holds, RUNNING and saying so, until they return.
@@ -74,6 +76,7 @@ class LookAt(AttentionBehaviour):
         self._sent: HeadAngles | None = None
         self._move: int | None = None  # the number the head port gave our last move
         self._trajectory: HeadTrajectory | None = None
+        self._plan: GazePlan | None = None  # what the trajectory sent samples
         self._sent_at = 0.0
         self._deadline = 0.0
         self._realign_until: float | None = None
@@ -84,14 +87,12 @@ class LookAt(AttentionBehaviour):
         self._trajectory = None
         self._realign_until = None
 
-    def _commanded(self, joints: HeadAngles) -> MotionState:
-        """Where the head is commanded to be now and how it is moving: on the
-        trajectory under way (while it runs), else at rest where the joints say."""
-        if self._trajectory is not None and self._sent is not None:
-            elapsed = self.now() - self._sent_at
-            if elapsed < self._trajectory.duration:
-                return self._trajectory.state_at(elapsed)
-        return MotionState.at_rest(joints)
+    def _plan_from(self, joints: HeadAngles) -> GazePlan:
+        """The head's commanded motion now: the plan under way (while it runs), else
+        at rest where the joints say."""
+        if self._plan is not None and self._sent is not None and self._plan.moving_at(self.now()):
+            return self._plan
+        return GazePlan.at(joints)
 
     def _still_commanded(self) -> bool:
         """The trajectory under way has not reached its end yet (by its own clock)."""
@@ -101,13 +102,14 @@ class LookAt(AttentionBehaviour):
 
     def _hold_without_joints(self) -> Status:
         if self._sent is not None or self._realign_until is not None:
-            self.ports.head.cancel(self._move)
+            ours = self.ports.head.cancel(self._move)
             if self._realign_until is not None:
                 self.ports.base.stop()
             self._sent = None
             self._trajectory = None
             self._realign_until = None
-            self.set("head_busy", False)
+            if ours:
+                self.set("head_busy", False)
             return self.says(
                 Status.RUNNING,
                 "no fresh /joint_states: move cancelled, the head holds until they return",
@@ -141,10 +143,12 @@ class LookAt(AttentionBehaviour):
             return self.says(Status.FAILURE, f"refused a non-finite target from {goal.reason}")
         tolerance = self.config.arrival_tolerance
         if self._sent is None or _apart(target, self._sent) > self.config.retarget_dead_band:
-            start = self._commanded(joints)
             if self._sent is None and _apart(joints, target) <= tolerance:
                 return self._arrived(joints, f"already at {describe(target)} ({goal.reason})")
-            trajectory = retarget(start, target, self.config.peak_head_velocity)
+            now = self.now()
+            plan = self._plan_from(joints).retarget(now, target, self.config.peak_head_velocity)
+            trajectory = plan.trajectory(now)
+            self._plan = plan
             self._move = head.send(trajectory)
             self._sent = target
             self._trajectory = trajectory
@@ -165,7 +169,7 @@ class LookAt(AttentionBehaviour):
                 return self.says(Status.RUNNING, f"arriving at {describe(target)}: {goal.reason}")
             return self._arrived(joints, f"arrived at {describe(target)}: {goal.reason}")
         if self.now() > self._deadline:
-            head.cancel(self._move)
+            head.cancel(self._move)  # ours or not: this move is over either way
             self._finish()
             return self.says(Status.FAILURE, f"head did not reach {describe(target)} in time")
         return self.says(Status.RUNNING, f"moving to {describe(target)}: {goal.reason}")
@@ -207,12 +211,14 @@ class LookAt(AttentionBehaviour):
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and (self._sent is not None or self._realign_until):
-            self.ports.head.cancel(self._move)
+            # a newer move (another behaviour's, sent this tick) keeps the head busy
+            ours = self.ports.head.cancel(self._move)
             if self._realign_until is not None:
                 self.ports.base.stop()
             self._sent = None
             self._realign_until = None
-            self.set("head_busy", False)
+            if ours:
+                self.set("head_busy", False)
             self.feedback_message = "preempted: head move cancelled"
 
 

@@ -1,16 +1,30 @@
 """Scanning (D5.3 sections 3.8 and 4.3): look around at what is salient, faces first.
 
-Each new camera frame becomes a spectral-residual saliency map, with faces raised.
-When a fixation ends, habituation and inhibition of return (stored in base-frame
-angles, projected into the current image) are applied, everything outside the
-scanning range is masked out, and winner-take-all picks the next place to look. The
-memory's frame counter counts camera frames processed, as in the specification.
+Each new camera frame becomes a spectral-residual saliency map, with faces raised,
+and is compared with the frame about 0.1 s before it for motion
+(:mod:`attention_bt.model.movement`: frame differencing compensated for the head's
+and the base's own turn). When a fixation ends, habituation and inhibition of return
+(stored in base-frame angles, projected into the current image) are applied, moving
+places are raised by ``motionSaliencyBoost`` (after the memory: something that moves
+draws the eye even where the robot has just looked), everything outside the scanning
+range is masked out, and winner-take-all picks the next place to look. The memory's
+frame counter counts camera frames processed, as in the specification.
+
+Motion does not wait for the fixation under way to end: when fresh motion appears in
+the scanning range more than :data:`MOTION_REFIXATE` from where the robot fixates,
+:class:`UpdateSaliency` fails for one tick, which invalidates the fixation (its head
+move is cancelled), and the next tick selects again, as a person turns to what moves.
+A moving place stays on the map for :data:`MOTION_HOLD_S` after it was seen (unless
+newer motion replaces it), and a moving winner is led (by at most
+:data:`MOTION_LEAD_MAX`): the head aims where the thing will be when the head gets there
+(the velocity of its track, :mod:`attention_bt.model.pursuit`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -23,22 +37,55 @@ from attention_bt.model.geometry import (
     CameraSpec,
     HeadAngles,
     Pose2D,
+    from_world,
     head_to_base,
     pixel_to_head_array,
     rebase,
     to_world,
+    wrap_angle,
 )
+from attention_bt.model.limits import PEPPER_HEAD
 from attention_bt.model.memory import AttentionMemory
+from attention_bt.model.motion import move_duration
+from attention_bt.model.movement import (
+    MAX_PAIR_GAP_S,
+    Blob,
+    FrameHistory,
+    GreyFrame,
+    Motion,
+    MotionBlob,
+    grey_scale,
+    motion_between,
+    motion_blob,
+    raise_motion,
+    reproject,
+)
 from attention_bt.model.percepts import CameraFrame, FaceFrame, engaged_face
+from attention_bt.model.pursuit import LEAD_S, Track
 from attention_bt.model.saliency import (
     SpectralResidual,
     raise_faces,
     scale_to_image,
+    to_small_grey,
     winner_take_all,
 )
 
 EDGE_CELLS = 2  # small-map cells at each border that never win (DFT wrap-around)
 DISCOVERY_HOLD_S = 1.0  # scanning/2 stays up this long after the person is last seen
+MOTION_HOLD_S = MAX_PAIR_GAP_S
+"""Seconds a moving place stays on the map after the pair that found it, while no newer
+pair finds any (brought into each later image): 0.3 s, as long as a pair of frames may
+be apart."""
+MOTION_TRACK_GATE = math.radians(10.0)
+"""The strongest motion this close to the last sighting is the same moving thing (its
+track, whose velocity leads the head to where it will be when the head gets there)."""
+MOTION_LEAD_MAX = math.radians(5.0)
+"""A moving winner is led by at most this much: blob centroids jitter by a few degrees
+(so does the velocity fitted to them), and a thing may stop before the head arrives."""
+MOTION_REFIXATE = math.radians(8.0)
+"""Fresh motion further than this from the fixation under way interrupts it (nearer,
+the robot already looks at it: the camera's centre is within the 8 deg a person's
+gaze is taken to be on a thing)."""
 
 
 @dataclasses.dataclass
@@ -52,6 +99,8 @@ class ScanMap:
     frame: int  # frames processed so far (the memory's clock)
     seq: int  # the camera frame's sequence number
     stamp: float  # when the image was taken
+    motion: Motion | None = None  # since the frame paired with it (None: no fresh pair)
+    moving: tuple[Blob, ...] = ()  # moving places in this image (the last MOTION_HOLD_S)
 
     @property
     def gaze(self) -> HeadAngles:
@@ -60,28 +109,56 @@ class ScanMap:
         return to_world(self.head, self.heading)
 
 
+@dataclass(frozen=True)
+class ScanFixation:
+    """The fixation scanning chose last: its world direction, whether the winner was
+    motion, whether it was chosen because motion interrupted the one before, when."""
+
+    target: HeadAngles  # world (odometry-frame) direction
+    on_motion: bool
+    after_interrupt: bool
+    at: float  # clock time of the choice
+    seen: HeadAngles | None = None  # a moving winner led: where it was seen (world)
+
+    def off(self, direction: HeadAngles) -> float:
+        """How far (rad) a world direction is from this fixation: from its target, or
+        from the way between where a led moving winner was seen and the target."""
+        if self.seen is None:
+            return _apart(direction, self.target)
+        return _off_segment(direction, self.seen, self.target)
+
+
 class ScanState:
-    """What scanning keeps between ticks (``scan_state``): memory, the newest map, when
-    someone was last seen. Made fresh by :class:`BeginScanning` each time the mode
-    starts."""
+    """What scanning keeps between ticks (``scan_state``): memory, the newest map, the
+    last frames and moving places (for motion), the fixation under way, when someone
+    was last seen. Made fresh by :class:`BeginScanning` each time the mode starts."""
 
     def __init__(self, config: AttentionConfig) -> None:
         self.memory = AttentionMemory.for_scanning(config)
         self.latest: ScanMap | None = None
+        self.history = FrameHistory()  # the last frames' small grey maps, for motion
         self.frames = 0
         self.last_winner: tuple[float, float] | None = None  # image pixels, diagnostics
         self.seen_at: float | None = None  # clock time of the last mutual gaze
+        self.recent: tuple[MotionBlob, ...] = ()  # moving places of the last moments
+        self.track = Track()  # where the strongest motion was seen: to lead it
+        self.fixation: ScanFixation | None = None
+        self.interrupted = False  # motion just interrupted a fixation: the next is chosen
+        self.motion_fixations = 0  # fixations whose winner was motion
 
     def summary(self, now: float) -> str:
         """One line for the live tree: frames mapped and places remembered."""
         mapped = "no frame mapped yet" if self.latest is None else f"{self.frames} frames mapped"
-        return f"{mapped}; {len(self.memory)} places habituated or inhibited"
+        n = self.motion_fixations
+        moved = f"; {n} fixations on motion" if n else ""
+        return f"{mapped}; {len(self.memory)} places habituated or inhibited{moved}"
 
 
 class BeginScanning(AttentionBehaviour):
-    """Starts scanning from a clean state: no map, no memory, no goal. Always SUCCESS."""
+    """Starts scanning from a clean state: no map, no memory, no goal, no motion.
+    Always SUCCESS."""
 
-    WRITES = ("scan_state", "goal", "diagnostics")
+    WRITES = ("scan_state", "goal", "diagnostics", "motion")
 
     def __init__(
         self,
@@ -96,7 +173,22 @@ class BeginScanning(AttentionBehaviour):
         self.set("scan_state", ScanState(self.config))
         self.set("goal", None)
         self.set("diagnostics", None)
+        self.set("motion", None)
         return self.says(Status.SUCCESS, "scanning: no map, nothing remembered")
+
+
+def _apart(a: HeadAngles, b: HeadAngles) -> float:
+    """Angular distance (rad) between two directions, yaw and pitch."""
+    return math.hypot(wrap_angle(a.yaw - b.yaw), a.pitch - b.pitch)
+
+
+def _off_segment(p: HeadAngles, a: HeadAngles, b: HeadAngles) -> float:
+    """Angular distance (rad) of ``p`` from the segment ``a``-``b`` (yaw, pitch plane)."""
+    bx, by = wrap_angle(b.yaw - a.yaw), b.pitch - a.pitch
+    px, py = wrap_angle(p.yaw - a.yaw), p.pitch - a.pitch
+    length2 = bx * bx + by * by
+    f = 0.0 if length2 <= 0.0 else min(1.0, max(0.0, (px * bx + py * by) / length2))
+    return math.hypot(px - f * bx, py - f * by)
 
 
 def _scan_state(behaviour: AttentionBehaviour) -> ScanState | None:
@@ -105,14 +197,22 @@ def _scan_state(behaviour: AttentionBehaviour) -> ScanState | None:
 
 
 class UpdateSaliency(AttentionBehaviour):
-    """Turns each new camera frame into a saliency map with faces raised.
+    """Turns each new camera frame into a saliency map with faces raised, and finds what
+    moved since the frame about 0.1 s before it
+    (:class:`~attention_bt.model.movement.FrameHistory`, ``motionThreshold``; pairs
+    further apart than :data:`~attention_bt.model.movement.MAX_PAIR_GAP_S` give none).
 
-    Always SUCCESS (scanning goes on with the last map, or waits for the first image
-    in :class:`SelectScanTarget`).
+    Writes the map to ``scan_state`` and the strongest fresh motion to ``motion``
+    (None when the newest frame shows none, or no frame is fresh). SUCCESS, or FAILURE
+    for one tick when fresh motion in the scanning range is more than
+    :data:`MOTION_REFIXATE` from the fixation under way (unless that fixation was chosen
+    after such an interrupt and the winner was not motion): the fixation is invalidated
+    and the next tick selects again. Scanning goes on with the last map, or waits for
+    the first image in :class:`SelectScanTarget`.
     """
 
     READS = ("image", "faces", "scan_state")
-    WRITES = ("scan_state",)
+    WRITES = ("scan_state", "motion")
 
     def __init__(
         self,
@@ -131,19 +231,23 @@ class UpdateSaliency(AttentionBehaviour):
             return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
         image: CameraFrame | None = self.get("image")
         if image is None:
+            self.set("motion", None)
             return self.says(Status.SUCCESS, "no fresh camera frame")
         latest = state.latest
         if latest is not None and latest.seq == image.seq:
             return self.says(Status.SUCCESS, f"frame {image.seq} already mapped")
         head = image.head
         if head is None:
+            self.set("motion", None)
             return self.says(
                 Status.SUCCESS, f"frame {image.seq}: head pose at its capture unknown: skipped"
             )
         try:
-            small = self.saliency.small(image.pixels)
+            grey = to_small_grey(image.pixels, self.saliency.width)
         except ValueError as err:
+            self.set("motion", None)
             return self.says(Status.SUCCESS, f"frame {image.seq} refused: {err}")
+        small = self.saliency.of_small_grey(grey)
         h, w = image.pixels.shape[:2]
         camera = dataclasses.replace(self.camera, width=w, height=h)
         faces: FaceFrame | None = self.get("faces")
@@ -152,18 +256,119 @@ class UpdateSaliency(AttentionBehaviour):
             xy = np.array([(f.x, f.y) for f in faces.faces], dtype=np.float64)
             small = raise_faces(small, xy, (h, w), self.config.face_saliency_boost)
             n_faces = len(faces.faces)
+        current = GreyFrame.from_small(
+            grey, grey_scale(image.pixels), camera, head, image.heading, image.stamp
+        )
+        previous = state.history.partner(current)
+        state.history.add(current)
+        motion = None
+        if previous is not None:
+            motion = motion_between(previous, current, self.config.motion_threshold)
+        moving = self._moving(state, motion, current)
         state.frames += 1
         state.latest = ScanMap(
-            small, camera, head, image.heading, state.frames, image.seq, image.stamp
+            small,
+            camera,
+            head,
+            image.heading,
+            state.frames,
+            image.seq,
+            image.stamp,
+            motion,
+            moving,
         )
-        return self.says(Status.SUCCESS, f"frame {image.seq} mapped, {n_faces} faces raised")
+        mapped = f"frame {image.seq} mapped, {n_faces} faces raised"
+        blob = None if motion is None else motion.strongest
+        if blob is None:
+            self.set("motion", None)
+            return self.says(Status.SUCCESS, mapped)
+        c = self.config
+        found = motion_blob(blob, current, c.x_offset_to_head_yaw, c.y_offset_to_head_pitch)
+        self.set("motion", found)
+        self._follow(state, found)
+        where = f"motion at pixel ({blob.x:.0f}, {blob.y:.0f}), strength {blob.strength:.2f}"
+        away = self._interrupts(state, found, camera, small.shape)
+        if away is None:
+            return self.says(Status.SUCCESS, f"{mapped}, {where}")
+        state.interrupted = True
+        return self.says(
+            Status.FAILURE,
+            f"frame {image.seq}: {where}, {math.degrees(away):.0f} deg from the fixation: "
+            "a new fixation",
+        )
+
+    def _follow(self, state: ScanState, found: MotionBlob) -> None:
+        """Adds the strongest motion to the track of the moving thing, or starts a new
+        track when it is too far from the last sighting or that one is too old."""
+        world = to_world(found.direction, found.heading)
+        track = state.track
+        if track.sightings:
+            stamp, yaw, pitch = track.sightings[-1]
+            lost = found.stamp - stamp > MOTION_HOLD_S
+            if lost or _apart(world, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
+                state.track = track = Track()
+        track.add(found.stamp, world)
+
+    def _moving(
+        self, state: ScanState, motion: Motion | None, current: GreyFrame
+    ) -> tuple[Blob, ...]:
+        """The moving places of the newest frame: its pair's blobs; when it has none,
+        those of the last pair that had some, no older than :data:`MOTION_HOLD_S`,
+        brought into this image (motion seen a moment ago still draws the eye: a frame
+        whose pair had nothing to compare, a saccade, or a difference just under the
+        threshold does not drop it; older places do not compete with newer ones, which
+        would pull the gaze behind a moving thing)."""
+        if motion is not None and motion.blobs:
+            c = self.config
+            offsets = (c.x_offset_to_head_yaw, c.y_offset_to_head_pitch)
+            state.recent = tuple(motion_blob(b, current, *offsets) for b in motion.blobs)
+            return motion.blobs
+        state.recent = tuple(m for m in state.recent if current.stamp - m.stamp <= MOTION_HOLD_S)
+        return self._held(state, current)
+
+    def _held(self, state: ScanState, current: GreyFrame) -> tuple[Blob, ...]:
+        c = self.config
+        offsets = (c.x_offset_to_head_yaw, c.y_offset_to_head_pitch)
+        earlier = (
+            reproject(m, current.camera, current.head, current.heading, *offsets)
+            for m in state.recent
+        )
+        return tuple(b for b in earlier if b is not None)
+
+    def _interrupts(
+        self,
+        state: ScanState,
+        found: MotionBlob,
+        camera: CameraSpec,
+        shape: tuple[int, ...],
+    ) -> float | None:
+        """How far (rad) ``found`` is from the fixation under way, if it interrupts it:
+        only motion that :class:`SelectScanTarget` could choose does."""
+        fixation = state.fixation
+        if fixation is None or state.interrupted:
+            return None  # nothing under way, or a new fixation is being chosen anyway
+        if fixation.after_interrupt and not fixation.on_motion:
+            return None  # motion lost to something more salient: let that fixation be
+        h, w = shape[0], shape[1]
+        col, row = int(found.x * w / camera.width), int(found.y * h / camera.height)
+        if not (EDGE_CELLS <= col < w - EDGE_CELLS and EDGE_CELLS <= row < h - EDGE_CELLS):
+            return None  # on the map's edge, where nothing is ever chosen
+        c = self.config
+        d = found.direction
+        if abs(d.yaw) > c.scan_yaw_limit or not c.scan_pitch_min <= d.pitch <= c.scan_pitch_max:
+            return None  # outside the scanning range: scanning will not look there
+        away = fixation.off(to_world(d, found.heading))
+        return away if away > MOTION_REFIXATE else None
 
 
 class SelectScanTarget(AttentionBehaviour):
-    """Picks the most salient place within the scanning range that memory allows.
+    """Picks the most salient place within the scanning range that memory allows, moving
+    places raised by ``motionSaliencyBoost`` after the memory.
 
-    Writes the goal and remembers the winner. FAILURE before the first camera frame
-    (the original aborted there) or when everything in range is inhibited.
+    Writes the goal and remembers the winner (and the fixation, in ``scan_state``); the
+    feedback starts "motion at pixel ..." when the winner is a moving place. FAILURE
+    before the first camera frame (the original aborted there) or when everything in
+    range is inhibited.
     """
 
     READS = ("pose", "scan_state")
@@ -237,11 +442,20 @@ class SelectScanTarget(AttentionBehaviour):
             yaw_offset=self.config.x_offset_to_head_yaw,
             pitch_offset=self.config.y_offset_to_head_pitch,
         )
+        moving: npt.NDArray[np.bool_] | None = None
+        blobs = scan.moving
+        if blobs and self.config.motion_saliency_boost > 0.0:
+            full = (scan.camera.height, scan.camera.width)
+            habituated, moving = raise_motion(
+                habituated, blobs, full, self.config.motion_saliency_boost
+            )
         mask = self._out_of_range(scan)
         winner = winner_take_all(habituated, mask)
+        after_interrupt, self.state.interrupted = self.state.interrupted, False
         if winner is None:
-            return self._fallback(scan)
+            return self._fallback(scan, after_interrupt)
         h, w = scan.saliency.shape
+        on_motion = moving is not None and bool(moving[int(winner.y), int(winner.x)])
         px = scale_to_image(winner, (h, w), (scan.camera.height, scan.camera.width))
         dyaw, dpitch = pixel_to_head_array(
             np.array([px.x]),
@@ -251,7 +465,16 @@ class SelectScanTarget(AttentionBehaviour):
             self.config.y_offset_to_head_pitch,
         )
         then = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
-        self.state.memory.remember(to_world(then, scan.heading), scan.frame)
+        seen = to_world(then, scan.heading)
+        leading = self._lead(scan, then) if on_motion else None
+        if leading is not None:
+            then = self._in_range(leading)
+        there = to_world(then, scan.heading)
+        self.state.memory.remember(there, scan.frame)
+        self.state.fixation = ScanFixation(
+            there, on_motion, after_interrupt, self.now(), seen if leading is not None else None
+        )
+        self.state.motion_fixations += int(on_motion)
         target = rebase(then, scan.heading, self._heading())
         self.state.last_winner = (px.x, px.y)
         remembered = self.state.memory.mask_for_map(
@@ -265,12 +488,48 @@ class SelectScanTarget(AttentionBehaviour):
         # diagnostic mask: 1 where memory acts, 0.5 outside the scanning range
         shown = np.where(remembered, 1.0, np.where(mask, 0.5, 0.0)).astype(np.float32)
         self.set("diagnostics", Diagnostics(habituated, shown, (px.x, px.y)))
-        why = (
-            f"salience {winner.value:.2f} at pixel ({px.x:.0f}, {px.y:.0f}); "
-            f"{len(self.state.memory)} places remembered"
-        )
+        remembered_n = f"{len(self.state.memory)} places remembered"
+        if on_motion:
+            lead = ", leading it" if leading is not None else ""
+            why = (
+                f"motion at pixel ({px.x:.0f}, {px.y:.0f}), salience {winner.value:.2f}"
+                f"{lead}; {remembered_n}"
+            )
+        else:
+            why = f"salience {winner.value:.2f} at pixel ({px.x:.0f}, {px.y:.0f}); {remembered_n}"
         self.set("goal", GazeGoal(target, why))
         return self.says(Status.SUCCESS, why)
+
+    def _lead(self, scan: ScanMap, then: HeadAngles) -> HeadAngles | None:
+        """Where the moving thing at ``then`` (base frame of ``scan``) will be when the
+        head gets there, from its track (:mod:`attention_bt.model.pursuit`); None when
+        the winner is not the tracked thing, it did not move in the newest frame, or it
+        has no velocity yet."""
+        track = self.state.track
+        if not track.sightings:
+            return None
+        stamp, yaw, pitch = track.sightings[-1]
+        if stamp < scan.stamp:
+            return None  # not seen moving in the newest frame: it may have stopped
+        there = to_world(then, scan.heading)
+        if _apart(there, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
+            return None
+        if track.velocity() is None:
+            return None
+        amplitude = _apart(then, scan.head)
+        c = self.config
+        lead = move_duration(amplitude, c.peak_head_velocity, PEPPER_HEAD.yaw_velocity) + LEAD_S
+        ahead = track.predict(self.now(), lead)
+        if ahead is None or ahead == HeadAngles(yaw, pitch):
+            return None  # standing still
+        step = _apart(ahead, there)
+        if step > MOTION_LEAD_MAX:  # a noisy velocity, or a thing about to stop
+            f = MOTION_LEAD_MAX / step
+            ahead = HeadAngles(
+                wrap_angle(there.yaw + f * wrap_angle(ahead.yaw - there.yaw)),
+                there.pitch + f * (ahead.pitch - there.pitch),
+            )
+        return from_world(ahead, scan.heading)
 
     def _heading(self) -> float | None:
         pose: Pose2D | None = self.get("pose")
@@ -282,7 +541,7 @@ class SelectScanTarget(AttentionBehaviour):
         pitch = min(max(angles.pitch, c.scan_pitch_min), c.scan_pitch_max)
         return HeadAngles(yaw, pitch)
 
-    def _fallback(self, scan: ScanMap) -> Status:
+    def _fallback(self, scan: ScanMap, after_interrupt: bool) -> Status:
         """Nothing selectable in view: look at the least-remembered edge of the range."""
         c = self.config
         options = [
@@ -298,6 +557,9 @@ class SelectScanTarget(AttentionBehaviour):
             return self.says(Status.FAILURE, "everything in range is inhibited: waiting")
         target = options[best]
         self.state.memory.remember(to_world(target, heading), scan.frame)
+        self.state.fixation = ScanFixation(
+            to_world(target, heading), False, after_interrupt, self.now()
+        )
         why = f"nothing salient in view: turning to yaw {math.degrees(target.yaw):+.0f} deg"
         self.set("goal", GazeGoal(target, why))
         return self.says(Status.SUCCESS, why)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import random
+from collections import deque
 from dataclasses import dataclass
 
 from py_trees.common import Status
@@ -37,11 +38,35 @@ from attention_bt.model.geometry import (
 from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face, face_distance
-from attention_bt.model.pursuit import Track
+from attention_bt.model.pursuit import STILL_SPEED, Track
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
 from attention_bt.model.voices import VoiceTrack
 
 CASES = ("faces and voice", "faces only", "voice only")
+
+VOICE_READINGS_TO_LEAVE = 2
+"""Consecutive voice readings between one and two ``voiceFaceMatch`` from the fixated
+person that end the fixation early (one reading farther away does it alone). With
+exact readings one would do; with the ±10° (1 sigma) of a real localiser, 13 % of the
+fixated speaker's own readings fall beyond 15°, one every 1.5 s at 5 Hz, and each sent
+the head to a neighbour and back. Two in a row: 1.8 %; one beyond 30° (3 sigma):
+0.3 %. Someone else speaking 30° away is answered at once half the time, one reading
+(0.2 s) later otherwise; 60° away, at once."""
+
+DATING_ERROR_S = 0.06
+"""How far off a face message's capture time can be: twice the 30 ms (1 sigma) of a
+detector's delivery jitter (the simulator's). A face message is dated by its arrival
+less ``faceDetectionLatency``, so an image taken while the head turned at ``w`` places
+the face up to ``w`` times this off: 100°/s, 6°. A re-aim of the fixation by less than
+that is within the error of the image itself and is not made (re-aiming from such
+images turned the head back and forth by as much after every shift); a larger one,
+as when catching up with someone walking, is."""
+
+FACE_FRAMES_TO_CHOOSE = 2
+"""A face is chosen only once this many consecutive face messages have shown it (or
+it is the person already fixated). A detector's false positive, seen once, then no
+more, cannot turn the robot away (one did for a whole run at a 2 % false-positive
+rate); a real face waits one message, 0.1 s at 10 Hz."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +81,7 @@ class Target:
     weight: float = 1.0
     stamp: float = 0.0  # when its percept was captured
     distance: float = math.inf  # metres to a face (unknown depth: the assumed one)
+    head_speed: float = 0.0  # rad/s the head turned when its image was taken
 
 
 @dataclass
@@ -103,6 +129,11 @@ class SocialState:
         self.glance: Glance | None = None  # semi: a look at something new, then back
         self.glanced_at: float | None = None  # the onset of the last voice glanced at
         self.rng = rng or random.Random(0)
+        self.voice_seen: float | None = None  # the stamp of the last voice reading judged
+        self.voices_away = 0  # consecutive readings away from the fixated person
+        self.frames: deque[tuple[float, list[HeadAngles]]] = deque(
+            maxlen=FACE_FRAMES_TO_CHOOSE
+        )  # the last face messages (capture stamp, faces in the room's frame)
 
     def summary(self, now: float) -> str:
         """One line for the live tree: the fixation and what memory holds."""
@@ -200,7 +231,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         heard: HeadAngles | None = None  # the voice's direction, base frame of now
         if voice is not None and voice.head is not None:
             then = HeadAngles(wrap_angle(voice.head.yaw + voice.yaw), pitch)
-            heard = rebase(then, voice.heading, now_heading)
+            heard = self._smoothed(rebase(then, voice.heading, now_heading), voice.stamp)
         faces: list[Target] = []
         if self.case != "voice only" and frame is not None and frame.head is not None:
             voice_in_map = None  # the voice as the image saw it: relative to its head
@@ -235,6 +266,7 @@ class ChooseSocialTarget(AttentionBehaviour):
                         cand.weight,
                         frame.stamp,
                         distance,
+                        frame.head_speed or 0.0,
                     )
                 )
         voice_target = None
@@ -266,8 +298,15 @@ class ChooseSocialTarget(AttentionBehaviour):
             )
         if self.case != "faces only" and voice is None:
             return self.says(Status.FAILURE, "no usable voice (gone, or its head pose unknown)")
-        if voice is not None:
-            self.state.voices.add(voice.stamp, to_world(voice.angles, self._heading()).yaw)
+        if faces:
+            targets, faces, unconfirmed = self._confirmed(targets, faces)
+            if not faces:  # the goal stays what it was: nothing new is chosen yet
+                plural = "s" if unconfirmed != 1 else ""
+                return self.says(
+                    Status.SUCCESS,
+                    f"{unconfirmed} face{plural} seen in one message only: waiting for "
+                    "the next one to confirm",
+                )
 
         engaged = self._engaged_choice(faces, voice, now)
         if engaged is not None:
@@ -425,7 +464,7 @@ class ChooseSocialTarget(AttentionBehaviour):
             # saliency: only a voice on the map (in view) competes; one outside is ignored
             heard = to_world(voice.angles, self._heading())
             off = abs(wrap_angle(fixation.world.yaw - heard.yaw))
-            if off > self.config.voice_face_match:
+            if self._called_away(voice.stamp, off / self.config.voice_face_match):
                 return None  # a voice calls from elsewhere: choose again now
         match = self.config.habituation_radius * 2.0
         for target in targets:
@@ -438,6 +477,60 @@ class ChooseSocialTarget(AttentionBehaviour):
             if _same_place(to_world(target.angles, self._heading()), fixation.world, match):
                 return target
         return None
+
+    def _smoothed(self, heard: HeadAngles, stamp: float) -> HeadAngles:
+        """A voice just heard from ``heard`` (base frame of now), aimed at the mean of
+        its readings over the last ``voicePersistTime`` within ``voiceFaceMatch`` of it
+        (a voice farther away is someone else's): each new reading moves the head by
+        what it changes in that mean (the localiser's ±10° over the square root of the
+        readings), not by the ±10° itself, which turned the head back and forth, and
+        put a speaker's voice beyond ``voiceFaceMatch`` of their own face."""
+        heading = self._heading()
+        world = to_world(heard, heading)
+        c = self.config
+        voices = self.state.voices
+        voices.add(stamp, world.yaw)
+        yaw = voices.around(world.yaw, stamp - c.voice_persist_s, c.voice_face_match)
+        return from_world(HeadAngles(yaw, world.pitch), heading)
+
+    def _called_away(self, stamp: float, off: float) -> bool:
+        """Whether the voice reading of ``stamp``, ``off`` times ``voiceFaceMatch`` from
+        the fixated person, and the ones before call away from them: one beyond twice
+        the match, or :data:`VOICE_READINGS_TO_LEAVE` in a row beyond it."""
+        st = self.state
+        if stamp != st.voice_seen:  # a new reading (the same one may last several ticks)
+            st.voice_seen = stamp
+            st.voices_away = st.voices_away + 1 if off > 1.0 else 0
+        return off > 2.0 or st.voices_away >= VOICE_READINGS_TO_LEAVE
+
+    def _confirmed(
+        self, targets: list[Target], faces: list[Target]
+    ) -> tuple[list[Target], list[Target], int]:
+        """The targets and faces without the faces not yet seen in
+        :data:`FACE_FRAMES_TO_CHOOSE` consecutive messages (the fixated person always
+        counts as seen), and how many were left out."""
+        st, heading = self.state, self._heading()
+        match = self.config.habituation_radius * 2.0
+        worlds = {id(f): to_world(f.angles, heading) for f in faces}
+        stamp = faces[0].stamp
+        if not st.frames or st.frames[-1][0] != stamp:
+            st.frames.append((stamp, list(worlds.values())))
+        fixed = st.fixation.world if st.fixation is not None else None
+
+        def confirmed(face: Target) -> bool:
+            here = worlds[id(face)]
+            if fixed is not None and _same_place(here, fixed, match):
+                return True
+            if len(st.frames) < FACE_FRAMES_TO_CHOOSE:
+                return False
+            return all(
+                any(_same_place(here, seen, match) for seen in frame)
+                for _, frame in list(st.frames)[:-1]
+            )
+
+        kept = [f for f in faces if confirmed(f)]
+        dropped = {id(f) for f in faces} - {id(f) for f in kept}
+        return [t for t in targets if id(t) not in dropped], kept, len(dropped)
 
     def _random_choice(
         self, faces: list[Target], voice: Target | None, tick: int
@@ -495,9 +588,21 @@ class ChooseSocialTarget(AttentionBehaviour):
             self.state.memory.remember(world, self.state.selections)
             self.state.selections += 1
             self.state.fixation = Fixation(target, now + self.config.social_fixation_s, world)
+            self.state.voices_away = 0
         elif self.state.fixation is not None:
-            self.state.fixation.target = target
-            self.state.fixation.world = world
+            fixation = self.state.fixation
+            error = target.head_speed * DATING_ERROR_S
+            if (
+                target.kind == "face"
+                and fixation.target.kind == "face"
+                and _same_place(world, fixation.world, error)
+                and not self._pursuing()
+            ):  # within what the image's own dating error could place it
+                self.state.track.add(target.stamp, world)  # the pursuit's fit weighs it
+                self.set("goal", GazeGoal(from_world(fixation.world, self._heading()), why))
+                return self.says(Status.SUCCESS, f"{why} (image taken mid-turn: aim kept)")
+            fixation.target = target
+            fixation.world = world
         c = self.config
         if (
             c.engagement_mode != "unengaged"
@@ -515,6 +620,11 @@ class ChooseSocialTarget(AttentionBehaviour):
                 why = f"{why}, moving: leading them"
         self.set("goal", GazeGoal(aim, why))
         return self.says(Status.SUCCESS, why)
+
+    def _pursuing(self) -> bool:
+        """The person stayed with is walking (their track's velocity is significant)."""
+        rate = self.state.track.velocity()
+        return rate is not None and math.hypot(rate.yaw, rate.pitch) >= STILL_SPEED
 
     def _same_person(self, target: Target, world: HeadAngles) -> bool:
         """The new choice is the person already followed (same label, or where they were)."""

@@ -32,22 +32,32 @@ def head_motion(joints: Sequence[Sequence[float]], rate_hz: float = 50.0) -> Hea
 
     Samples are ``(stamp, yaw, pitch)`` or ``(stamp, yaw, pitch, yaw_velocity,
     pitch_velocity)`` (radians, rad/s). With the velocities (the simulator publishes
-    its model's, each over the model's own time step) the velocity is theirs and the
-    jerk is their second difference; without, the velocity is the first difference of
-    the positions and the jerk their third. Either is first resampled on a uniform
-    ``rate_hz`` grid of the stamps (linear interpolation), so uneven publication does
-    not become jerk. Positions over stamps are not enough for the peak velocity: the
-    simulator stamps a sample a few milliseconds after computing it, by a varying
-    amount under load, which reads as +-10 % at 200 deg/s."""
+    its model's: the distance its joint moved in its last step over that step's
+    length) the velocity is theirs and the jerk is their second difference; without,
+    the velocity is the first difference of the positions and the jerk their third.
+    Either is first resampled on a uniform ``rate_hz`` grid (linear interpolation),
+    so uneven publication does not become jerk. A published velocity is the mean over
+    the step that ends at its stamp, so it is placed in the middle of that step, half
+    way between its stamp and the one before (the first sample, whose step is not
+    known, is dropped): placed at its stamp, a late step (34 ms, then 6 ms, on a
+    loaded machine) would shift it by 7 ms, and in a move accelerating at 1000 deg/s^2
+    read as a jerk of about 17 000 deg/s^3, more than a smooth move's peak. Positions
+    over stamps are not enough for the peak velocity: the simulator stamps a sample a
+    few milliseconds after computing it, by a varying amount under load, which reads
+    as +-10 % at 200 deg/s."""
     if len(joints) < 5:
         return HeadMotion(0.0, 0.0, 0.0)
     j = np.array(sorted(tuple(x) for x in joints), dtype=np.float64)
-    t = j[:, 0]
+    have_velocity = j.shape[1] >= 5
+    if have_velocity:
+        t = (j[1:, 0] + j[:-1, 0]) / 2.0  # the middle of each sample's step
+        j = j[1:]
+    else:
+        t = j[:, 0]
     grid = np.arange(t[0], t[-1], 1.0 / rate_hz)
     if len(grid) < 5:
         return HeadMotion(0.0, 0.0, 0.0)
     h = 1.0 / rate_hz
-    have_velocity = j.shape[1] >= 5
     peak_v = peak_j = 0.0
     moving_jerks: list[FloatArray] = []
     for col in (1, 2):
@@ -86,24 +96,39 @@ def head_fixations(joints: Sequence[Sequence[float]]) -> list[Fixation]:
 
 @dataclass(frozen=True)
 class LargestMove:
-    """The two consecutive head fixations furthest apart, and how far (deg): the
-    larger of the two joints' travel, ``max(|dyaw|, |dpitch|)``, which sets a
-    minimum-jerk move's duration and so its peak jerk."""
+    """The largest head move between two consecutive rest positions: from ``start``
+    (the fixation it left) to ``yaw_deg``/``pitch_deg``, the point furthest from it
+    before the next fixation (that fixation's position, or further out when the head
+    overshot or went out and came back), and how far (deg): the larger of the two
+    joints' travel, ``max(|dyaw|, |dpitch|)``, which sets a minimum-jerk move's
+    duration and so its peak jerk."""
 
     start: Fixation
-    end: Fixation
+    yaw_deg: float
+    pitch_deg: float
     amplitude_deg: float
 
 
 def largest_move(joints: Sequence[Sequence[float]]) -> LargestMove | None:
-    """The largest distance between consecutive rest positions of the head
-    (:func:`head_fixations`), None with fewer than two."""
+    """The largest distance the head travels from one rest position
+    (:func:`head_fixations`) before it comes to the next: the distance between the
+    two, or the furthest the head got from the first on the way when that is more (a
+    realignment turns the head out and back under a base turn without resting
+    between: 60 deg out and back to 0 is a 60 deg move, not none). None with fewer
+    than two rest positions."""
     fix = head_fixations(joints)
+    if len(fix) < 2:
+        return None
+    j = _sorted_joints(joints)
+    t, yaw, pitch = j[:, 0], np.degrees(j[:, 1]), np.degrees(j[:, 2])
     best: LargestMove | None = None
     for a, b in zip(fix, fix[1:], strict=False):
-        amp = max(abs(b.yaw_deg - a.yaw_deg), abs(b.pitch_deg - a.pitch_deg))
-        if best is None or amp > best.amplitude_deg:
-            best = LargestMove(a, b, amp)
+        sel = (t >= a.end) & (t <= b.start)
+        points = [(b.yaw_deg, b.pitch_deg)] + list(zip(yaw[sel], pitch[sel], strict=True))
+        for y, q in points:
+            amp = max(abs(y - a.yaw_deg), abs(q - a.pitch_deg))
+            if best is None or amp > best.amplitude_deg:
+                best = LargestMove(a, float(y), float(q), float(amp))
     return best
 
 
@@ -124,9 +149,7 @@ def smooth_move_samples(
         rows.append((t0 + float(t), float(q[iy]), float(q[ip]), float(v[iy]), float(v[ip])))
     end = rows[-1][0]
     goal = traj.target
-    rows.extend(
-        (end + k / rate_hz, goal.yaw, goal.pitch, 0.0, 0.0) for k in range(1, lead + 1)
-    )
+    rows.extend((end + k / rate_hz, goal.yaw, goal.pitch, 0.0, 0.0) for k in range(1, lead + 1))
     return rows
 
 
@@ -151,24 +174,23 @@ class JerkRatio:
         return self.peak_jerk_deg_s3 / self.reference_deg_s3
 
 
-def peak_jerk_ratio(
-    joints: Sequence[Sequence[float]], peak_velocity: float
-) -> JerkRatio | None:
+def peak_jerk_ratio(joints: Sequence[Sequence[float]], peak_velocity: float) -> JerkRatio | None:
     """The run's peak jerk (:func:`head_motion`) over the peak jerk of a single smooth
     move of the largest amplitude in the run.
 
     The run's largest amplitude is the largest distance between consecutive rest
-    positions of the head (:func:`largest_move`); the single smooth move is the
-    minimum-jerk move from rest that the controller's motion law makes between those
-    two rest positions at ``peak_velocity`` (rad/s, the node's configured peak, 200
+    positions of the head, or further when the head went out further on the way
+    (:func:`largest_move`); the single smooth move is the minimum-jerk move from rest
+    that the controller's motion law makes over it (from the rest position to the
+    furthest point) at ``peak_velocity`` (rad/s, the node's configured peak, 200
     deg/s by default), sampled at 50 Hz and measured by the same :func:`head_motion`
     (:func:`smooth_move_peak_jerk`), so both sides are read alike. None when the head
-    never moved from one rest position to another."""
+    never rested twice."""
     move = largest_move(joints)
     if move is None:
         return None
     start = HeadAngles(math.radians(move.start.yaw_deg), math.radians(move.start.pitch_deg))
-    end = HeadAngles(math.radians(move.end.yaw_deg), math.radians(move.end.pitch_deg))
+    end = HeadAngles(math.radians(move.yaw_deg), math.radians(move.pitch_deg))
     reference = smooth_move_peak_jerk(start, end, peak_velocity)
     if reference <= 0.0:
         return None

@@ -267,9 +267,7 @@ REVERSAL_SPEED_DEG_S = 3.0  # yaw velocity beyond +-this has a sign (hysteresis)
 def _face_fixations(trace: Trace, dense: Dense, warmup_s: float) -> list[Fixation]:
     """Fixations of the camera's world direction (slower than 3 deg/s for at least
     :data:`FACE_FIXATION_MIN_S`) that end after the warm-up."""
-    fix = fixations(
-        dense.t, dense.world_yaw_deg, dense.world_pitch_deg, min_s=FACE_FIXATION_MIN_S
-    )
+    fix = fixations(dense.t, dense.world_yaw_deg, dense.world_pitch_deg, min_s=FACE_FIXATION_MIN_S)
     return [f for f in fix if f.end >= trace.start + warmup_s]
 
 
@@ -336,6 +334,8 @@ class GazeShift:
     end: float
     person: str
     reversals: int
+    amplitude_deg: float = 0.0  # camera world yaw, from the first fixation to the second
+    overshoot_deg: float = 0.0  # how far the camera went past the second one's yaw
 
 
 def _yaw_velocity_deg_s(trace: Trace) -> tuple[FloatArray, FloatArray]:
@@ -375,7 +375,11 @@ def gaze_shifts(
     reversals: how many times the head's yaw velocity (``/joint_states``' velocity
     field) changes sign between the two fixations, counting only velocities beyond
     ``+-dead_band_deg_s`` (3 deg/s, the fixation filter's threshold), so that an
-    overshoot and the return from it count as one."""
+    overshoot and the return from it count as one. ``amplitude_deg`` is the camera's
+    world yaw from the first fixation to the second; ``overshoot_deg`` how far it went
+    beyond the second on the way, in the direction of the shift (0 when it never
+    passed it): a reversal with an overshoot came back to the face, one without
+    turned back short of it."""
     dense = dense or dense_view(trace)
     out: list[GazeShift] = []
     if len(dense.t) == 0:
@@ -389,5 +393,10 @@ def gaze_shifts(
         if near is None or near[1] > within_deg:
             continue
         sel = (t >= a.end) & (t <= b.start)
-        out.append(GazeShift(a.end, b.start, near[0], sign_changes(v[sel], dead_band=dead_band_deg_s)))
+        reversals = sign_changes(v[sel], dead_band=dead_band_deg_s)
+        amplitude = (b.yaw_deg - a.yaw_deg + 180.0) % 360.0 - 180.0
+        on_way = (dense.t >= a.end) & (dense.t <= b.start)
+        past = (dense.world_yaw_deg[on_way] - b.yaw_deg + 180.0) % 360.0 - 180.0
+        overshoot = float(np.max(np.sign(amplitude) * past, initial=0.0)) if amplitude else 0.0
+        out.append(GazeShift(a.end, b.start, near[0], reversals, amplitude, max(0.0, overshoot)))
     return out

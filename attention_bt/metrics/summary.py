@@ -12,7 +12,14 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from attention_bt.metrics.motion import counter_delta, head_motion, run_minutes
+from attention_bt.metrics.motion import (
+    counter_delta,
+    head_motion,
+    peak_jerk_ratio,
+    run_minutes,
+    velocity_steps,
+)
+from attention_bt.metrics.pursuit import pursuit_samples
 from attention_bt.metrics.scanning import (
     distinct_directions,
     first_fixation_on,
@@ -20,7 +27,14 @@ from attention_bt.metrics.scanning import (
     revisits,
 )
 from attention_bt.metrics.search import location_aims, seek_result
-from attention_bt.metrics.social import OrientEvent, dwells, orient_events, social_shares
+from attention_bt.metrics.social import (
+    OrientEvent,
+    dwells,
+    gaze_shifts,
+    orient_events,
+    settled_aims,
+    social_shares,
+)
 from attention_bt.metrics.trace import WARMUP_S, Trace, dense_view
 
 
@@ -115,8 +129,12 @@ def summarise(
     *,
     inhibition_window_s: float = 10.0,
     half_hfov_deg: float = 34.75,
+    peak_velocity: float = math.radians(200.0),
 ) -> Summary:
-    """Every metric over the runs that feed it, the report rows and the JSON object."""
+    """Every metric over the runs that feed it, the report rows and the JSON object.
+
+    ``peak_velocity`` (rad/s) is the node's configured peak head velocity, which the
+    single smooth move of ``peak_jerk_ratio`` is planned with."""
     rows: list[Row] = []
     details: dict[str, Any] = {}
     dense_cache = {id(tr): dense_view(tr) for tr in traces}
@@ -367,18 +385,158 @@ def summarise(
             None,
         )
     )
+    worst_jerk = max(
+        ((m.peak_jerk_deg_s3, tr.name) for m, tr in zip(motions, traces, strict=True)),
+        default=None,
+    )
     rows.append(
         Row(
-            "head_peak_jerk_deg_s3",
+            "peak_jerk_dps3",
             "head peak jerk (any joint, any run)",
             peak_j,
             "deg/s^3",
             "(none)",
             None,
             "",
-            f"p99 while moving, median over runs {_fmt(p99_j, 'deg/s^3')}",
+            f"p99 while moving, median over runs {_fmt(p99_j, 'deg/s^3')}"
+            + (f"; peak in {worst_jerk[1]}" if worst_jerk else ""),
         )
     )
+    ratios = [
+        (r, tr.name)
+        for tr in traces
+        if (r := peak_jerk_ratio(tr.joints, peak_velocity)) is not None
+    ]
+    worst_ratio = max(ratios, key=lambda x: x[0].ratio, default=None)
+    over = sorted(((r.ratio, name) for r, name in ratios if r.ratio > 1.5), reverse=True)
+    rows.append(
+        _at_most(
+            "peak_jerk_ratio",
+            "peak jerk over a single smooth move's of the run's largest amplitude (worst)",
+            worst_ratio[0].ratio if worst_ratio else None,
+            1.5,
+            "",
+            (
+                f"worst {worst_ratio[1]}: {_fmt(worst_ratio[0].peak_jerk_deg_s3, 'deg/s^3')} "
+                f"vs {_fmt(worst_ratio[0].reference_deg_s3, 'deg/s^3')} for "
+                f"{worst_ratio[0].amplitude_deg:.1f} deg; "
+                f"{len(over)} of {len(ratios)} runs over 1.5"
+                + (": " + ", ".join(f"{n} {x:.2f}" for x, n in over[:6]) if over else "")
+            )
+            if worst_ratio
+            else "",
+        )
+    )
+    details["jerk_ratios"] = [{"run": name, **r.__dict__, "ratio": r.ratio} for r, name in ratios]
+    steps = {tr.name: velocity_steps(tr.joints) for tr in traces}
+    n_steps = sum(len(v) for v in steps.values())
+    biggest = max(
+        ((abs(s.after - s.before), name, s) for name, v in steps.items() for s in v),
+        default=None,
+        key=lambda x: x[0],
+    )
+    rows.append(
+        Row(
+            "velocity_steps",
+            "head velocity steps beyond the acceleration ceiling (all runs)",
+            float(n_steps),
+            "",
+            "0",
+            n_steps == 0,
+            "" if n_steps == 0 else f"{n_steps} steps",
+            ", ".join(f"{name} {len(v)}" for name, v in steps.items() if v)
+            + (
+                f"; largest {biggest[2].before:.0f} -> {biggest[2].after:.0f} deg/s "
+                f"({biggest[2].joint}) in {biggest[1]} at "
+                f"{biggest[2].t - _start_of(traces, biggest[1]):.2f} s"
+                if biggest
+                else ""
+            ),
+        )
+    )
+    details["velocity_steps"] = {name: [s.__dict__ for s in v] for name, v in steps.items() if v}
+    # -- gaze shifts onto faces and the aim once settled (social runs)
+    shifts = [
+        (tr.name, g) for tr in by_role("shifts") for g in gaze_shifts(tr, dense_cache[id(tr)])
+    ]
+    most = max((g.reversals for _, g in shifts), default=None)
+    by_count: dict[int, int] = {}
+    for _, g in shifts:
+        by_count[g.reversals] = by_count.get(g.reversals, 0) + 1
+    overshot = [g for _, g in shifts if g.overshoot_deg > 1.0]
+    rows.append(
+        _at_most(
+            "reversals_per_shift",
+            "head yaw reversals in a gaze shift onto a face (most)",
+            float(most) if most is not None else None,
+            1.0,
+            "",
+            f"{len(shifts)} shifts; "
+            + ", ".join(f"{n} with {k}" for k, n in sorted(by_count.items()))
+            + f"; {len(overshot)} went more than 1 deg past the face they ended on (max "
+            + f"{_fmt(max((g.overshoot_deg for g in overshot), default=None), 'deg')})"
+            + "".join(
+                f"; {name} at {g.start - _start_of(traces, name):.2f} s: {g.reversals}"
+                for name, g in sorted(shifts, key=lambda x: -x[1].reversals)[:5]
+                if g.reversals > 1
+            ),
+        )
+    )
+    details["gaze_shifts"] = [{"run": name, **g.__dict__} for name, g in shifts]
+    face_aims = [
+        (tr.name, a) for tr in by_role("shifts") for a in settled_aims(tr, dense_cache[id(tr)])
+    ]
+    settled = [a.off_deg for _, a in face_aims]
+    rows.append(
+        _at_most(
+            "settled_aim_deg",
+            "aim at a face at the end of a fixation on it (median)",
+            _median(settled),
+            2.0,
+            "deg",
+            f"{len(settled)} fixations on a face; p90 {_fmt(_p(settled, 90), 'deg')}, "
+            f"max {_fmt(max(settled) if settled else None, 'deg')}",
+        )
+    )
+    rows.append(
+        Row(
+            "settled_aim_p90_deg",
+            "... its 90th percentile",
+            _p(settled, 90),
+            "deg",
+            "(none)",
+            None,
+        )
+    )
+    details["settled_aims"] = [{"run": name, **a.__dict__} for name, a in face_aims]
+
+    # -- pursuit of a walking person
+    chase = [(tr.name, s) for tr in by_role("pursuit") for s in pursuit_samples(tr)]
+    lags = [s.off_deg for _, s in chase]
+    behind = [s.behind_deg for _, s in chase]
+    rows.append(
+        _at_most(
+            "pursuit_lag_deg",
+            "aim at a walking person's face while they walk steadily (median)",
+            _median(lags),
+            5.0,
+            "deg",
+            f"{len(lags)} samples; p90 {_fmt(_p(lags, 90), 'deg')}; horizontal, positive "
+            f"behind them: median {_fmt(_median(behind), 'deg')}",
+        )
+    )
+    rows.append(
+        Row(
+            "pursuit_lag_p90_deg",
+            "... its 90th percentile",
+            _p(lags, 90),
+            "deg",
+            "(none)",
+            None,
+        )
+    )
+    details["pursuit"] = [{"run": name, **s.__dict__} for name, s in chase]
+
     lim = sum(counter_delta(tr, "head_goals", "limit_violations") for tr in traces)
     vel = sum(counter_delta(tr, "head_goals", "velocity_violations") for tr in traces)
     goals = sum(counter_delta(tr, "head_goals", "goals") for tr in traces)
@@ -395,14 +553,17 @@ def summarise(
         )
     )
     base_rates: dict[str, list[float]] = {}
+    social_rates: list[float] = []
     for tr in traces:
         n = counter_delta(tr, "base_commands", "commands")
-        base_rates.setdefault(tr.mode, []).append(n / run_minutes(tr))
-    social_base = _median(base_rates.get("social", []))
+        base_rates.setdefault(tr.name.split("/")[0], []).append(n / run_minutes(tr))
+        if "social" in tr.roles:
+            social_rates.append(n / run_minutes(tr))
+    social_base = _median(social_rates)
     rows.append(
         Row(
             "base_rotations_per_min",
-            "base rotations a minute (social)",
+            "base rotations a minute (social runs: three people, voices aside)",
             social_base,
             "/min",
             "(none)",
@@ -423,18 +584,34 @@ def summarise(
         "scan_directions_per_min",
         "scan_revisits",
         "limit_violations",
+        "peak_jerk_dps3",
+        "peak_jerk_ratio",
+        "velocity_steps",
+        "pursuit_lag_deg",
+        "pursuit_lag_p90_deg",
+        "reversals_per_shift",
+        "settled_aim_deg",
+        "settled_aim_p90_deg",
     )
+    counts = ("scan_revisits", "limit_violations", "velocity_steps", "reversals_per_shift")
     values = {r.key: r.value for r in rows}
     out: dict[str, float | int | None] = {}
     for k in json_keys:
         v = values.get(k)
         if v is None or not math.isfinite(v):
             out[k] = None
-        elif k in ("scan_revisits", "limit_violations"):
+        elif k in counts:
             out[k] = int(v)
+        elif k == "peak_jerk_dps3":
+            out[k] = round(float(v))
         else:
             out[k] = round(float(v), 4)
     return Summary(rows, out, details)
+
+
+def _start_of(traces: Sequence[Trace], name: str) -> float:
+    """The mode request's time in the run called ``name`` (0 if none is)."""
+    return next((tr.start for tr in traces if tr.name == name), 0.0)
 
 
 def format_table(rows: Sequence[Row]) -> str:

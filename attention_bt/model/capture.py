@@ -46,6 +46,11 @@ MAX_AHEAD_S = 0.1
 """A capture this much after the newest reading still takes that reading (the next one
 is on its way); later than that, the pose is unknown."""
 
+SPEED_SPAN_S = 0.1
+"""How the head was moving at a capture: its turn from half this before to half after
+(a face message is dated by its arrival, give or take the detector's jitter, so what
+matters is the head's speed over such a span, not at one instant)."""
+
 
 class PoseHistory:
     """Timed readings of a value that moves continuously (joint angles, base heading).
@@ -107,12 +112,15 @@ class PoseHistory:
 class Capture:
     """The capture instant of a stimulus: when, and the head and base pose then.
 
-    ``head`` and ``heading`` are None when the histories do not cover ``stamp``.
+    ``head`` and ``heading`` are None when the histories do not cover ``stamp``;
+    ``head_speed`` (rad/s, the larger joint's, over :data:`SPEED_SPAN_S` around it)
+    None when they do not cover that span.
     """
 
     stamp: float
     head: HeadAngles | None
     heading: float | None
+    head_speed: float | None = None
 
 
 @dataclass
@@ -157,10 +165,17 @@ class SensorCache:
     def _capture(self, stamp: float) -> Capture:
         head = self._head.at(stamp)
         heading = self._heading.at(stamp)
+        before = self._head.at(stamp - SPEED_SPAN_S / 2)
+        after = self._head.at(stamp + SPEED_SPAN_S / 2)
+        speed = None
+        if before is not None and after is not None:
+            turned = max(abs(wrap_angle(after[0] - before[0])), abs(after[1] - before[1]))
+            speed = turned / SPEED_SPAN_S
         return Capture(
             stamp,
             None if head is None else HeadAngles(head[0], head[1]),
             None if heading is None else heading[0],
+            speed,
         )
 
     # --- stimuli -----------------------------------------------------------------------
@@ -169,7 +184,7 @@ class SensorCache:
         """A face message that arrived at ``now``: taken ``face_latency_s`` earlier."""
         with self._lock:
             c = self._capture(now - self.face_latency_s)
-            frame = FaceFrame(faces, c.stamp, c.head, c.heading, now)
+            frame = FaceFrame(faces, c.stamp, c.head, c.heading, now, c.head_speed)
             self._faces = frame
         return frame
 

@@ -93,6 +93,8 @@ class AttentionConfig:
     ior_frames: int = 50
     habituation_radius: float = math.radians(5.0)  # angular radius of a remembered winner
     face_saliency_boost: float = 0.5  # added to the normalised map at each face
+    motion_saliency_boost: float = 1.2  # added to the map at moving places, after memory
+    motion_threshold: float = 0.15  # frame difference (of the grey range) that is motion
     scan_fixation_s: float = 1.0  # how long scanning holds a fixation before the next
     # social
     social_habituation_frames: int = 3
@@ -124,6 +126,8 @@ class AttentionConfig:
     arrival_tolerance: float = math.radians(2.0)
     retarget_dead_band: float = math.radians(1.0)  # a smaller target shift plans no move
     head_move_timeout_s: float = 5.0
+    # /overtAttention/look_at
+    world_frame: str = "odom"  # the TF frame /robotLocalization/pose is in
 
     def camera_spec(self, name: str | None = None) -> CameraSpec:
         """The size and field of view of the named camera (default: the configured one)."""
@@ -296,6 +300,13 @@ def _filename(text: str) -> str:
     return text.strip()
 
 
+def _frame_name(text: str) -> str:
+    name = text.strip()
+    if not name or name.startswith("/") or any(c.isspace() for c in name):
+        raise ValueError("expected a TF frame name, e.g. odom (no spaces, no leading /)")
+    return name
+
+
 _FOV = "a real lens: Pepper's cameras see 44 to 70 deg, a wide-angle lens up to 120"
 _DISTANCE = "beyond 10 m no face detector finds a face"
 _FRAMES = "under a minute at 20 frames/s"
@@ -399,6 +410,25 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
         "face_saliency_boost",
         _in_range(0, 1.0, "", "of the normalised map: 1 already makes a face win"),
     ),
+    "motionSaliencyBoost": (
+        "motion_saliency_boost",
+        _in_range(
+            0,
+            2.0,
+            "",
+            "of the normalised map: above 1 a moving place beats every still one",
+        ),
+    ),
+    "motionThreshold": (
+        "motion_threshold",
+        _in_range(
+            0.004,
+            1.0,
+            "",
+            "of the grey range, at least one grey level (1/255) of an 8-bit image; "
+            "a compensated head turn over a still room leaves up to 0.1",
+        ),
+    ),
     "scanningFixationTime": (
         "scan_fixation_s",
         _in_range(0, 10.0, "s", _HOLD, open_low=True),
@@ -480,6 +510,7 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
         "head_move_timeout_s",
         _in_range(0, 10.0, "s", "longer leaves a stuck head unnoticed", open_low=True),
     ),
+    "worldFrame": ("world_frame", _frame_name),
 }
 
 RANGES: dict[str, Range] = {

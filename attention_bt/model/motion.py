@@ -124,6 +124,9 @@ class HeadTrajectory:
     is the duration. ``positions`` (rad), ``velocities`` (rad/s), ``accelerations``
     (rad/s^2) are (N, 2). ``start`` is where the head is at t = 0, moving at
     ``start_velocity`` with ``start_acceleration`` ((2,), zero for a move from rest).
+    ``start_time`` is the clock time t = 0 stands for (the tick that planned it), so a
+    controller that gets it a few milliseconds later skips what is already past instead
+    of running the whole move late; None: t = 0 is whenever the controller gets it.
     Arrays are copied and made read-only; construction refuses bad shapes and
     non-finite values.
     """
@@ -136,8 +139,11 @@ class HeadTrajectory:
     accelerations: FloatArray
     start_velocity: FloatArray = field(default_factory=lambda: np.zeros(2))
     start_acceleration: FloatArray = field(default_factory=lambda: np.zeros(2))
+    start_time: float | None = None
 
     def __post_init__(self) -> None:
+        if self.start_time is not None and not math.isfinite(self.start_time):
+            raise ValueError(f"HeadTrajectory: start_time {self.start_time!r} is not finite")
         if sorted(self.joint_names) != ["HeadPitch", "HeadYaw"]:
             raise ValueError(f"HeadTrajectory: joint_names {self.joint_names!r}")
         if not self.start.is_finite:

@@ -44,6 +44,7 @@ class FaceFrame:
     head: HeadAngles | None = None  # joint angles at image time (None: unknown)
     heading: float | None = None  # base heading in the world at image time (rad)
     received: float | None = None  # when the message arrived
+    head_speed: float | None = None  # rad/s the head turned at image time (None: unknown)
 
 
 @dataclass(frozen=True)

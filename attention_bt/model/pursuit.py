@@ -6,8 +6,9 @@ where they were lags behind them by their speed times both (1 m/s at 2 m is 29°
 about 9° here). A :class:`Track` keeps the directions (world frame, capture times) at
 which the person the robot stays with was seen, fits their angular velocity by least
 squares over the last half second, and predicts their direction now plus a short lead.
-A person standing still has no velocity to speak of: the fit's slope is within the
-detector's jitter and the prediction stays where they are.
+A person standing still has no velocity to speak of: the fit's slope is within a
+few standard errors of zero (the sightings' scatter) and the prediction stays where
+they are.
 
 Angles in radians (world / odometry frame, yaw positive LEFT, pitch positive DOWN),
 times in seconds of the injected clock.
@@ -34,6 +35,14 @@ MAX_SPEED = 1.5
 STILL_SPEED = math.radians(3.0)
 """rad/s below which the person counts as standing still: no prediction."""
 
+SIGNIFICANCE = 3.0
+"""A fitted velocity is a person's only if it is this many standard errors from zero.
+A face message is dated by its arrival less the detection latency, so the detector's
+timing jitter times the head's own speed scatters the sightings of someone standing
+still (30 ms at 100°/s: 3°); without this test such a scatter reads as walking a
+third of the time after a fast head turn, and the head "leads" a static face by up to
+8° and comes back. A walker at 29°/s stands 10 standard errors clear."""
+
 LEAD_S = 0.1
 """How far ahead of now the prediction aims: the head's own lag behind its plan."""
 
@@ -53,8 +62,15 @@ class Track:
         self.sightings.append((stamp, world.yaw, world.pitch))
 
     def velocity(self) -> HeadAngles | None:
-        """Yaw and pitch rates (rad/s) fitted over the last :data:`WINDOW_S`; None
-        when there are too few sightings, or the fit is no person's speed."""
+        """Yaw and pitch rates (rad/s) fitted over the last :data:`WINDOW_S`, each zero
+        unless :data:`SIGNIFICANCE` standard errors from it; None when there are too
+        few sightings, or the fit is no person's speed."""
+        fitted = self._fit()
+        return None if fitted is None else fitted[0]
+
+    def _fit(self) -> tuple[HeadAngles, HeadAngles] | None:
+        """The velocity (as :meth:`velocity`) and the fitted line's direction at the
+        newest sighting's time (less scattered than that sighting alone)."""
         if not self.sightings:
             return None
         newest = self.sightings[-1][0]
@@ -65,30 +81,57 @@ class Track:
         ts = [s[0] - t0 for s in recent]
         yaws = [wrap_angle(s[1] - y0) for s in recent]  # unwrapped around the first
         pitches = [s[2] for s in recent]
-        rate = HeadAngles(_slope(ts, yaws), _slope(ts, pitches))
-        if math.hypot(rate.yaw, rate.pitch) > MAX_SPEED:
+        yaw = _line(ts, yaws)
+        pitch = _line(ts, pitches)
+        if math.hypot(yaw.slope, pitch.slope) > MAX_SPEED:
             return None
-        return rate
+        rate = HeadAngles(yaw.significant_slope, pitch.significant_slope)
+        at = HeadAngles(wrap_angle(y0 + yaw.value_at(ts[-1])), pitch.value_at(ts[-1]))
+        return rate, at
 
     def predict(self, now: float, lead_s: float = LEAD_S) -> HeadAngles | None:
-        """Where the person is at ``now + lead_s`` if they keep their velocity; their
-        newest sighting if they stand still; None before any sighting."""
+        """Where the person is at ``now + lead_s`` if they keep their velocity (from
+        the fitted line); their newest sighting if they stand still; None before any
+        sighting."""
         if not self.sightings:
             return None
         stamp, yaw, pitch = self.sightings[-1]
-        rate = self.velocity()
-        if rate is None or math.hypot(rate.yaw, rate.pitch) < STILL_SPEED:
+        fitted = self._fit()
+        if fitted is None or math.hypot(fitted[0].yaw, fitted[0].pitch) < STILL_SPEED:
             return HeadAngles(yaw, pitch)
+        rate, at = fitted
         ahead = max(0.0, now - stamp) + lead_s
-        return HeadAngles(wrap_angle(yaw + rate.yaw * ahead), pitch + rate.pitch * ahead)
+        return HeadAngles(wrap_angle(at.yaw + rate.yaw * ahead), at.pitch + rate.pitch * ahead)
 
 
-def _slope(ts: list[float], values: list[float]) -> float:
-    """Least-squares slope of ``values`` over ``ts``."""
+@dataclass(frozen=True)
+class _Line:
+    """A least-squares line through (t, value) points and its slope's standard error."""
+
+    mean_t: float
+    mean_value: float
+    slope: float
+    error: float
+
+    @property
+    def significant_slope(self) -> float:
+        """The slope, or zero if within :data:`SIGNIFICANCE` standard errors of it."""
+        return self.slope if abs(self.slope) >= SIGNIFICANCE * self.error else 0.0
+
+    def value_at(self, t: float) -> float:
+        return self.mean_value + self.slope * (t - self.mean_t)
+
+
+def _line(ts: list[float], values: list[float]) -> _Line:
+    """The least-squares line of ``values`` over ``ts``; the slope's standard error from
+    the residuals (n - 2 degrees of freedom; zero for three points on a line)."""
     n = len(ts)
     mt = sum(ts) / n
     mv = sum(values) / n
     var = sum((t - mt) ** 2 for t in ts)
     if var <= 0.0:
-        return 0.0
-    return sum((t - mt) * (v - mv) for t, v in zip(ts, values, strict=True)) / var
+        return _Line(mt, mv, 0.0, 0.0)
+    slope = sum((t - mt) * (v - mv) for t, v in zip(ts, values, strict=True)) / var
+    residuals = sum((v - mv - slope * (t - mt)) ** 2 for t, v in zip(ts, values, strict=True))
+    error = math.sqrt(residuals / (n - 2) / var) if n > 2 else 0.0
+    return _Line(mt, mv, slope, error)

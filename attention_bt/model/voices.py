@@ -38,9 +38,7 @@ class VoiceTrack:
             self._onset = stamp
         self.readings.append((stamp, wrap_angle(world_yaw)))
 
-    def persisting(
-        self, now: float, count: int, window_s: float, spread: float
-    ) -> float | None:
+    def persisting(self, now: float, count: int, window_s: float, spread: float) -> float | None:
         """The smoothed direction of a voice heard ``count`` times or more within the
         last ``window_s`` seconds, every reading within ``spread`` of their mean; None
         if there is no such voice (too few readings, or from all over)."""
@@ -51,6 +49,20 @@ class VoiceTrack:
         if any(abs(wrap_angle(y - mean)) > spread for y in recent):
             return None
         return mean
+
+    def around(self, world_yaw: float, since: float, spread: float) -> float:
+        """The circular mean of the readings since ``since`` within ``spread`` of
+        ``world_yaw`` (a reading just heard: it counts itself), ``world_yaw`` if none:
+        where a voice is, with the localiser's scatter averaged away, while a voice
+        from elsewhere (beyond ``spread``) is not mixed in."""
+        near = [
+            yaw
+            for stamp, yaw in self.readings
+            if stamp >= since and abs(wrap_angle(yaw - world_yaw)) <= spread
+        ]
+        if not near:
+            return wrap_angle(world_yaw)
+        return math.atan2(sum(math.sin(y) for y in near), sum(math.cos(y) for y in near))
 
     def onset(self, now: float) -> float | None:
         """When the voice being heard now began (its first reading after

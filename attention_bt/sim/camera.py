@@ -3,7 +3,8 @@
 ROS-free. The panorama is built once at start from scikit-image's bundled photographs
 (they load offline): a band of photographs at eye level, a band above (ceiling) and a
 band below (floor), tiled around 360° of yaw. A frame is the window of the panorama the
-camera sees at its world yaw and pitch, resized to the image size, with each visible
+camera sees at its world yaw and pitch, resized to the image size, with the scenario's
+objects (discs far away: :class:`attention_bt.sim.world.MovingObject`) and each visible
 person's face drawn in. The panorama's scale is linear in angle, like the controller's
 pixel model (:func:`attention_bt.model.geometry.head_to_pixel`), so the background and the
 faces agree with the face detections.
@@ -28,7 +29,7 @@ import numpy as np
 import numpy.typing as npt
 
 from attention_bt.model.geometry import CameraSpec
-from attention_bt.sim.world import PersonView
+from attention_bt.sim.world import ObjectView, PersonView
 
 Image = npt.NDArray[np.uint8]
 
@@ -229,6 +230,34 @@ def draw_face(frame: Image, view: PersonView) -> None:
     cv2.ellipse(frame, mouth, axes, 0.0, 0.0, open_deg, (150, 40, 40), -1, cv2.LINE_AA)
 
 
+OBJECT_RIM = 0.3
+"""The dark rim of a drawn object, as a fraction of its radius."""
+
+_RIM_COLOUR = (20, 20, 20)
+
+
+def draw_object(frame: Image, view: ObjectView) -> None:
+    """Draw an object at ``view``'s pixel position, in place: a disc of its colour
+    inside a dark rim, so that it stands out (and its motion shows) on any background."""
+    centre = (round(view.x_px), round(view.y_px))
+    rx, ry = max(1.0, view.rx_px), max(1.0, view.ry_px)
+    inner = 1.0 - OBJECT_RIM
+    cv2.ellipse(
+        frame, centre, (round(rx), round(ry)), 0.0, 0.0, 360.0, _RIM_COLOUR, -1, cv2.LINE_AA
+    )
+    cv2.ellipse(
+        frame,
+        centre,
+        (max(1, round(inner * rx)), max(1, round(inner * ry))),
+        0.0,
+        0.0,
+        360.0,
+        view.object.colour,
+        -1,
+        cv2.LINE_AA,
+    )
+
+
 class SimCamera:
     """Renders frames of one camera from a :class:`Panorama` and the people in view."""
 
@@ -236,15 +265,28 @@ class SimCamera:
         self.spec = spec
         self.panorama = panorama if panorama is not None else Panorama()
 
-    def render(self, world_yaw: float, pitch: float, views: Sequence[PersonView] = ()) -> Image:
+    def render(
+        self,
+        world_yaw: float,
+        pitch: float,
+        views: Sequence[PersonView] = (),
+        objects: Sequence[ObjectView] = (),
+    ) -> Image:
         """An RGB frame (H x W x 3, uint8, C-contiguous) for the camera's world yaw, pitch.
 
-        ``views`` are drawn farthest first so nearer faces cover farther ones; only
-        those whose face box touches the image are drawn.
+        ``objects`` (far away) are drawn first, then ``views`` farthest first so nearer
+        faces cover farther ones; only those that touch the image are drawn.
         """
         spec = self.spec
         window = self.panorama.window(world_yaw, pitch, spec.hfov, spec.vfov)
         frame = _u8(cv2.resize(window, (spec.width, spec.height), interpolation=cv2.INTER_LINEAR))
+        for obj in objects:
+            if abs(obj.dyaw) >= math.pi / 2.0:
+                continue
+            if -obj.rx_px < obj.x_px < spec.width + obj.rx_px and (
+                -obj.ry_px < obj.y_px < spec.height + obj.ry_px
+            ):
+                draw_object(frame, obj)
         for view in sorted(views, key=lambda v: -v.distance):
             if abs(view.dyaw) >= math.pi / 2.0:
                 continue

@@ -120,14 +120,15 @@ class FakeHead(_Stepped):
         self._status = MoveStatus.ACTIVE if check.ok else MoveStatus.FAILED
         return self.moves
 
-    def cancel(self, move: int | None = None) -> None:
+    def cancel(self, move: int | None = None) -> bool:
         if move is not None and move != self.moves:
-            return  # a newer move is under way: not this caller's to cancel
+            return False  # a newer move is under way: not this caller's to cancel
         self.sync()
         self.log.append(Command("cancel", self.clock.now()))
         self.model.stop()
         if self._status is MoveStatus.ACTIVE:
             self._status = MoveStatus.IDLE
+        return True
 
     def position(self) -> HeadAngles:
         self.sync()

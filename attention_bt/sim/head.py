@@ -58,10 +58,12 @@ class TrajectoryPoint:
 
 @dataclass(frozen=True)
 class TrajectoryGoal:
-    """A FollowJointTrajectory goal without the middleware."""
+    """A FollowJointTrajectory goal without the middleware; ``stamp`` its header's
+    (clock seconds that its t = 0 stands for; 0: whenever it starts)."""
 
     joint_names: tuple[str, ...]
     points: tuple[TrajectoryPoint, ...]
+    stamp: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -200,11 +202,18 @@ class HeadModel:
             return GoalCheck(True, "; ".join(too_fast[:3]), velocity_violation=True)
         return GoalCheck(True)
 
-    def start(self, goal: TrajectoryGoal) -> GoalCheck:
+    def start(self, goal: TrajectoryGoal, offset_s: float = 0.0) -> GoalCheck:
         """Check ``goal`` and, if valid, replace any running goal with it (preemption).
 
-        Counts the goal, and any limit or velocity violation, in :attr:`counters`.
+        ``offset_s``: seconds from the model's present (its last step) to the goal's
+        t = 0, from its stamp; negative when the goal began before it arrived. As
+        ros_control's trajectory controller does, the points already past are skipped
+        and the head goes from where it is commanded to be to the first one still
+        ahead, so a goal delivered late is not run late. Counts the goal, and any
+        limit or velocity violation, in :attr:`counters`.
         """
+        if not math.isfinite(offset_s):
+            offset_s = 0.0
         check = self.check(goal)
         c = self.counters
         c.goals += 1
@@ -226,7 +235,10 @@ class HeadModel:
         names = goal.joint_names
         for point in goal.points:
             pos = dict(zip(names, point.positions, strict=True))
-            times.append(point.time_from_start)
+            at = offset_s + point.time_from_start
+            if at <= 0.0 and point is not goal.points[-1]:
+                continue  # already past
+            times.append(max(at, times[-1] + 1e-3))
             yaw.append(pos.get("HeadYaw", yaw[-1]))
             pitch.append(pos.get("HeadPitch", pitch[-1]))
         self._plan = _Plan(times, yaw, pitch)

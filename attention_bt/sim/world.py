@@ -33,6 +33,20 @@ Scenario file (YAML), every key with its unit and default::
         speaks: [[2, 5]]        # s, intervals of speech, default none
         appear: 0               # s, default 0
         leave: 30               # s, default: never
+    objects:                    # list, may be empty: things drawn into the camera
+                                # frames, far away (directions, like the panorama)
+      - id: "o1"                # text; default "o" + the object's 1-based index
+        yaw_deg: 20             # degrees, world yaw of its centre (positive left);
+                                # required unless path is given
+        pitch_deg: -5           # degrees, positive down, -60 to 60; default 0
+        radius_deg: 4           # degrees, its angular radius, (0, 30]; default 4
+        path:                   # optional: waypoints in scenario time (as people's),
+          - {t: 5, yaw_deg: 20} # linear in between, held before and after; a
+          - {t: 8, yaw_deg: 40} # waypoint's missing yaw_deg/pitch_deg is the object's
+        colour: [255, 255, 255] # RGB 0-255 of the disc (drawn with a dark rim so it
+                                # shows on any background); default white
+        appear: 5               # s, default 0
+        leave: 15               # s, default: never
     realism:                    # the robot's imperfections, every key optional
       face_latency_s: 0.15      # s, capture -> face message published; default 0.15
       face_jitter_s: 0.03       # s, std dev of a normal extra delay per face message
@@ -48,6 +62,10 @@ Scenario file (YAML), every key with its unit and default::
       frame_latency_s: 0.03     # s, capture (= header.stamp) -> frame published; 0.03
       joint_state_pauses: false # 0.3 s pauses of /joint_states about every 15 s, from
                                 # the seed; default false
+
+An object *moves* while it is present and between two waypoints of different
+directions; the ground truth lists each present object (``objects``: world and
+camera-relative direction, whether it is in the image and whether it moves).
 
 ``realism:`` absent (or ``realism: robot``) gives the defaults above, the robot;
 ``realism: ideal`` switches every effect off (instant, exact sensors and a head that
@@ -98,9 +116,14 @@ MUTUAL_GAZE_DISTANCE_M = 3.0
 DEFAULT_FACE_HEIGHT_M = 1.6
 DEFAULT_HEAD_PITCH = -0.2  # rad, the original node's neutral pose
 
-_TOP_KEYS = ("name", "description", "seed", "repeat", "robot", "people", "realism")
+_TOP_KEYS = ("name", "description", "seed", "repeat", "robot", "people", "objects", "realism")
 _ROBOT_KEYS = ("x", "y", "theta_deg", "head_yaw_deg", "head_pitch_deg")
 _PERSON_KEYS = ("id", "position", "path", "face_height", "looking", "speaks", "appear", "leave")
+_OBJECT_KEYS = ("id", "yaw_deg", "pitch_deg", "radius_deg", "path", "colour", "appear", "leave")
+
+DEFAULT_OBJECT_RADIUS = math.radians(4.0)
+MAX_OBJECT_RADIUS_DEG = 30.0
+MAX_OBJECT_PITCH_DEG = 60.0  # the panorama reaches 65 deg up and down
 
 
 class ScenarioError(ValueError):
@@ -168,6 +191,57 @@ class Person:
 
 
 @dataclass(frozen=True)
+class Bearing:
+    """Where an object is at time ``t`` (s): world ``yaw`` (positive left) and
+    ``pitch`` (positive down), radians."""
+
+    t: float
+    yaw: float
+    pitch: float
+
+
+@dataclass(frozen=True)
+class MovingObject:
+    """A far thing the camera sees (a disc of angular ``radius``, rad), still or moving
+    along ``path`` (at least one bearing), present from ``appear`` until ``leave``."""
+
+    id: str
+    path: tuple[Bearing, ...]
+    radius: float = DEFAULT_OBJECT_RADIUS
+    colour: tuple[int, int, int] = (255, 255, 255)
+    appear: float = 0.0
+    leave: float = math.inf
+
+    def direction(self, t: float) -> HeadAngles:
+        """World (yaw, pitch) at time ``t``: linear between bearings (the shorter way
+        round in yaw), held before and after."""
+        pts = self.path
+        if t <= pts[0].t or len(pts) == 1:
+            return HeadAngles(pts[0].yaw, pts[0].pitch)
+        if t >= pts[-1].t:
+            return HeadAngles(pts[-1].yaw, pts[-1].pitch)
+        for a, b in zip(pts, pts[1:], strict=False):
+            if a.t <= t <= b.t:
+                f = (t - a.t) / (b.t - a.t)
+                yaw = wrap_angle(a.yaw + f * wrap_angle(b.yaw - a.yaw))
+                return HeadAngles(yaw, a.pitch + f * (b.pitch - a.pitch))
+        return HeadAngles(pts[-1].yaw, pts[-1].pitch)  # pragma: no cover - unreachable
+
+    def present(self, t: float) -> bool:
+        """In the room at time ``t`` (appear <= t < leave)."""
+        return self.appear <= t < self.leave
+
+    def moving(self, t: float) -> bool:
+        """Present and between two bearings of different directions at time ``t``."""
+        if not self.present(t):
+            return False
+        for a, b in zip(self.path, self.path[1:], strict=False):
+            if a.t <= t < b.t:
+                return a.yaw != b.yaw or a.pitch != b.pitch
+        return False
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A scripted world: people, the robot's initial state, a seed, an optional period,
     and the sensor and head imperfections to simulate (``realism``: the robot's
@@ -182,6 +256,7 @@ class Scenario:
     initial_head: HeadAngles = HeadAngles(0.0, DEFAULT_HEAD_PITCH)
     source: str = "(built in)"
     realism: Realism = field(default_factory=Realism)
+    objects: tuple[MovingObject, ...] = ()
 
     def scenario_time(self, t: float) -> float:
         """Seconds since the start folded into the period when the script repeats."""
@@ -297,6 +372,89 @@ def _person(source: str, index: int, value: object) -> Person:
     return Person(pid, path, height, looking, speaks, appear, leave)
 
 
+def _bearings(
+    source: str, where: str, value: object, yaw: float | None, pitch: float
+) -> tuple[Bearing, ...]:
+    if not isinstance(value, list) or not value:
+        raise ScenarioError(source, where, "expected a non-empty list of {t, yaw_deg} waypoints")
+    points: list[Bearing] = []
+    for i, item in enumerate(value):
+        here = f"{where}[{i}]"
+        m = _mapping(source, here, item, ("t", "yaw_deg", "pitch_deg"))
+        if "t" not in m:
+            raise ScenarioError(source, f"{here}.t", "missing")
+        if "yaw_deg" not in m and yaw is None:
+            raise ScenarioError(source, f"{here}.yaw_deg", "missing (and no object yaw_deg)")
+        t = _number(source, f"{here}.t", m["t"], minimum=0.0)
+        b_yaw = _degrees(source, f"{here}.yaw_deg", m["yaw_deg"]) if "yaw_deg" in m else yaw
+        b_pitch = (
+            _object_pitch(source, f"{here}.pitch_deg", m["pitch_deg"])
+            if "pitch_deg" in m
+            else pitch
+        )
+        assert b_yaw is not None
+        if points and t <= points[-1].t:
+            raise ScenarioError(source, f"{here}.t", "waypoint times must strictly increase")
+        points.append(Bearing(t, b_yaw, b_pitch))
+    return tuple(points)
+
+
+def _degrees(source: str, where: str, value: object) -> float:
+    return wrap_angle(math.radians(_number(source, where, value)))
+
+
+def _object_pitch(source: str, where: str, value: object) -> float:
+    pitch = _number(source, where, value)
+    if abs(pitch) > MAX_OBJECT_PITCH_DEG:
+        raise ScenarioError(
+            source, where, f"expected -{MAX_OBJECT_PITCH_DEG:g} to {MAX_OBJECT_PITCH_DEG:g} deg"
+        )
+    return math.radians(pitch)
+
+
+def _colour(source: str, where: str, value: object) -> tuple[int, int, int]:
+    ok = isinstance(value, list) and len(value) == 3
+    if ok:
+        assert isinstance(value, list)
+        ok = all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 255 for v in value)
+    if not ok:
+        raise ScenarioError(source, where, f"expected [r, g, b], each 0 to 255, got {value!r}")
+    assert isinstance(value, list)
+    return int(value[0]), int(value[1]), int(value[2])
+
+
+def _object(source: str, index: int, value: object) -> MovingObject:
+    where = f"objects[{index}]"
+    m = _mapping(source, where, value, _OBJECT_KEYS)
+    oid = str(m.get("id", f"o{index + 1}"))
+    if not oid.strip():
+        raise ScenarioError(source, f"{where}.id", "must not be empty")
+    yaw = _degrees(source, f"{where}.yaw_deg", m["yaw_deg"]) if "yaw_deg" in m else None
+    pitch = _object_pitch(source, f"{where}.pitch_deg", m.get("pitch_deg", 0.0))
+    if "path" in m:
+        path = _bearings(source, f"{where}.path", m["path"], yaw, pitch)
+    elif yaw is not None:
+        path = (Bearing(0.0, yaw, pitch),)
+    else:
+        raise ScenarioError(source, f"{where}.yaw_deg", "missing (or give a path)")
+    radius_deg = _number(
+        source, f"{where}.radius_deg", m.get("radius_deg", math.degrees(DEFAULT_OBJECT_RADIUS))
+    )
+    if not 0.0 < radius_deg <= MAX_OBJECT_RADIUS_DEG:
+        raise ScenarioError(
+            source,
+            f"{where}.radius_deg",
+            f"expected more than 0 and at most {MAX_OBJECT_RADIUS_DEG:g} deg, got {radius_deg:g}",
+        )
+    colour = _colour(source, f"{where}.colour", m.get("colour", [255, 255, 255]))
+    appear = _number(source, f"{where}.appear", m.get("appear", 0.0), minimum=0.0)
+    leave_raw = m.get("leave")
+    leave = math.inf if leave_raw is None else _number(source, f"{where}.leave", leave_raw)
+    if leave <= appear:
+        raise ScenarioError(source, f"{where}.leave", f"{leave:g} must be after appear {appear:g}")
+    return MovingObject(oid, path, math.radians(radius_deg), colour, appear, leave)
+
+
 def scenario_from_dict(data: object, source: str, default_name: str = "scenario") -> Scenario:
     """Build and validate a :class:`Scenario` from parsed YAML (see the module docstring)."""
     if data is None:
@@ -335,6 +493,14 @@ def scenario_from_dict(data: object, source: str, default_name: str = "scenario"
     for i, pid in enumerate(ids):
         if pid in ids[:i]:
             raise ScenarioError(source, f"people[{i}].id", f"id {pid!r} used twice")
+    objects_raw = top.get("objects", []) or []
+    if not isinstance(objects_raw, list):
+        raise ScenarioError(source, "objects", "expected a list of objects")
+    objects = tuple(_object(source, i, o) for i, o in enumerate(objects_raw))
+    oids = [o.id for o in objects]
+    for i, oid in enumerate(oids):
+        if oid in oids[:i]:
+            raise ScenarioError(source, f"objects[{i}].id", f"id {oid!r} used twice")
     try:
         realism = realism_from_value(top.get("realism"))
     except RealismError as err:
@@ -349,6 +515,7 @@ def scenario_from_dict(data: object, source: str, default_name: str = "scenario"
         initial_head=head,
         source=source,
         realism=realism,
+        objects=objects,
     )
 
 
@@ -485,6 +652,69 @@ def observe(
     return views
 
 
+@dataclass(frozen=True)
+class ObjectView:
+    """Where one present object is, seen from the camera, at one instant.
+
+    ``yaw``/``pitch``: its world direction (rad). ``dyaw``/``dpitch``: from the optical
+    axis (rad; left and down positive), the camera's world direction being the base
+    heading plus the head yaw and the head pitch (far away, as the panorama: the
+    camera's offset from the head's pivot does not matter). ``x_px``/``y_px``: its
+    centre in the image (may lie outside); ``rx_px``/``ry_px``: its radius in image
+    columns and rows. ``visible``: its centre in the image, in front. ``moving``:
+    :meth:`MovingObject.moving`.
+    """
+
+    object: MovingObject
+    yaw: float
+    pitch: float
+    dyaw: float
+    dpitch: float
+    x_px: float
+    y_px: float
+    rx_px: float
+    ry_px: float
+    visible: bool
+    moving: bool
+
+
+def observe_objects(
+    objects: Sequence[MovingObject],
+    t: float,
+    head: HeadAngles,
+    pose: Pose2D,
+    camera: CameraSpec,
+) -> list[ObjectView]:
+    """Every object present at scenario time ``t``, seen with the head and base as given."""
+    views: list[ObjectView] = []
+    aim = wrap_angle(pose.theta + head.yaw)
+    for obj in objects:
+        if not obj.present(t):
+            continue
+        d = obj.direction(t)
+        dyaw = wrap_angle(d.yaw - aim)
+        dpitch = d.pitch - head.pitch
+        x, y = float(camera.column_of(dyaw)), float(camera.row_of(dpitch))
+        front = abs(dyaw) < math.pi / 2.0
+        visible = front and 0.0 <= x < camera.width and 0.0 <= y < camera.height
+        views.append(
+            ObjectView(
+                object=obj,
+                yaw=d.yaw,
+                pitch=d.pitch,
+                dyaw=dyaw,
+                dpitch=dpitch,
+                x_px=x,
+                y_px=y,
+                rx_px=obj.radius / camera.hfov * camera.width,
+                ry_px=obj.radius / camera.vfov * camera.height,
+                visible=visible,
+                moving=obj.moving(t),
+            )
+        )
+    return views
+
+
 def visible_faces(views: Sequence[PersonView]) -> list[PersonView]:
     """The views a face detector reports: visible ones, nearest first."""
     return sorted((v for v in views if v.visible), key=lambda v: v.distance)
@@ -533,10 +763,12 @@ def ground_truth(
     pose: Pose2D,
     views: Sequence[PersonView],
     extra: Mapping[str, object] | None = None,
+    objects: Sequence[ObjectView] = (),
 ) -> dict[str, object]:
     """A JSON-ready record of the world at one instant (angles in degrees, lengths in m).
 
-    ``extra`` (e.g. the head's violation counters) is merged in at the top level.
+    ``objects``: the objects present (:func:`observe_objects`). ``extra`` (e.g. the
+    head's violation counters) is merged in at the top level.
     """
     who = speaker(views)
     record: dict[str, object] = {
@@ -572,6 +804,19 @@ def ground_truth(
         "speaking": [v.person.id for v in views if v.speaking],
         "heard": None if who is None else who.person.id,
         "mutual_gaze": [v.person.id for v in views if v.mutual_gaze],
+        "objects": [
+            {
+                "id": o.object.id,
+                "yaw_deg": _deg(o.yaw),
+                "pitch_deg": _deg(o.pitch),
+                "radius_deg": _deg(o.object.radius),
+                "camera_yaw_deg": _deg(o.dyaw),
+                "camera_pitch_deg": _deg(o.dpitch),
+                "visible": o.visible,
+                "moving": o.moving,
+            }
+            for o in objects
+        ],
     }
     if extra:
         record.update(extra)
@@ -604,6 +849,11 @@ class World:
         return observe(
             self.scenario.people, st, head, pose, self.camera, kinematics=self.kinematics
         )
+
+    def observe_objects(self, t: float, head: HeadAngles, pose: Pose2D) -> list[ObjectView]:
+        """Every object present at ``t`` seconds since the start (folded by ``repeat``)."""
+        st = self.scenario.scenario_time(t)
+        return observe_objects(self.scenario.objects, st, head, pose, self.camera)
 
     def sound(self, views: Sequence[PersonView], head: HeadAngles) -> float | None:
         """Noisy direction of the speaker (degrees relative to the head), None in silence."""

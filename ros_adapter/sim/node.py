@@ -2,9 +2,10 @@
 
 One loop thread at 50 Hz steps the head and base models and publishes, each at its
 own rate: ``/joint_states`` (50 Hz), the pose (20 Hz), face detections and camera
-frames (camera rate, 10 Hz by default; frames only while someone subscribes), the
-sound direction (5 Hz while someone speaks) and the ground truth (10 Hz, also as JSON
-lines to ``log_path``). Subscriber and action callbacks only hand their message to the
+frames (camera rate, 10 Hz by default; frames only while someone subscribes, with
+the scenario's objects drawn in), the sound direction (5 Hz while someone speaks) and
+the ground truth (10 Hz, also as JSON lines to ``log_path``; it lists the people and
+the objects). Subscriber and action callbacks only hand their message to the
 models under one lock.
 
 The robot as it is (:class:`attention_bt.sim.realism.Realism`, from the scenario, or
@@ -29,6 +30,10 @@ order is always actionlib first.
 Topics (keys of the topics file): Head (action server), Wheels (Twist in), RobotPose,
 JointStates, FaceDetection, SoundLocalization, and the camera's key for frames; plus
 the ground truth, ``/attention_sim/ground_truth`` by default (std_msgs/String, JSON).
+TF (``/tf``, tf2_ros.TransformBroadcaster): ``odom`` -> ``base_link`` from the base
+model's pose (the pose on RobotPose), at the pose rate with the same stamp; the names
+are ``SimOptions.odom_frame`` and ``base_frame``. No head or camera frame: the head
+moves, and the node aims from joint states and its own kinematics.
 """
 
 from __future__ import annotations
@@ -46,13 +51,14 @@ import actionlib
 import numpy as np
 import numpy.typing as npt
 import rospy
+import tf2_ros
 from control_msgs.msg import (
     FollowJointTrajectoryAction,
     FollowJointTrajectoryFeedback,
     FollowJointTrajectoryResult,
 )
 from cssr_system.msg import face_detection_msg_file
-from geometry_msgs.msg import Point, Pose2D, Twist
+from geometry_msgs.msg import Point, Pose2D, TransformStamped, Twist
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Float32, String
 from trajectory_msgs.msg import JointTrajectoryPoint
@@ -69,7 +75,7 @@ from attention_bt.sim.realism import (
     Realism,
     generator,
 )
-from attention_bt.sim.world import PersonView, Scenario, World, ground_truth
+from attention_bt.sim.world import ObjectView, PersonView, Scenario, World, ground_truth
 from ros_adapter.sim import GROUND_TRUTH_TOPIC
 
 TICK_HZ = 50.0
@@ -90,6 +96,9 @@ class SimOptions:
     seed: int | None = None
     log_path: str | None = None
     truth_topic: str = GROUND_TRUTH_TOPIC
+    odom_frame: str = "odom"
+    base_frame: str = "base_link"
+    """The TF frames of the pose (``odom``) and of the base (``base_link``)."""
     ideal: bool = False
     """Every realism effect off, whatever the scenario says (``--ideal``)."""
 
@@ -118,6 +127,25 @@ def faces_msg(faces: Sequence[Detection]) -> Any:
     return msg
 
 
+LATE_GOAL_S = 1.0
+"""A goal stamped further than this from now (either way) has a clock that is not
+ours (another machine's, unsynchronised): it starts when it arrives."""
+
+
+def _goal_offset(stamp: float, ros_now: float, since_step: float) -> float:
+    """Seconds from the head model's present (its last step, ``since_step`` ago) to a
+    goal's t = 0 (``stamp``, ROS time, 0: none), as :meth:`HeadModel.start` takes it."""
+    if stamp <= 0.0:
+        return 0.0
+    late = ros_now - stamp
+    if abs(late) > LATE_GOAL_S:
+        rospy.logwarn_throttle(
+            5.0, f"attention-sim: a head goal stamped {late:+.2f} s from now: started now"
+        )
+        return 0.0
+    return -(late - since_step)
+
+
 def goal_from_msg(goal: Any) -> TrajectoryGoal:
     """A FollowJointTrajectoryGoal in model form (times in seconds)."""
     traj = goal.trajectory
@@ -129,7 +157,8 @@ def goal_from_msg(goal: Any) -> TrajectoryGoal:
         )
         for p in traj.points
     )
-    return TrajectoryGoal(tuple(str(n) for n in traj.joint_names), points)
+    stamp = float(traj.header.stamp.to_sec())
+    return TrajectoryGoal(tuple(str(n) for n in traj.joint_names), points, stamp)
 
 
 class _Every:
@@ -197,6 +226,7 @@ class SimNode:
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._goal_generation = 0
+        self._stepped_at = clock()  # when the head model last stepped (self._clock)
         self._goal_active = False
         self._log: IO[str] | None = None
         self._last_warned = (0, 0)
@@ -209,6 +239,8 @@ class SimNode:
         t = self.topics
         self.pub_joints = rospy.Publisher(t.get("JointStates"), JointState, queue_size=10)
         self.pub_pose = rospy.Publisher(t.get("RobotPose"), Pose2D, queue_size=10)
+        self.tf = tf2_ros.TransformBroadcaster()  # odom -> base_link, with the pose
+        self._tf_stamp: Any = None
         self.pub_faces = rospy.Publisher(
             t.get("FaceDetection"), face_detection_msg_file, queue_size=10
         )
@@ -244,8 +276,10 @@ class SimNode:
         if goal_msg is None:
             return
         goal = goal_from_msg(goal_msg)
+        ros_now, now = rospy.get_time(), self._clock()
         with self._lock:
-            check = self.head.start(goal)
+            offset = _goal_offset(goal.stamp, ros_now, now - self._stepped_at)
+            check = self.head.start(goal, offset)
             if not check.ok:
                 self.head.stop()
                 self._goal_active = False
@@ -323,6 +357,7 @@ class SimNode:
     def _tick(self, t: float, dt: float, now: float, every: dict[str, _Every]) -> None:
         with self._lock:
             finished = self.head.step(dt)
+            self._stepped_at = now
             generation = self._goal_generation
             self.base.step(dt)
             head = self.head.angles
@@ -348,6 +383,10 @@ class SimNode:
         if every["pose"].due(now):
             theta = math.degrees(pose.theta)
             self.pub_pose.publish(Pose2D(x=pose.x, y=pose.y, theta=theta))
+            if stamp != self._tf_stamp:  # a repeated stamp (a slow /clock): tf2 refuses it
+                self._tf_stamp = stamp
+                o = self.options
+                self.tf.sendTransform(base_transform(stamp, pose, o.odom_frame, o.base_frame))
         if goal_active and not finished and every["feedback"].due(now):
             self._feedback(stamp, head, desired)
         camera_due = every["camera"].due(now)
@@ -357,6 +396,7 @@ class SimNode:
             self._publish_due(now)
             return
         views = self.world.observe(t, head, pose)
+        objects = self.world.observe_objects(t, head, pose)
         r = self.realism
         if camera_due:
             message = self.detector.detect(views, t)
@@ -365,7 +405,7 @@ class SimNode:
                 self._faces_line.push(faces_msg(message.detections), now + delay)
             if self.pub_image.get_num_connections() > 0:
                 world_yaw = pose.theta + head.yaw
-                frame = self.camera.render(world_yaw, head.pitch, views)
+                frame = self.camera.render(world_yaw, head.pitch, views, objects)
                 self._frames_line.push(image_msg(frame, stamp, "camera"), now + r.frame_latency_s)
         if sound_due:
             direction = self.world.sound(views, head)
@@ -373,7 +413,7 @@ class SimNode:
                 self._sound_line.push(Float32(data=direction), now + r.sound_latency_s)
         self._publish_due(now)
         if truth_due:
-            self._publish_truth(t, head, pose, views)
+            self._publish_truth(t, head, pose, views, objects)
 
     def _next_due(self) -> float:
         """The loop-clock time of the next message on its way (inf: none)."""
@@ -406,7 +446,14 @@ class SimNode:
         except Exception as err:  # a goal that ended between the check and the publish
             rospy.logdebug(f"attention-sim: feedback dropped: {err}")
 
-    def _publish_truth(self, t: float, head: Any, pose: Any, views: list[PersonView]) -> None:
+    def _publish_truth(
+        self,
+        t: float,
+        head: Any,
+        pose: Any,
+        views: list[PersonView],
+        objects: Sequence[ObjectView] = (),
+    ) -> None:
         with self._lock:
             head_counts = self.head.counters.as_dict()
             base_counts = self.base.counters.as_dict()
@@ -423,7 +470,9 @@ class SimNode:
             "frames": self._frames,
             "realism": self._realism_record(),
         }
-        record = ground_truth(t, self.scenario.scenario_time(t), head, pose, views, extra)
+        record = ground_truth(
+            t, self.scenario.scenario_time(t), head, pose, views, extra, objects=objects
+        )
         text = json.dumps(record, separators=(",", ":"))
         self.pub_truth.publish(String(data=text))
         if self._log is not None:
@@ -460,6 +509,16 @@ class SimNode:
             "joint_state_pauses": 0 if self._pauses is None else self._pauses.started,
             "joint_states_skipped": self._joint_states_skipped,
         }
+
+
+def base_transform(stamp: Any, pose: Any, parent: str, child: str) -> Any:
+    """``parent`` -> ``child`` (TransformStamped) for a planar pose (x, y m; theta rad)."""
+    msg = TransformStamped(header=_header(stamp, parent), child_frame_id=child)
+    msg.transform.translation.x = float(pose.x)
+    msg.transform.translation.y = float(pose.y)
+    msg.transform.rotation.z = math.sin(pose.theta / 2.0)
+    msg.transform.rotation.w = math.cos(pose.theta / 2.0)
+    return msg
 
 
 def _header(stamp: Any, frame_id: str) -> Any:

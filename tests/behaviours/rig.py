@@ -1,6 +1,7 @@
 """A test rig for the attention behaviours: fake robot, scripted world, fake time.
 
-- :class:`World` places people (and a voice, and optionally a panorama of lamps)
+- :class:`World` places people (and a voice, and optionally a panorama of lamps, and
+  objects that move over it: :meth:`World.add_object`, :meth:`World.move_object`)
   around a :class:`~attention_bt.sim.fakes.FakeRobot` and reports what its sensors see
   through the simulator's own models (:mod:`attention_bt.sim.world` projects each face
   from its 3-D position through Pepper's head kinematics and the camera;
@@ -20,6 +21,7 @@ from the head's pivot, so from elsewhere they appear a degree or so off).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import random
 from collections.abc import Callable, Iterable
@@ -145,7 +147,8 @@ class World:
         self.walkers: list[sim_world.Person] = []  # people on the move, the simulator's
         self.voice_yaw: float | None = None  # world yaw of a speaker
         self.detector_on = True  # publish face messages (possibly with no face)
-        self.panorama: Panorama | None = None
+        self.panorama: sim_camera.Panorama | None = None
+        self.objects: list[sim_world.MovingObject] = []  # drawn over the panorama
         self.frames = 0
         self._in_flight: list[tuple[float, int, Callable[[float], object]]] = []
         self._sent = 0
@@ -179,8 +182,44 @@ class World:
         """A voice from world yaw ``yaw_deg`` (None: silence)."""
         self.voice_yaw = None if yaw_deg is None else rad(yaw_deg)
 
-    def show(self, panorama: Panorama | None) -> None:
+    def show(self, panorama: sim_camera.Panorama | None) -> None:
+        """The picture the camera sees (a rig :class:`Panorama` of lamps, or the
+        simulator's photographs); None: the camera publishes nothing."""
         self.panorama = panorama
+
+    def add_object(
+        self,
+        yaw_deg: float,
+        pitch_deg: float = 0.0,
+        radius_deg: float = 4.0,
+        colour: tuple[int, int, int] = (255, 255, 255),
+    ) -> str:
+        """A disc (the simulator's object) still at world direction (yaw, pitch), drawn
+        over the panorama from now on; its id, for :meth:`move_object`."""
+        now = self.robot.clock.now()
+        oid = f"o{len(self.objects) + 1}"
+        path = (sim_world.Bearing(now, rad(yaw_deg), rad(pitch_deg)),)
+        self.objects.append(sim_world.MovingObject(oid, path, rad(radius_deg), colour, now))
+        return oid
+
+    def move_object(self, oid: str, yaw_deg: float, pitch_deg: float, seconds: float) -> None:
+        """Object ``oid`` moves from where it is now to (yaw, pitch), linearly, in
+        ``seconds`` from now, and stays there."""
+        now = self.robot.clock.now()
+        k = next(i for i, o in enumerate(self.objects) if o.id == oid)
+        obj = self.objects[k]
+        here = obj.direction(now)
+        path = (
+            sim_world.Bearing(now, here.yaw, here.pitch),
+            sim_world.Bearing(now + seconds, rad(yaw_deg), rad(pitch_deg)),
+        )
+        self.objects[k] = dataclasses.replace(obj, path=path)
+
+    def object_views(self, head: HeadAngles) -> list[sim_world.ObjectView]:
+        """The objects, where they are now, as the simulator's camera sees them."""
+        pose = Pose2D(0.0, 0.0, self.base_heading())
+        now = self.robot.clock.now()
+        return sim_world.observe_objects(self.objects, now, head, pose, self.camera)
 
     # -- what the sensors see -------------------------------------------------------
 
@@ -231,7 +270,7 @@ class World:
         camera = sim_camera.SimCamera(self.camera, self.panorama)
         looking = self.looking(head)
         shown = [v for _, _, v in self.views(head)] + self.walker_views(head)
-        return camera.render(looking.yaw, looking.pitch, shown)
+        return camera.render(looking.yaw, looking.pitch, shown, self.object_views(head))
 
     def publish(self) -> None:
         """Capture now; deliver whatever has arrived by now."""
@@ -382,6 +421,18 @@ class Rig:
         capture, and as many as the slowest sensor's delay takes to arrive."""
         d = self.world.delays
         self.tick(1 + math.ceil(max(d.faces, d.voice, d.image) / TICK_S - 1e-9))
+
+    def tick_confirmed(self, limit: int = 10) -> int:
+        """Tick until social mode no longer waits to see new faces in a second message
+        (it chooses a face on its second, ``FACE_FRAMES_TO_CHOOSE``); at least once."""
+
+        def chosen() -> bool:
+            assert self.root is not None
+            return not any(
+                "seen in one message only" in node.feedback_message for node in self.root.iterate()
+            )
+
+        return self.tick_until(chosen, limit, "a face confirmed by its second message")
 
     def tick_until(
         self, done: Callable[[], bool], limit: int = 2000, what: str = "the condition"

@@ -61,9 +61,11 @@ def file_value(allowed: Range) -> st.SearchStrategy[str]:
     """Any value of the key's range, written as the file would say it."""
     if allowed.whole:
         return st.integers(int(allowed.low), int(allowed.high)).map(str)
-    values = st.floats(allowed.low, allowed.high, exclude_min=allowed.open_low)
-    if allowed.degrees and allowed.open_low:  # above the bound in radians too (5e-324 deg is 0)
-        values = values.filter(lambda v: math.radians(v) > math.radians(allowed.low))
+    # (0, x] deg: no subnormals, which are 0 once in radians (5e-324 deg is 0 rad)
+    subnormal = False if allowed.degrees and allowed.open_low else None
+    values = st.floats(
+        allowed.low, allowed.high, exclude_min=allowed.open_low, allow_subnormal=subnormal
+    )
     return values.map(repr)
 
 
@@ -146,12 +148,15 @@ def head_problems(trajectory: HeadTrajectory) -> list[str]:
     return problems
 
 
-def run_mode(rig: Rig, mode: str, point: tuple[float, float, float]) -> None:
+def run_mode(rig: Rig, mode: str, point: tuple[float, float, float], panorama: Panorama) -> None:
     if mode == "location":
         rig.request(mode, *point)
     else:
         rig.request(mode)
     for tick in range(TICKS_PER_MODE):
+        # camera frames at 10 Hz (naoqi_driver's default rate), and only where they are
+        # used: a 2560 x 1920 frame every tick is slow
+        rig.world.show(panorama if mode == "scanning" and tick % 2 == 0 else None)
         try:
             rig.tick_once()
         except Exception:
@@ -181,9 +186,7 @@ def test_every_valid_configuration_runs_every_mode_within_the_joint_limits(
     for yaw, pitch in scene.lamps:
         panorama.add_blob(math.radians(yaw), math.radians(pitch))
     for mode in ("social", "scanning", "seeking", "location", "disabled"):
-        # frames only where they are used: a 2560 x 1920 frame every tick is slow
-        rig.world.show(panorama if mode == "scanning" else None)
-        run_mode(rig, mode, scene.point)
+        run_mode(rig, mode, scene.point, panorama)
 
     for command in rig.commands("send"):
         assert command.trajectory is not None

@@ -125,7 +125,9 @@ def test_the_rendering_shows_statuses_feedback_mode_target_and_input_ages() -> N
     lines = text.splitlines()
     assert lines[0] == "mode: social (request #1)   status: social/2   tick: 20"
     assert lines[1].startswith("target: yaw +15 pitch +0 deg (staying with face 1 'ada'")
-    assert lines[2] == "state: fixating ada for 1.0 s more; 1 recent choice habituated"
+    # ada is chosen on her second face message, which arrives at 0.2 s: her 2 s
+    # fixation ends at 2.2 s, 1.2 s after tick 20 (1.0 s)
+    assert lines[2] == "state: fixating ada for 1.2 s more; 1 recent choice habituated"
     assert lines[3] == (
         f"inputs: faces {CONFIG.face_detection_latency_s:.1f} s ago, voice never, image never, "
         "joints 0.0 s ago, pose 0.0 s ago"

@@ -25,12 +25,14 @@ def test_a_mode_switch_mid_move_cancels_the_move_on_the_very_next_tick() -> None
     rig = Rig.attention(CONFIG)
     rig.world.add_person(30.0, depth=1.0)
     rig.request("social")
-    rig.tick(3)
+    rig.tick_confirmed()  # the face is chosen on its second message
+    sent = rig.history[-1].time
+    rig.tick(2)
     assert 0.0 < rig.head().yaw < rad(30.0)  # mid-move
     rig.request("scanning")  # no camera frame yet: scanning itself commands nothing
     rig.tick()
     switch_time = rig.history[-1].time
-    assert [(c.kind, c.time) for c in rig.log] == [("send", 0.0), ("cancel", switch_time)]
+    assert [(c.kind, c.time) for c in rig.log] == [("send", sent), ("cancel", switch_time)]
     assert rig.status_pair() == ("scanning", 1)
     head = rig.head()
     rig.tick(20)
@@ -42,7 +44,8 @@ def test_a_switch_to_disabled_cancels_before_centring() -> None:
     rig = Rig.attention(CONFIG)
     rig.world.add_person(30.0, depth=1.0)
     rig.request("social")
-    rig.tick(3)
+    rig.tick_confirmed()
+    rig.tick(2)
     rig.request("disabled")
     rig.tick()
     now = rig.history[-1].time
@@ -251,7 +254,8 @@ def test_a_repeated_request_restarts_the_mode_after_one_tick_of_no_mode() -> Non
     rig = Rig.attention(CONFIG)
     rig.world.add_person(30.0, depth=1.0)
     rig.request("social")
-    rig.tick(3)  # mid-move
+    rig.tick_confirmed()
+    rig.tick(2)  # mid-move
     rig.request("social")
     rig.tick()
     assert rig.read("running") is None
@@ -289,5 +293,6 @@ def test_social_again_forgets_the_fixation() -> None:
     assert rig.read("social_state").fixation is not None
     rig.request("social")
     rig.tick(2)
+    rig.tick_confirmed()  # a fresh state: ada is confirmed by a second message again
     state = rig.read("social_state")
     assert state.selections == 1  # chosen afresh once, not carried over

@@ -1,5 +1,6 @@
 """Scanning on real VGA frames: a panorama with bright spots at fixed world angles is
-cut to the camera's view at every tick, so the saliency map moves as the head does."""
+cut to the camera's view at every tick, so the saliency map moves as the head does;
+discs that move over it are motion, the head's own turns are not."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from py_trees.common import Status
 
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, wrap_angle
+from attention_bt.sim.camera import Panorama as PhotoPanorama
 
 from .rig import Panorama, Rig, deg, rad, sent_targets
 
@@ -42,7 +44,9 @@ def selections(rig: Rig, ticks: int) -> list[tuple[int, HeadAngles]]:
     for _ in range(ticks):
         rig.tick()
         if rig.history[-1].visited.get(select.name) == Status.SUCCESS:
-            picked.append((select.state.frames, rig.goal_angles()))  # type: ignore[attr-defined]
+            goal = rig.goal_angles()
+            assert goal is not None
+            picked.append((select.state.frames, goal))  # type: ignore[attr-defined]
     return picked
 
 
@@ -164,3 +168,88 @@ def test_scanning_goal_is_where_the_winner_is_in_the_world() -> None:
     assert goal is not None
     assert deg(goal.yaw) == pytest.approx(-18.0, abs=1.5)
     assert deg(goal.pitch) == pytest.approx(-9.0, abs=1.5)
+
+
+# --- motion ----------------------------------------------------------------------------
+
+
+def motion_selections(rig: Rig, ticks: int) -> tuple[int, list[str]]:
+    """Tick; how many fixations were chosen, and the feedback of those whose winner
+    was motion."""
+    select = rig.node("Select scan target")
+    chosen, on_motion = 0, []
+    for _ in range(ticks):
+        rig.tick()
+        if rig.history[-1].visited.get(select.name) == Status.SUCCESS:
+            chosen += 1
+            if select.feedback_message.startswith("motion at pixel"):
+                on_motion.append(select.feedback_message)
+    return chosen, on_motion
+
+
+def off_axis(rig: Rig, oid: str) -> float:
+    """Angle (rad) between the camera's optical axis and object ``oid`` now."""
+    view = next(v for v in rig.world.object_views(rig.head()) if v.object.id == oid)
+    return math.hypot(view.dyaw, view.dpitch)
+
+
+@pytest.mark.parametrize("photographs", [False, True], ids=["lamps", "photographs"])
+def test_the_heads_own_scanning_moves_over_a_still_room_draw_no_motion_fixation(
+    photographs: bool,
+) -> None:
+    rig = Rig.attention(CONFIG)
+    rig.world.show(PhotoPanorama() if photographs else spots())
+    rig.request("scanning")
+    update = rig.node("Update saliency")
+    chosen, on_motion = 0, list[str]()
+    for _ in range(30):  # 30 s of scanning, checked every second
+        n, moved = motion_selections(rig, 20)
+        chosen, on_motion = chosen + n, on_motion + moved
+        assert update.status == Status.SUCCESS, update.feedback_message  # no interrupt
+        assert rig.read("motion") is None, update.feedback_message
+    assert chosen >= 15  # it did scan: the head turned between the lamps
+    assert on_motion == []
+    state = rig.read("scan_state")
+    assert state.motion_fixations == 0 and "on motion" not in state.summary(0.0)
+
+
+def test_an_object_that_starts_moving_draws_a_fixation_within_a_second() -> None:
+    rig = scanning(spots())
+    oid = rig.world.add_object(0.0, -9.0)  # still, a lamp among the lamps
+    rig.tick(60)
+    fixating = rig.node("Fixate")
+
+    def far_from_the_gaze_and_in_view() -> bool:
+        (v,) = rig.world.object_views(rig.head())
+        in_view = 60 < v.x_px < 580 and 60 < v.y_px < 420
+        return fixating.status == Status.RUNNING and off_axis(rig, oid) > rad(15.0) and in_view
+
+    rig.tick_until(far_from_the_gaze_and_in_view, limit=600, what="the gaze away from the disc")
+    start = rig.robot.clock.now()
+    away = -30.0 if rig.world.looking().yaw > 0.0 else 30.0
+    rig.world.move_object(oid, away, -9.0, 2.0)  # 15 deg/s, away from the gaze
+    select = rig.node("Select scan target")
+    chosen_at = on_it_at = None
+    while rig.robot.clock.now() < start + 2.0:
+        rig.tick()
+        now = rig.history[-1].time
+        visited = rig.history[-1].visited.get(select.name)
+        if chosen_at is None and visited == Status.SUCCESS:
+            assert select.feedback_message.startswith("motion at pixel"), select.feedback_message
+            chosen_at = now
+            motion = rig.read("motion")
+            assert motion is not None and motion.stamp >= start
+        if on_it_at is None and off_axis(rig, oid) < rad(8.0):
+            on_it_at = now
+    assert chosen_at is not None and chosen_at - start <= 1.0
+    assert on_it_at is not None and on_it_at - start <= 1.0
+    assert rig.read("scan_state").motion_fixations >= 1
+
+
+def test_motion_outside_the_scanning_range_draws_no_fixation() -> None:
+    rig = scanning(spots())
+    oid = rig.world.add_object(-25.0, 15.0)  # below the range (pitch down to 0 only)
+    rig.tick(40)
+    rig.world.move_object(oid, 0.0, 15.0, 2.0)
+    chosen, on_motion = motion_selections(rig, 60)
+    assert chosen >= 1 and on_motion == []

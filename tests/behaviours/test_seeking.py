@@ -195,6 +195,11 @@ def test_seeking_reports_2_only_once_it_meets_the_eyes_it_saw() -> None:
     seeking/2 the simulator really sees the two looking at each other."""
     rig = seeking()
     rig.world.add_person(-15.0, EYE_LEVEL, depth=1.2, mutual_gaze=True)  # passed on the way
+    turn_back = rig.node("Face the gaze")
+    rig.tick_until(lambda: turn_back.status == Status.SUCCESS, limit=LIMIT, what="a turn back")
+    # the sweep's move is cancelled and the turn back sent in the same tick: the head is
+    # busy with the new one (the old one's cancel does not say the head is idle)
+    assert rig.read("head_busy") is True
     rig.tick_until(lambda: rig.status_pair() == ("seeking", 2), limit=LIMIT, what="seeking/2")
     [(_, _, view)] = rig.world.views(rig.head())
     assert view.mutual_gaze, "the simulator sees the two looking at each other"

@@ -52,7 +52,7 @@ def test_saliency_the_closer_face_wins() -> None:
     rig = social()
     rig.world.add_person(-20.0, depth=2.5)
     rig.world.add_person(15.0, pitch_deg=-5.0, depth=1.0)
-    rig.tick()
+    rig.tick_confirmed()
     said = rig.node("Choose: faces only").feedback_message
     assert said.startswith("2 faces; face 2 at 0.9") or said.startswith("2 faces; face 2 at 1.0")
     assert said.endswith(": weight 0.50 wins")  # 1 / (1 + 1 m)
@@ -68,7 +68,7 @@ def test_saliency_an_in_view_voice_wins_over_faces() -> None:
     rig = social()
     rig.world.add_person(-20.0, depth=1.0)
     rig.world.speak_from(25.0)  # nobody visible there
-    rig.tick()
+    rig.tick_confirmed()
     assert choice(rig) == "1 face; voice at +25 deg, in view: weight 1.00 wins"
     rig.tick(20)
     assert looking_at(rig, 25.0)
@@ -79,7 +79,7 @@ def test_saliency_an_in_view_voice_looks_at_the_speakers_face() -> None:
     rig.world.add_person(-20.0, depth=1.0)
     rig.world.add_person(18.0, pitch_deg=-6.0, depth=2.5, label="speaker")
     rig.world.speak_from(25.0)  # 7 deg from the speaker: within voiceFaceMatch (15)
-    rig.tick()
+    rig.tick_confirmed()
     assert choice(rig) == (
         "2 faces; voice at +25 deg, in view: weight 1.00 wins; face 2 is speaking"
     )
@@ -137,8 +137,7 @@ def test_social_with_nothing_to_attend_issues_no_command() -> None:
 def test_saliency_turns_to_a_voice_from_elsewhere_in_view() -> None:
     rig = social()
     rig.world.add_person(-20.0, depth=1.0)
-    rig.tick(10)
-    assert looking_at(rig, -20.0)
+    rig.tick_until(lambda: looking_at(rig, -20.0), limit=40, what="looking at the face")
     rig.world.speak_from(5.0)  # someone calls from inside the view, no face there
     rig.tick_perceived()
     assert "voice at" in choice(rig)
@@ -249,12 +248,17 @@ def test_a_voice_heard_while_a_face_is_in_view_is_placed_with_its_own_head_pose(
     choose = rig.single(ChooseSocialTarget(SALIENCY, "faces and voice"), inputs=False)
     camera = SALIENCY.camera_spec()
     centre = Face(1, camera.width / 2, camera.height / 2, 2.0, False, "")
-    rig.write("faces", FaceFrame((centre,), 0.0, HeadAngles(0.3, 0.0), 0.0))
-    rig.write("voice", VoiceReading(math.radians(10.0), 0.0, HeadAngles(0.5, 0.0), 0.0))
     rig.write("joints", HeadAngles(0.4, 0.0))
     rig.write("pose", Pose2D(0.0, 0.0, 0.0))
-    rig.write("tick", 1)
     rig.write("social_state", SocialState(SALIENCY))
+    # the face was in the message before too (a face is chosen on its second)
+    rig.write("faces", FaceFrame((centre,), -0.1, HeadAngles(0.3, 0.0), 0.0))
+    rig.write("voice", VoiceReading(math.radians(10.0), -0.1, HeadAngles(0.5, 0.0), 0.0))
+    rig.write("tick", 1)
+    rig.tick()
+    rig.write("faces", FaceFrame((centre,), 0.0, HeadAngles(0.3, 0.0), 0.0))
+    rig.write("voice", VoiceReading(math.radians(10.0), 0.0, HeadAngles(0.5, 0.0), 0.0))
+    rig.write("tick", 2)
     rig.tick()
     assert "voice" in choose.feedback_message and "wins" in choose.feedback_message
     assert deg(rig.goal_angles().yaw) == pytest.approx(math.degrees(0.5) + 10.0, abs=1e-6)

@@ -82,6 +82,18 @@ def test_a_face_message_is_posed_with_the_head_a_detection_latency_before_it_arr
     assert abs(frame.head.yaw - speed * 1.0) > math.radians(29.0)
 
 
+def test_a_face_message_knows_how_fast_the_head_turned_when_its_image_was_taken() -> None:
+    speed = math.radians(200.0)
+    cache = SensorCache(face_latency_s=0.15)
+    head_sweeping(cache, speed, until=1.0)
+    frame = cache.put_faces((Face(1, 320.0, 240.0, 1.0, False, "a"),), now=1.0)
+    assert frame.head_speed == pytest.approx(speed, rel=1e-6)
+    still = SensorCache(face_latency_s=0.15)
+    for k in range(60):
+        still.put_joints(HeadAngles(0.3, 0.1), now=k * 0.02)
+    assert still.put_faces((), now=1.0).head_speed == pytest.approx(0.0)
+
+
 def test_a_voice_is_posed_with_the_head_when_it_was_heard() -> None:
     cache = SensorCache(sound_latency_s=0.1)
     head_sweeping(cache, 1.0, until=2.0)

@@ -81,9 +81,7 @@ def test_a_30_degree_move_is_slowed_from_0_28_s_to_keep_its_jerk_human_like() ->
     amplitude = 30 * DEG
     by_jerk = (60.0 * amplitude / HUMAN_HEAD_PEAK_JERK) ** (1.0 / 3.0)
     assert by_jerk > 1.875 * amplitude / HUMAN_PEAK
-    assert move_duration(amplitude, HUMAN_PEAK, PEPPER_HEAD.yaw_velocity) == pytest.approx(
-        by_jerk
-    )
+    assert move_duration(amplitude, HUMAN_PEAK, PEPPER_HEAD.yaw_velocity) == pytest.approx(by_jerk)
     traj = minimum_jerk(HeadAngles(0.0, 0.0), HeadAngles(amplitude, 0.0), HUMAN_PEAK)
     assert by_jerk <= traj.duration < by_jerk + 0.02 + 1e-9  # whole 50 Hz samples
 

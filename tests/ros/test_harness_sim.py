@@ -311,7 +311,8 @@ def world(
 ) -> Iterator[Callable[[Path], None]]:
     """``world(scenario)`` starts the simulator with it; the test's end stops it."""
     topics = topic_names(topics_file)
-    inputs = ("JointStates", "RobotPose", "FaceDetection", "SoundLocalization", CONFIG.camera)
+    # not the camera: the node subscribes to it only in a mode that reads frames
+    inputs = ("JointStates", "RobotPose", "FaceDetection", "SoundLocalization")
     needed = {topics[k] for k in (*inputs, "Wheels")} | {
         f"{topics['Head']}/{t}" for t in ("goal", "cancel", "status", "result", "feedback")
     }

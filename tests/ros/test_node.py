@@ -425,6 +425,21 @@ def test_verbose_mode_publishes_diagnostic_images(inputs: Inputs) -> None:
     assert got["saliency"].encoding == "rgb8" and got["saliency"].width == 320
 
 
+def test_verbose_mode_keeps_the_camera_subscribed_in_every_mode(inputs: Inputs) -> None:
+    """Without verbose mode only scanning subscribes (``tests/ros/test_health.py``); the
+    annotated image draws on the camera's frames in every mode."""
+    import rosgraph.masterapi
+
+    def camera_subscribers() -> list[str]:
+        _pubs, subs, _srvs = rosgraph.masterapi.Master("/camera_check").getSystemState()
+        return next((list(n) for t, n in subs if t == "/camera/color/image_raw"), [])
+
+    for state in ("disabled", "social"):
+        assert set_mode(state) == 1
+        time.sleep(0.2)  # a few ticks: a change would be under way
+        assert "/overtAttention" in camera_subscribers(), state
+
+
 def test_on_shutdown_the_head_returns_to_neutral(
     node: subprocess.Popen[str], inputs: Inputs, watcher: Watcher
 ) -> None:

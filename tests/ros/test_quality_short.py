@@ -1,7 +1,8 @@
 """The quality scenarios, short (``benchmarks/quality.py --quick``), asserting only what
 must always hold: no head goal outside the joint limits or faster than the joints can
 go; seeking finds someone who looks at the robot; seeking reports failure when nobody
-is there. The figures themselves (latencies, shares) are the benchmark's business.
+is there. The figures themselves (latencies, shares, smoothness, pursuit) are the
+benchmark's business; the quick run computes them too (a walker is among its runs).
 
 The benchmark starts a ROS master of its own on a free port, so processes other test
 modules leave on the session's master (a trajectory server on the default head action
@@ -42,3 +43,7 @@ def test_quick_quality_run_keeps_the_invariants() -> None:
     assert figures["seek_success_rate"] == 1.0, out
     assert figures["seek_fail_report_s"] is not None, out
     assert figures["seek_fail_report_s"] <= 90.0, out
+    # the smoothness and pursuit figures are computed (their targets are the full
+    # benchmark's business: docs/quality.md)
+    for key in ("peak_jerk_ratio", "velocity_steps", "pursuit_lag_deg", "settled_aim_deg"):
+        assert key in figures, out

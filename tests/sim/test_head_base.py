@@ -248,3 +248,27 @@ def test_non_finite_commands_are_ignored() -> None:
 def test_unknown_semantics_is_refused() -> None:
     with pytest.raises(ValueError, match="semantics"):
         BaseModel(semantics="teleport")
+
+
+def test_a_goal_that_arrives_late_skips_what_is_past_instead_of_running_late() -> None:
+    """A ramp at 1 rad/s planned for t = 0 reaches the model 15 ms late (its offset
+    -0.015 s): from then on the head is where the ramp says at each instant, as ros_control
+    does with a goal's stamp; started as if on time, it would trail by 15 ms (15 mrad)."""
+    ramp = goal(*[(0.02 * k, 0.0, 0.02 * k) for k in range(1, 26)])
+    late = HeadModel(yaw=0.015, pitch=0.0)  # where the ramp was when the goal arrived
+    late.start(ramp, offset_s=-0.015)
+    naive = HeadModel(yaw=0.015, pitch=0.0)
+    naive.start(ramp)
+    for k in range(1, 20):
+        late.step(DT)
+        naive.step(DT)
+        now = 0.015 + DT * k
+        assert late.angles.yaw == pytest.approx(now, abs=1e-9)
+    assert naive.angles.yaw < now - 0.01
+
+
+def test_a_goal_wholly_past_goes_to_its_last_point() -> None:
+    head = HeadModel(yaw=0.0, pitch=0.0)
+    head.start(goal((0.1, 0.0, 0.3)), offset_s=-0.5)
+    run(head, 0.2)
+    assert head.angles.yaw == pytest.approx(0.3)

@@ -1,0 +1,119 @@
+"""Generate the node's dynamic_reconfigure Config module from ``config/Attention.cfg``.
+
+catkin runs a package's ``.cfg`` scripts at build time; without catkin this module does
+it at set-up time (``scripts/setup.sh``), as :mod:`ros_adapter.msggen` does for the
+message types. The ``.cfg`` is run as dynamic_reconfigure expects, with its four
+arguments: the templates' root (``/usr/share/dynamic_reconfigure``, from Debian's
+``libdynamic-reconfigure-config-init-mutex-dev``), a binary and a C++ folder (temporary:
+the docs and the C++ header are not needed) and the Python folder. The result is
+importable as ``attention_cfg.cfg.AttentionConfig`` from ``.venv/ros/python``, the folder
+the generated message types live in (on the venv's path through a ``.pth`` file, and on
+``PYTHONPATH`` after ``source scripts/env.sh``).
+
+The ``.cfg`` reads the parser's ranges and defaults (``attention_bt.model.config``), so
+the digest that ``--if-changed`` compares covers that package as well: a second run with
+nothing changed writes nothing.
+
+Run: ``python -m ros_adapter.cfggen [--out DIR] [--if-changed]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+CFG = REPO / "config" / "Attention.cfg"
+DEFAULT_OUT = REPO / ".venv" / "ros"
+TEMPLATES_ROOT = Path("/usr/share/dynamic_reconfigure")
+PACKAGE = "attention_cfg"
+MODULE = f"{PACKAGE}.cfg.AttentionConfig"
+DIGEST = "cfg-digest"
+
+
+def inputs() -> list[Path]:
+    """Every file the generated module depends on: the ``.cfg``, this generator, the
+    configuration model the ``.cfg`` reads, and dynamic_reconfigure's Python template."""
+    model = sorted((REPO / "attention_bt" / "model").glob("*.py"))
+    template = TEMPLATES_ROOT / "templates" / "ConfigType.py.template"
+    return [CFG, Path(__file__).resolve(), *model, template]
+
+
+def source_digest() -> str:
+    digest = hashlib.sha256()
+    for path in inputs():
+        digest.update(str(path).encode())
+        digest.update(path.read_bytes() if path.is_file() else b"(missing)")
+    return digest.hexdigest()
+
+
+def generate(out: Path = DEFAULT_OUT, cfg: Path = CFG) -> Path:
+    """Run ``cfg`` into ``out/python/attention_cfg``; return the generated module's path.
+
+    Raises RuntimeError naming what is missing or what the ``.cfg`` said.
+    """
+    template = TEMPLATES_ROOT / "templates" / "ConfigType.py.template"
+    if not template.is_file():
+        raise RuntimeError(
+            f"{template} is missing: install Debian's libdynamic-reconfigure-config-init-mutex-dev"
+        )
+    package = out / "python" / PACKAGE
+    with tempfile.TemporaryDirectory(prefix="attention-cfggen-") as tmp:
+        work = Path(tmp)
+        py_dir = work / "python"
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(
+            [str(REPO), *(p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p)]
+        )
+        args = [str(TEMPLATES_ROOT), str(work / "bin"), str(work / "cpp"), str(py_dir)]
+        proc = subprocess.run(
+            [sys.executable, str(cfg), *args],
+            cwd=work,  # the generator also writes a docs/ folder into the current one
+            env=env,
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        generated = py_dir / "cfg" / "AttentionConfig.py"
+        if proc.returncode != 0 or not generated.is_file():
+            raise RuntimeError(f"{cfg} failed ({proc.returncode}): {proc.stdout}{proc.stderr}")
+        (py_dir / "__init__.py").write_text("", encoding="utf-8")
+        if package.exists():
+            shutil.rmtree(package)
+        package.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copytree(py_dir, package)
+    return package / "cfg" / "AttentionConfig.py"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
+    parser.add_argument(
+        "--if-changed", action="store_true", help="do nothing when the sources are unchanged"
+    )
+    args = parser.parse_args(argv)
+    out: Path = args.out.resolve()
+    digest_file = out / DIGEST
+    digest = source_digest()
+    module = out / "python" / PACKAGE / "cfg" / "AttentionConfig.py"
+    fresh = digest_file.exists() and digest_file.read_text(encoding="utf-8") == digest
+    if args.if_changed and fresh and module.is_file():
+        return 0
+    try:
+        path = generate(out)
+    except RuntimeError as err:
+        print(f"dynamic_reconfigure: {err}", file=sys.stderr)
+        return 1
+    digest_file.write_text(digest, encoding="utf-8")
+    print(f"dynamic_reconfigure: {MODULE} generated into {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,149 @@
+"""Retargeting by superposition: whatever the sequence of new targets, the commanded
+head stays within its ranges and its velocity and acceleration ceilings, its velocity
+never steps, it ends at rest on the last target, and a small correction mid-move adds
+only the jerk of a small move. Checked on the positions actually commanded, by finite
+differences, against the minimum-jerk formula written out here."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.limits import PEPPER_HEAD
+from attention_bt.model.motion import (
+    HUMAN_HEAD_PEAK_ACCELERATION,
+    HUMAN_HEAD_PEAK_JERK,
+    MotionState,
+    retarget,
+)
+from attention_bt.model.superposition import JUNCTION_JERK, GazePlan
+
+PEAK = math.radians(200.0)
+DT = 0.02  # the control cycle: targets arrive on it, samples are on it
+
+targets = st.builds(
+    HeadAngles,
+    yaw=st.floats(PEPPER_HEAD.yaw_min, PEPPER_HEAD.yaw_max),
+    pitch=st.floats(PEPPER_HEAD.pitch_min, PEPPER_HEAD.pitch_max),
+)
+retargets = st.lists(st.tuples(st.integers(1, 30), targets), min_size=1, max_size=12)
+
+
+def commanded(start: HeadAngles, plan: list[tuple[int, HeadAngles]]) -> np.ndarray:
+    """The (pitch, yaw) positions the head is commanded through, one per cycle: each
+    new target arrives its number of cycles after the one before, and from then on
+    the head follows the plan that came of it."""
+    gaze = GazePlan.at(start).retarget(0.0, plan[0][1], PEAK)
+    samples = [gaze.evaluate(np.array([0.0]))[0]]
+    tick = 0
+    for after, target in plan[1:]:
+        ticks = np.arange(tick + 1, tick + after + 1, dtype=np.float64) * DT
+        samples.append(gaze.evaluate(ticks)[0])
+        tick += after
+        gaze = gaze.retarget(tick * DT, target, PEAK)
+    rest = np.arange(tick + 1, math.ceil(gaze.end / DT) + 5, dtype=np.float64) * DT
+    samples.append(gaze.evaluate(rest)[0])
+    return np.vstack(samples)
+
+
+def min_jerk(a: float, t: np.ndarray, duration: float) -> np.ndarray:
+    tau = np.clip(t / duration, 0.0, 1.0)
+    return a * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
+
+
+def peak_jerk(q: np.ndarray) -> float:
+    return float(np.max(np.abs(np.diff(q, n=3, axis=0)))) / DT**3
+
+
+@settings(max_examples=80, deadline=None)
+@given(start=targets, plan=retargets)
+def test_any_sequence_of_retargets_stays_within_the_ranges_and_ceilings(
+    start: HeadAngles, plan: list[tuple[int, HeadAngles]]
+) -> None:
+    q = commanded(start, plan)
+    low = np.array([PEPPER_HEAD.pitch_min, PEPPER_HEAD.yaw_min]) - 1e-9
+    high = np.array([PEPPER_HEAD.pitch_max, PEPPER_HEAD.yaw_max]) + 1e-9
+    assert np.all((q >= low) & (q <= high))
+    v = np.diff(q, axis=0) / DT
+    vmax = np.array([min(PEAK, PEPPER_HEAD.pitch_velocity), min(PEAK, PEPPER_HEAD.yaw_velocity)])
+    assert np.all(np.abs(v) <= vmax * 1.02 + 1e-6), "faster than the peak velocity"
+    # a velocity step would show as an acceleration far beyond the ceiling
+    a = np.diff(v, axis=0) / DT
+    assert np.all(np.abs(a) <= HUMAN_HEAD_PEAK_ACCELERATION * 1.1), "the velocity stepped"
+
+
+@settings(max_examples=60, deadline=None)
+@given(start=targets, plan=retargets)
+def test_any_sequence_of_retargets_ends_at_rest_on_the_last_target(
+    start: HeadAngles, plan: list[tuple[int, HeadAngles]]
+) -> None:
+    q = commanded(start, plan)
+    last = plan[-1][1]
+    assert np.allclose(q[-1], [last.pitch, last.yaw], atol=1e-9)
+    assert np.allclose(q[-1], q[-3], atol=1e-12), "still moving at the end"
+
+
+def test_from_rest_the_plan_is_the_minimum_jerk_move() -> None:
+    gaze = GazePlan.at(HeadAngles(0.0, 0.0)).retarget(
+        1.0, HeadAngles(math.radians(60.0), 0.0), PEAK
+    )
+    duration = gaze.end - 1.0
+    t = np.linspace(0.0, duration, 50)
+    positions, _, _, _ = gaze.evaluate(1.0 + t)
+    assert np.allclose(positions[:, 1], min_jerk(math.radians(60.0), t, duration), atol=1e-12)
+
+
+def test_a_small_correction_mid_move_adds_the_jerk_of_a_small_move_only() -> None:
+    """Halfway through a 60 deg shift the target moves 3 deg on. The first move runs
+    on; the correction adds a 3 deg minimum-jerk move, whose peak jerk is 60 A / T^3
+    for its own A and T. The sum never jerks more than the two peaks together."""
+    first = math.radians(60.0)
+    gaze = GazePlan.at(HeadAngles(0.0, 0.0)).retarget(0.0, HeadAngles(first, 0.0), PEAK)
+    t1 = gaze.end
+    halfway = round(t1 / 2 / DT) * DT
+    corrected = gaze.retarget(halfway, HeadAngles(first + math.radians(3.0), 0.0), PEAK)
+    added = corrected.segments[-1]
+    t = np.arange(0.0, corrected.end + DT, 0.001)
+    sum_of_two = min_jerk(first, t, t1) + min_jerk(
+        math.radians(3.0), t - added.start, added.duration
+    )
+    positions, _, _, _ = corrected.evaluate(t)
+    assert np.allclose(positions[:, 1], sum_of_two, atol=1e-12), "the first move did not run on"
+    own = 60.0 * first / t1**3
+    small = 60.0 * math.radians(3.0) / added.duration**3
+    assert small < own
+    q = corrected.evaluate(np.arange(0.0, corrected.end + DT, DT))[0]
+    assert peak_jerk(q) <= own + small
+
+
+def test_turning_back_mid_move_keeps_the_jerk_near_the_ceiling() -> None:
+    """0.15 s into a 30 deg shift the target jumps to 30 deg the other way. A quintic
+    replanned from the head's state must undo its acceleration at once; the added move
+    does not have to."""
+    start = HeadAngles(0.0, 0.0)
+    there, back = HeadAngles(math.radians(30.0), 0.0), HeadAngles(math.radians(-30.0), 0.0)
+    gaze = GazePlan.at(start).retarget(0.0, there, PEAK).retarget(0.15, back, PEAK)
+    q = gaze.evaluate(np.arange(0.0, gaze.end + DT, DT))[0]
+    assert peak_jerk(q) <= HUMAN_HEAD_PEAK_JERK * JUNCTION_JERK * 1.01
+
+    first = retarget(MotionState.at_rest(start), there, PEAK)
+    replanned = retarget(first.state_at(0.15), back, PEAK)
+    q_old = np.vstack([[0.0, 0.0], first.positions[:7], replanned.positions])
+    assert peak_jerk(q_old) > 5 * peak_jerk(q), "replanning from the state was not harsher"
+
+
+def test_the_trajectory_sent_starts_where_the_plan_is_now_and_moving_as_it_is() -> None:
+    gaze = GazePlan.at(HeadAngles(0.0, 0.0)).retarget(0.0, HeadAngles(1.0, 0.2), PEAK)
+    gaze = gaze.retarget(0.2, HeadAngles(1.1, 0.1), PEAK)
+    sent = gaze.trajectory(0.2)
+    now = gaze.state(0.2)
+    assert math.isclose(sent.start.yaw, float(now.positions[1]), abs_tol=1e-12)
+    assert np.allclose(sent.start_velocity, now.velocities)
+    assert sent.target == HeadAngles(1.1, 0.1)
+    assert math.isclose(0.2 + sent.duration, gaze.end, abs_tol=1e-9)
+    first = gaze.evaluate(np.array([0.2 + DT]))[0][0]
+    assert np.allclose(sent.positions[0], first)
