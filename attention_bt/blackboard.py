@@ -78,7 +78,14 @@ class Key:
 _INPUTS = ("Inputs2BB",)
 
 KEYS: tuple[Key, ...] = (
-    Key("tick", "int", "ticks", _INPUTS, ("ChooseSocialTarget",), "ticks since start"),
+    Key(
+        "tick",
+        "int",
+        "ticks",
+        _INPUTS,
+        ("ChooseMotionTarget", "ChooseSocialTarget"),
+        "ticks since start",
+    ),
     Key("now", "float", "s", _INPUTS, (), "clock time of this tick"),
     Key(
         "faces",
@@ -118,6 +125,7 @@ KEYS: tuple[Key, ...] = (
         "m, rad",
         _INPUTS,
         (
+            "ChooseMotionTarget",
             "ChooseSocialTarget",
             "FaceTheGaze",
             "HoldLocation",
@@ -128,7 +136,14 @@ KEYS: tuple[Key, ...] = (
         ),
         "the newest robot pose in the world (kept whatever its age)",
     ),
-    Key("image", "CameraFrame | None", "px", _INPUTS, ("UpdateSaliency",), "fresh camera frame"),
+    Key(
+        "image",
+        "CameraFrame | None",
+        "px",
+        _INPUTS,
+        ("ChooseMotionTarget", "UpdateSaliency"),
+        "fresh camera frame",
+    ),
     Key(
         "input_ages",
         "dict[str, float | None]",
@@ -189,6 +204,7 @@ KEYS: tuple[Key, ...] = (
             "BeginScanning",
             "BeginSeeking",
             "BeginSocial",
+            "ChooseMotionTarget",
             "ChooseSocialTarget",
             "ClearGoal",
             "FaceTheGaze",
@@ -221,9 +237,10 @@ KEYS: tuple[Key, ...] = (
         "social_state",
         "SocialState",
         "-",
-        ("BeginSocial", "ChooseSocialTarget", "NothingToAttend"),
-        ("ChooseSocialTarget", "NothingToAttend"),
-        "social mode between ticks: fixation, habituation memory",
+        ("BeginSocial", "ChooseMotionTarget", "ChooseSocialTarget", "NothingToAttend"),
+        ("ChooseMotionTarget", "ChooseSocialTarget", "NothingToAttend"),
+        "social mode between ticks: fixation, habituation memory, frames watched for "
+        "motion while nobody is there",
     ),
     Key(
         "scan_state",

@@ -24,7 +24,19 @@ Runs (seeds 1..N each):
   revisits), then two people appear one after the other (time to fixate each);
 - ``seek_found``: scenarios/behind.yaml: someone silent behind the robot, looking at it;
 - ``seek_none``: scenarios/nobody.yaml: nobody there, the failure must be reported;
-- ``location``: scenarios/nobody.yaml, four points (one behind the robot).
+- ``location``: scenarios/nobody.yaml, four points (one behind the robot), then four
+  points published on ``/overtAttention/look_at``, two in ``odom`` and two in
+  ``base_link`` (the base has turned by then, so the frames differ);
+- ``engaged_full``: scenarios/engaged_two_talking.yaml, 20 s, ``_engagementMode:=full``:
+  a silent person close ahead, two farther off talking in turn (time on the engaged
+  person);
+- ``engaged_semi``: the same, 24 s, ``_engagementMode:=semi`` (a glance at each new
+  voice and the return);
+- ``social_three_orient``, ``social_side_orient``: social_three and social_side with
+  ``_voiceOutsideView:=orient`` (orienting, unanswered voices, time on faces);
+- ``scan_motion``: scenarios/two_discs.yaml, 40 s, scanning, with the node's tree
+  snapshots: two discs that start to move in turn (time to look at each start; goals
+  chosen on motion that was not there).
 
 The metrics and their definitions are in ``attention_bt/metrics/`` and
 ``docs/metrics.md``. Prints a table (each metric against its target, by how much it
@@ -67,6 +79,7 @@ REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 SCENARIOS = REPO / "scenarios"
 LOCK = "/tmp/attention-bench.lock"
+LOOK_AT_TOPIC = "/overtAttention/look_at"
 
 LOCATION_POINTS: tuple[tuple[float, float, float], ...] = (
     (1.5, 1.0, 0.8),  # ahead-left, table height (the demo's point)
@@ -74,6 +87,18 @@ LOCATION_POINTS: tuple[tuple[float, float, float], ...] = (
     (1.2, 0.2, 0.4),  # ahead, low
     (-1.0, 1.5, 1.2),  # behind-left: the base turns first
 )
+
+LOOK_AT_POINTS: tuple[tuple[str, tuple[float, float, float]], ...] = (
+    # after LOCATION_POINTS the base faces the last one, 124 deg left of odom's x axis;
+    # every point here is within the head's reach from there (no base turn)
+    ("odom", (-1.5, 2.0, 1.0)),  # 3 deg left of the base's heading, 2.5 m
+    ("base_link", (2.0, 0.6, 1.2)),  # ahead-left, as high as a face
+    ("odom", (-2.0, 0.5, 1.5)),  # 42 deg left of the base's heading
+    ("base_link", (1.4, -0.8, 0.7)),  # ahead-right, low
+)
+ENGAGED_FULL = ("_engagementMode:=full",)
+ENGAGED_SEMI = ("_engagementMode:=semi",)
+ORIENT_POLICY = ("_voiceOutsideView:=orient",)
 
 
 @dataclass(frozen=True)
@@ -87,9 +112,11 @@ class Run:
     roles: tuple[str, ...]
     node_params: tuple[str, ...] = ()
     points: tuple[tuple[float, float, float], ...] = ()
+    look_at: tuple[tuple[str, tuple[float, float, float]], ...] = ()  # (frame, point), after
     hold_s: float = 4.0
     until_outcome: bool = False
     scan_until_appear: bool = False
+    tree: bool = False  # record the node's tree snapshots (/overtAttention/tree)
 
 
 def plan(quick: bool) -> list[Run]:
@@ -119,16 +146,52 @@ def plan(quick: bool) -> list[Run]:
                 "location",
                 "nobody.yaml",
                 0.0,
-                ("location",),
+                ("location", "look_at"),
                 points=LOCATION_POINTS,
+                look_at=LOOK_AT_POINTS,
                 hold_s=3.0,
             ),
+            Run(
+                "engaged_full",
+                "social",
+                "engaged_two_talking.yaml",
+                20.0,
+                ("engaged_full",),
+                node_params=ENGAGED_FULL,
+            ),
+            Run(
+                "engaged_semi",
+                "social",
+                "engaged_two_talking.yaml",
+                24.0,
+                ("glances",),
+                node_params=ENGAGED_SEMI,
+            ),
+            Run(
+                "social_three_orient",
+                "social",
+                "three_talking.yaml",
+                24.0,
+                ("orient_policy",),
+                node_params=ORIENT_POLICY,
+            ),
+            Run(
+                "social_side_orient",
+                "social",
+                "voice_side.yaml",
+                22.0,
+                ("orient_policy",),
+                node_params=ORIENT_POLICY,
+            ),
+            Run("scan_motion", "scanning", "two_discs.yaml", 40.0, ("motion",), tree=True),
         ]
     # Quick: one short run of each kind, for tests/ros/test_quality_short.py (the walker
     # for 6 s: one crossing and a turn, about 15 s with the node's start). The seek
     # runs use a short dwell (_seekingDwellTime:=0.6 instead of 1.5 s at each head
     # angle): the search is the same sequence of poses and base turns, only faster, so
     # "found when someone looks" and "failure reported when nobody is there" hold alike.
+    # The location run ends with one look_at point in base_link (3 s more); the
+    # engagement, orient-policy and motion runs are the full benchmark's.
     short_seek = ("_seekingDwellTime:=0.6",)
     return [
         Run(
@@ -162,8 +225,9 @@ def plan(quick: bool) -> list[Run]:
             "location",
             "nobody.yaml",
             0.0,
-            ("location",),
+            ("location", "look_at"),
             points=LOCATION_POINTS[:2],
+            look_at=LOOK_AT_POINTS[1:2],
             hold_s=3.0,
         ),
     ]
@@ -199,6 +263,7 @@ class Recorder:
     def __init__(self, tree: bool = False) -> None:
         import rospy
         from cssr_system.msg import Status
+        from geometry_msgs.msg import PointStamped
         from sensor_msgs.msg import JointState
         from std_msgs.msg import String
 
@@ -210,6 +275,7 @@ class Recorder:
         rospy.Subscriber("/overtAttention/mode", Status, self._status, queue_size=500)
         if tree:
             rospy.Subscriber("/overtAttention/tree", String, self._tree, queue_size=50)
+        self.look_at_pub = rospy.Publisher(LOOK_AT_TOPIC, PointStamped, queue_size=10)
 
     def reset(self) -> None:
         with self.lock:
@@ -256,6 +322,37 @@ class Recorder:
     def has_truth(self) -> bool:
         with self.lock:
             return bool(self.truth)
+
+    def look_at(
+        self, frame: str, point: tuple[float, float, float]
+    ) -> tuple[float, tuple[float, float, float]]:
+        """Publish ``point`` in ``frame`` (``odom`` or ``base_link``) on the look_at
+        topic, stamped 0 (the newest transform); the wall time just before, and the point
+        in ``odom`` (the simulator's world frame), from the newest ground-truth base pose
+        for ``base_link``."""
+        import rospy
+        from geometry_msgs.msg import Point, PointStamped
+
+        wait_for(
+            "the node's look_at subscriber", lambda: self.look_at_pub.get_num_connections(), 10.0
+        )
+        with self.lock:
+            base = self.truth[-1][1]["base"]
+        if frame == "odom":
+            world = point
+        elif frame == "base_link":
+            th = math.radians(base["theta_deg"])
+            c, s = math.cos(th), math.sin(th)
+            x, y, z = point
+            world = (base["x"] + c * x - s * y, base["y"] + s * x + c * y, z)
+        else:
+            raise ValueError(f"look_at: frame {frame!r} is not odom or base_link")
+        msg = PointStamped(point=Point(*point))
+        msg.header.frame_id = frame
+        msg.header.stamp = rospy.Time(0)
+        sent = time.time()
+        self.look_at_pub.publish(msg)
+        return sent, world
 
 
 def set_mode(mode: str, point: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> float:
@@ -324,11 +421,15 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
             )
             _wait("the simulator's ground truth", rec.has_truth, 30.0, [node, sim])
             requests: list[tuple[float, str, tuple[float, float, float]]] = []
-            if run.points:
+            if run.points or run.look_at:
                 for point in run.points:
                     requests.append((set_mode("location", point), "location", point))
                     # behind the robot: the base turns first (124 deg, ~3.5 s)
                     time.sleep(run.hold_s + (3.5 if point[0] < 0 else 0.0))
+                for frame, point in run.look_at:
+                    sent, world = rec.look_at(frame, point)
+                    requests.append((sent, "look_at", world))
+                    time.sleep(run.hold_s)
             else:
                 requests.append((set_mode(run.mode), run.mode, (0.0, 0.0, 0.0)))
                 end = requests[0][0] + run.seconds
@@ -375,14 +476,12 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
         speech=speech,
         appear=appear,
         window=window,
-        tree=[s for s in tree if s[0] >= start - 1.0],
+        tree=[s for s in tree if s[0] >= start - 1.0] if run.tree else [],
         node_params=run.node_params,
     )
 
 
-def record_all(
-    runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: Path, tree: bool = False
-) -> list[Trace]:
+def record_all(runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: Path) -> list[Trace]:
     """Every run on a master of our own; whatever ends it (the last run, an error,
     SIGTERM, SIGINT or SIGHUP), the master, the node and the simulator are stopped."""
     traces: list[Trace] = []
@@ -392,7 +491,7 @@ def record_all(
         for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
             os.environ[k] = launcher.env[k]
         try:
-            rec = Recorder(tree)
+            rec = Recorder(any(run.tree for run in runs))
             for seed in seeds:
                 for run in runs:
                     t0 = time.monotonic()
@@ -777,10 +876,12 @@ def main(argv: list[str] | None = None) -> int:
             runs = [r for r in runs if r.name in args.only]
         if args.node_param:
             runs = [replace(r, node_params=(*r.node_params, *args.node_param)) for r in runs]
+        if args.record_tree:
+            runs = [replace(r, tree=True) for r in runs]
         log_dir = Path(tempfile.mkdtemp(prefix="attention-quality-"))
         print(f"# logs in {log_dir}", file=sys.stderr)
         try:
-            traces = record_all(runs, seeds, not args.no_lock, log_dir, args.record_tree)
+            traces = record_all(runs, seeds, not args.no_lock, log_dir)
         except Stopped as stop:
             print(f"# stopped by {stop}: every process it started is stopped", file=sys.stderr)
             return stop.exit_code

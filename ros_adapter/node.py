@@ -303,12 +303,13 @@ class AttentionNode:
         )
 
     def _want_camera(self) -> None:
-        """Subscribe to the camera only while the requested or running mode reads frames."""
+        """Subscribe to the camera only while the requested or running mode reads frames
+        (social only while ``motionStimulus`` is on: tuned live, it counts at once)."""
         from .sensors import camera_needed
 
         states = [getattr(self._blackboard(k), "state", None) for k in ("mode", "running")]
-        needed = camera_needed(states, self.config.verbose_mode)
-        self.sensors.want_camera(needed, states[0] or "no mode")
+        why = camera_needed(states, self.config.verbose_mode, self.config.motion_stimulus)
+        self.sensors.want_camera(why, states[0] or "no mode")
 
     def _report_gaps(self, gaps: InputGaps) -> None:
         import rospy

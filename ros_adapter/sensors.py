@@ -21,7 +21,8 @@ Problems with incoming data are logged per topic at most once per ``problem_peri
 (with a count of what was suppressed), never once per message.
 
 The camera is subscribed only while it is needed (:meth:`RosSensorSource.want_camera`,
-decided by the node every tick from the mode: :func:`camera_needed`), as image_transport
+decided by the node every tick from the mode and ``motionStimulus``:
+:func:`camera_needed`), as image_transport
 users expect: with no subscriber the driver sends nothing and no frame is decoded. The
 subscription changes on a thread of its own, since rospy's registration with the master
 blocks (and retries for as long as the master is away): never on the tick thread.
@@ -63,18 +64,29 @@ _SOUND_TYPES: dict[str, type[Any]] = {Float32._type: Float32, Float64._type: Flo
 CAMERA_MODES = frozenset({"scanning"})
 """The modes whose behaviours read camera frames (the ``image`` key: ``UpdateSaliency``)."""
 
+MOTION_CAMERA_MODES = frozenset({"social"})
+"""The modes that read camera frames for motion alone (``ChooseMotionTarget``, while
+nobody is there to attend): they need the camera only while ``motionStimulus`` is on."""
+
 ARRIVALS_KEPT = 2048
 """Arrival times kept per topic for its rate: 5 s of a topic at up to 400 Hz."""
 
 
-def camera_needed(states: Iterable[str | None], verbose: bool) -> bool:
-    """Whether the camera is needed: one of ``states`` (the newest request and the one
-    running) reads frames, or verbose mode draws on them (``/overtAttention/annotated``).
+def camera_needed(states: Iterable[str | None], verbose: bool, motion: bool = False) -> str | None:
+    """Why the camera is needed, or None when it is not: one of ``states`` (the newest
+    request and the one running) reads frames (scanning; social while ``motion``, the
+    configuration's ``motionStimulus``, is on), or verbose mode draws on them
+    (``/overtAttention/annotated``).
 
     Both states count, so a restart of scanning (``running`` is None for one tick) or
     a switch under way never drops the subscription for a tick.
     """
-    return verbose or any(state in CAMERA_MODES for state in states)
+    for state in states:
+        if state in CAMERA_MODES:
+            return f"{state} reads frames"
+        if motion and state in MOTION_CAMERA_MODES:
+            return f"{state} watches for motion"
+    return "verbose mode draws on them" if verbose else None
 
 
 class _ProblemLog:
@@ -200,12 +212,14 @@ class RosSensorSource:
         with self._lock:
             return bool(self._camera_wanted), self._camera_mode
 
-    def want_camera(self, needed: bool, mode: str) -> None:
-        """Subscribe to the camera if ``needed`` (in ``mode``), else unsubscribe.
+    def want_camera(self, why: str | None, mode: str) -> None:
+        """Subscribe to the camera while it is needed (``why``, from
+        :func:`camera_needed`), else unsubscribe; ``mode``: the mode that decided it.
 
         Cheap when nothing changes (call it every tick); a change is logged once and
         carried out on a short-lived thread (rospy's registration blocks).
         """
+        needed = why is not None
         with self._lock:
             self._camera_mode = mode
             if needed == self._camera_wanted:
@@ -213,7 +227,6 @@ class RosSensorSource:
             self._camera_wanted = needed
         topic = self.camera_topic
         if needed:
-            why = f"{mode} reads frames" if mode in CAMERA_MODES else "verbose mode draws on them"
             rospy.loginfo("camera %s: subscribing (%s)", topic, why)
         else:
             rospy.loginfo("camera %s: not subscribed (not needed in %s)", topic, mode)

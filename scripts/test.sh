@@ -7,4 +7,6 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 .venv/bin/ruff check .
 .venv/bin/mypy
-exec .venv/bin/python -m pytest "$@"
+# Two workers (the machine's two cores), a test module per worker at a time: the ROS
+# tests mostly wait on processes and clocks, and a module's fixtures stay together.
+exec .venv/bin/python -m pytest -n 2 --dist loadfile "$@"

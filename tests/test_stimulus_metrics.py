@@ -149,6 +149,19 @@ def test_a_start_not_reached_within_the_horizon_is_a_miss() -> None:
     assert result.missed == 1 and result.motion_fixation_s is None
 
 
+def test_a_start_the_records_end_too_soon_after_is_not_judged() -> None:
+    # the run stops 0.4 s after the disc sets off, the camera not on it yet: no miss
+    early = slide(1.0, turn_at=1.5, until=5.0)
+    cut = slide(1.0, camera_from=-45.0, until=1.4, offset=10.0)
+    result = motion_stimulus(trace_of(early + cut))
+    assert (result.starts, result.missed, result.unfinished) == (1, 0, 1)
+    # reached before the records end, it counts however soon they end
+    reached = slide(1.0, turn_at=1.3, until=1.4, offset=10.0)
+    result = motion_stimulus(trace_of(early + reached))
+    assert (result.starts, result.unfinished) == (2, 0)
+    assert result.latencies == pytest.approx((0.5, 0.3), abs=1e-6)
+
+
 def test_the_simulators_own_ground_truth_gives_the_scripted_start() -> None:
     scenario = load_scenario(REPO / "scenarios" / "moving_object.yaml")
     camera = AttentionConfig().camera_spec("RealSenseCamera")

@@ -11,6 +11,7 @@ from attention_bt.behaviours.checks import CheckFacesVisible, CheckVoiceHeard
 from attention_bt.behaviours.decorators import KeepRunning
 from attention_bt.behaviours.social import (
     BeginSocial,
+    ChooseMotionTarget,
     ChooseSocialTarget,
     NothingToAttend,
     ReportEngagement,
@@ -35,6 +36,7 @@ def create_social(
             Faces and voice: faces visible?, voice heard?, choose
             Faces only:      faces visible?, choose
             Voice only:      voice heard?, choose (turn to it, even outside the view)
+            Choose: motion   nobody to attend: look at what moves (motionStimulus)
             Nothing:         the head stays still
           Look at goal               minimum-jerk move, realign if needed
     """
@@ -63,6 +65,7 @@ def create_social(
                 CheckVoiceHeard(namespace=ns),
                 ChooseSocialTarget(config, "voice only", namespace=ns),
             ),
+            ChooseMotionTarget(config, namespace=ns),
             NothingToAttend(namespace=ns),
         ],
     )

@@ -14,10 +14,30 @@ Motion does not wait for the fixation under way to end: when fresh motion appear
 the scanning range more than :data:`MOTION_REFIXATE` from where the robot fixates,
 :class:`UpdateSaliency` fails for one tick, which invalidates the fixation (its head
 move is cancelled), and the next tick selects again, as a person turns to what moves.
-A moving place stays on the map for :data:`MOTION_HOLD_S` after it was seen (unless
+A moving place stays on the map for
+:data:`~attention_bt.model.motion_watch.MOTION_HOLD_S` after it was seen (unless
 newer motion replaces it), and a moving winner is led (by at most
 :data:`MOTION_LEAD_MAX`): the head aims where the thing will be when the head gets there
-(the velocity of its track, :mod:`attention_bt.model.pursuit`).
+(the velocity of its track, :mod:`attention_bt.model.pursuit`). The frames, the moving
+places and the track are kept by :class:`~attention_bt.model.motion_watch.MotionWatch`,
+which social mode uses too.
+
+Stimulus control (read every tick, so a switch takes effect on the next one):
+
+- ``saliencyStimulus false``: no spectral residual is computed; the map scanning
+  chooses from is empty but for the faces raised on it (while ``faceStimulus``) and
+  the moving places (while ``motionStimulus``). When none of them is in view, scanning
+  looks round its range as it does when nothing in view is salient (the least
+  remembered of its two edges and its centre, held ``scanningFixationTime`` each), as
+  a person looking for someone with nothing catching their eye looks round: what is
+  still switched on can only be found where the camera points. With faces and motion
+  switched off too nothing could ever be found, and the head stays where it is
+  (:class:`SelectScanTarget` says so and fails, as it does while waiting).
+- ``motionStimulus false``: no frame differencing (no frame is kept for it), no
+  moving place raised on the map, no interrupt, and ``motion`` stays None.
+
+A map made before a ``saliencyStimulus`` switch is not chosen from: the selection waits
+for the next frame (a tick or two).
 """
 
 from __future__ import annotations
@@ -47,21 +67,10 @@ from attention_bt.model.geometry import (
 from attention_bt.model.limits import PEPPER_HEAD
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.motion import move_duration
-from attention_bt.model.movement import (
-    MAX_PAIR_GAP_S,
-    Blob,
-    FrameHistory,
-    GreyFrame,
-    Motion,
-    MotionBlob,
-    grey_scale,
-    motion_between,
-    motion_blob,
-    raise_motion,
-    reproject,
-)
+from attention_bt.model.motion_watch import MOTION_TRACK_GATE, MotionWatch, apart, grey_frame
+from attention_bt.model.movement import Blob, Motion, MotionBlob, raise_motion
 from attention_bt.model.percepts import CameraFrame, FaceFrame, engaged_face
-from attention_bt.model.pursuit import LEAD_S, Track
+from attention_bt.model.pursuit import LEAD_S
 from attention_bt.model.saliency import (
     SpectralResidual,
     raise_faces,
@@ -72,13 +81,6 @@ from attention_bt.model.saliency import (
 
 EDGE_CELLS = 2  # small-map cells at each border that never win (DFT wrap-around)
 DISCOVERY_HOLD_S = 1.0  # scanning/2 stays up this long after the person is last seen
-MOTION_HOLD_S = MAX_PAIR_GAP_S
-"""Seconds a moving place stays on the map after the pair that found it, while no newer
-pair finds any (brought into each later image): 0.3 s, as long as a pair of frames may
-be apart."""
-MOTION_TRACK_GATE = math.radians(10.0)
-"""The strongest motion this close to the last sighting is the same moving thing (its
-track, whose velocity leads the head to where it will be when the head gets there)."""
 MOTION_LEAD_MAX = math.radians(5.0)
 """A moving winner is led by at most this much: blob centroids jitter by a few degrees
 (so does the velocity fitted to them), and a thing may stop before the head arrives."""
@@ -86,13 +88,19 @@ MOTION_REFIXATE = math.radians(8.0)
 """Fresh motion further than this from the fixation under way interrupts it (nearer,
 the robot already looks at it: the camera's centre is within the 8 deg a person's
 gaze is taken to be on a thing)."""
+FACE_CORE = 0.25
+"""With ``saliencyStimulus`` off, what is left of the map below this fraction of
+``faceSaliencyBoost`` (after the memory) counts as nothing: it is the edge of a face's
+bump, not a face (the edge of one just looked at, outside the habituation radius,
+would otherwise win with nothing under it and send the head a few degrees beside it).
+The same quarter makes a winner "motion" (:func:`~attention_bt.model.movement.raise_motion`)."""
 
 
 @dataclasses.dataclass
 class ScanMap:
     """The newest saliency map and the frame it came from."""
 
-    saliency: npt.NDArray[np.float32]
+    saliency: npt.NDArray[np.float32]  # with faces raised; without saliency: faces alone
     camera: CameraSpec  # the configured camera at this frame's image size
     head: HeadAngles  # joint angles when the image was taken
     heading: float | None  # the base's world heading then (None: no localisation)
@@ -101,6 +109,7 @@ class ScanMap:
     stamp: float  # when the image was taken
     motion: Motion | None = None  # since the frame paired with it (None: no fresh pair)
     moving: tuple[Blob, ...] = ()  # moving places in this image (the last MOTION_HOLD_S)
+    salient: bool = True  # the spectral residual is in the map (saliencyStimulus then)
 
     @property
     def gaze(self) -> HeadAngles:
@@ -124,24 +133,23 @@ class ScanFixation:
         """How far (rad) a world direction is from this fixation: from its target, or
         from the way between where a led moving winner was seen and the target."""
         if self.seen is None:
-            return _apart(direction, self.target)
+            return apart(direction, self.target)
         return _off_segment(direction, self.seen, self.target)
 
 
 class ScanState:
     """What scanning keeps between ticks (``scan_state``): memory, the newest map, the
-    last frames and moving places (for motion), the fixation under way, when someone
-    was last seen. Made fresh by :class:`BeginScanning` each time the mode starts."""
+    last frames, moving places and the moving thing's track (``watch``, for motion), the
+    fixation under way, when someone was last seen. Made fresh by :class:`BeginScanning`
+    each time the mode starts."""
 
     def __init__(self, config: AttentionConfig) -> None:
         self.memory = AttentionMemory.for_scanning(config)
         self.latest: ScanMap | None = None
-        self.history = FrameHistory()  # the last frames' small grey maps, for motion
+        self.watch = MotionWatch()  # the last frames, moving places, the track
         self.frames = 0
         self.last_winner: tuple[float, float] | None = None  # image pixels, diagnostics
         self.seen_at: float | None = None  # clock time of the last mutual gaze
-        self.recent: tuple[MotionBlob, ...] = ()  # moving places of the last moments
-        self.track = Track()  # where the strongest motion was seen: to lead it
         self.fixation: ScanFixation | None = None
         self.interrupted = False  # motion just interrupted a fixation: the next is chosen
         self.motion_fixations = 0  # fixations whose winner was motion
@@ -177,11 +185,6 @@ class BeginScanning(AttentionBehaviour):
         return self.says(Status.SUCCESS, "scanning: no map, nothing remembered")
 
 
-def _apart(a: HeadAngles, b: HeadAngles) -> float:
-    """Angular distance (rad) between two directions, yaw and pitch."""
-    return math.hypot(wrap_angle(a.yaw - b.yaw), a.pitch - b.pitch)
-
-
 def _off_segment(p: HeadAngles, a: HeadAngles, b: HeadAngles) -> float:
     """Angular distance (rad) of ``p`` from the segment ``a``-``b`` (yaw, pitch plane)."""
     bx, by = wrap_angle(b.yaw - a.yaw), b.pitch - a.pitch
@@ -199,12 +202,14 @@ def _scan_state(behaviour: AttentionBehaviour) -> ScanState | None:
 class UpdateSaliency(AttentionBehaviour):
     """Turns each new camera frame into a saliency map with faces raised, and finds what
     moved since the frame about 0.1 s before it
-    (:class:`~attention_bt.model.movement.FrameHistory`, ``motionThreshold``; pairs
+    (:class:`~attention_bt.model.motion_watch.MotionWatch`, ``motionThreshold``; pairs
     further apart than :data:`~attention_bt.model.movement.MAX_PAIR_GAP_S` give none).
+    With ``saliencyStimulus`` off the map holds the faces alone (no spectral residual);
+    with ``motionStimulus`` off nothing is compared and no frame is kept for it.
 
     Writes the map to ``scan_state`` and the strongest fresh motion to ``motion``
-    (None when the newest frame shows none, or no frame is fresh). SUCCESS, or FAILURE
-    for one tick when fresh motion in the scanning range is more than
+    (None when the newest frame shows none, no frame is fresh, or motion is off).
+    SUCCESS, or FAILURE for one tick when fresh motion in the scanning range is more than
     :data:`MOTION_REFIXATE` from the fixation under way (unless that fixation was chosen
     after such an interrupt and the winner was not motion): the fixation is invalidated
     and the next tick selects again. Scanning goes on with the last map, or waits for
@@ -229,6 +234,10 @@ class UpdateSaliency(AttentionBehaviour):
         state = _scan_state(self)
         if state is None:
             return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
+        c = self.config
+        if not c.motion_stimulus:
+            state.watch.forget()  # no frame kept: switched on again, it starts afresh
+            self.set("motion", None)
         image: CameraFrame | None = self.get("image")
         if image is None:
             self.set("motion", None)
@@ -247,24 +256,18 @@ class UpdateSaliency(AttentionBehaviour):
         except ValueError as err:
             self.set("motion", None)
             return self.says(Status.SUCCESS, f"frame {image.seq} refused: {err}")
-        small = self.saliency.of_small_grey(grey)
+        current = grey_frame(image, self.camera, grey)
+        camera = current.camera
+        salient = c.saliency_stimulus
+        small = self.saliency.of_small_grey(grey) if salient else np.zeros_like(grey)
         h, w = image.pixels.shape[:2]
-        camera = dataclasses.replace(self.camera, width=w, height=h)
         faces: FaceFrame | None = self.get("faces")
         n_faces = 0
         if faces is not None and faces.faces:
             xy = np.array([(f.x, f.y) for f in faces.faces], dtype=np.float64)
-            small = raise_faces(small, xy, (h, w), self.config.face_saliency_boost)
+            small = raise_faces(small, xy, (h, w), c.face_saliency_boost)
             n_faces = len(faces.faces)
-        current = GreyFrame.from_small(
-            grey, grey_scale(image.pixels), camera, head, image.heading, image.stamp
-        )
-        previous = state.history.partner(current)
-        state.history.add(current)
-        motion = None
-        if previous is not None:
-            motion = motion_between(previous, current, self.config.motion_threshold)
-        moving = self._moving(state, motion, current)
+        seen = state.watch.see(current, c) if c.motion_stimulus else None
         state.frames += 1
         state.latest = ScanMap(
             small,
@@ -274,19 +277,19 @@ class UpdateSaliency(AttentionBehaviour):
             state.frames,
             image.seq,
             image.stamp,
-            motion,
-            moving,
+            None if seen is None else seen.motion,
+            () if seen is None else seen.moving,
+            salient,
         )
-        mapped = f"frame {image.seq} mapped, {n_faces} faces raised"
-        blob = None if motion is None else motion.strongest
-        if blob is None:
-            self.set("motion", None)
-            return self.says(Status.SUCCESS, mapped)
-        c = self.config
-        found = motion_blob(blob, current, c.x_offset_to_head_yaw, c.y_offset_to_head_pitch)
+        without = "" if salient else " without saliency (switched off)"
+        mapped = f"frame {image.seq} mapped{without}, {n_faces} faces raised"
+        if seen is None:
+            return self.says(Status.SUCCESS, f"{mapped}; motion switched off")
+        found = seen.strongest
         self.set("motion", found)
-        self._follow(state, found)
-        where = f"motion at pixel ({blob.x:.0f}, {blob.y:.0f}), strength {blob.strength:.2f}"
+        if found is None:
+            return self.says(Status.SUCCESS, mapped)
+        where = f"motion at pixel ({found.x:.0f}, {found.y:.0f}), strength {found.strength:.2f}"
         away = self._interrupts(state, found, camera, small.shape)
         if away is None:
             return self.says(Status.SUCCESS, f"{mapped}, {where}")
@@ -296,44 +299,6 @@ class UpdateSaliency(AttentionBehaviour):
             f"frame {image.seq}: {where}, {math.degrees(away):.0f} deg from the fixation: "
             "a new fixation",
         )
-
-    def _follow(self, state: ScanState, found: MotionBlob) -> None:
-        """Adds the strongest motion to the track of the moving thing, or starts a new
-        track when it is too far from the last sighting or that one is too old."""
-        world = to_world(found.direction, found.heading)
-        track = state.track
-        if track.sightings:
-            stamp, yaw, pitch = track.sightings[-1]
-            lost = found.stamp - stamp > MOTION_HOLD_S
-            if lost or _apart(world, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
-                state.track = track = Track()
-        track.add(found.stamp, world)
-
-    def _moving(
-        self, state: ScanState, motion: Motion | None, current: GreyFrame
-    ) -> tuple[Blob, ...]:
-        """The moving places of the newest frame: its pair's blobs; when it has none,
-        those of the last pair that had some, no older than :data:`MOTION_HOLD_S`,
-        brought into this image (motion seen a moment ago still draws the eye: a frame
-        whose pair had nothing to compare, a saccade, or a difference just under the
-        threshold does not drop it; older places do not compete with newer ones, which
-        would pull the gaze behind a moving thing)."""
-        if motion is not None and motion.blobs:
-            c = self.config
-            offsets = (c.x_offset_to_head_yaw, c.y_offset_to_head_pitch)
-            state.recent = tuple(motion_blob(b, current, *offsets) for b in motion.blobs)
-            return motion.blobs
-        state.recent = tuple(m for m in state.recent if current.stamp - m.stamp <= MOTION_HOLD_S)
-        return self._held(state, current)
-
-    def _held(self, state: ScanState, current: GreyFrame) -> tuple[Blob, ...]:
-        c = self.config
-        offsets = (c.x_offset_to_head_yaw, c.y_offset_to_head_pitch)
-        earlier = (
-            reproject(m, current.camera, current.head, current.heading, *offsets)
-            for m in state.recent
-        )
-        return tuple(b for b in earlier if b is not None)
 
     def _interrupts(
         self,
@@ -363,12 +328,15 @@ class UpdateSaliency(AttentionBehaviour):
 
 class SelectScanTarget(AttentionBehaviour):
     """Picks the most salient place within the scanning range that memory allows, moving
-    places raised by ``motionSaliencyBoost`` after the memory.
+    places raised by ``motionSaliencyBoost`` after the memory (while ``motionStimulus``).
 
     Writes the goal and remembers the winner (and the fixation, in ``scan_state``); the
-    feedback starts "motion at pixel ..." when the winner is a moving place. FAILURE
-    before the first camera frame (the original aborted there) or when everything in
-    range is inhibited.
+    feedback starts "motion at pixel ..." when the winner is a moving place. Nothing
+    selectable in view: the least remembered of the range's edges and centre. FAILURE
+    before the first camera frame (the original aborted there), when everything in
+    range is inhibited, for a map made before ``saliencyStimulus`` was switched (until
+    the next frame), and while saliency, faces and motion are all switched off (the goal
+    is None: nothing could be found, the head stays where it is).
     """
 
     READS = ("pose", "scan_state")
@@ -426,6 +394,15 @@ class SelectScanTarget(AttentionBehaviour):
         if self._state is None:
             return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
         self._state.memory.retune(AttentionMemory.for_scanning(self.config))  # tuned live
+        c = self.config
+        if not (c.saliency_stimulus or c.face_stimulus or c.motion_stimulus):
+            self.state.interrupted = False
+            self.set("goal", None)
+            return self.says(
+                Status.FAILURE,
+                "saliency, faces and motion all switched off: nothing to look for, "
+                "the head stays where it is",
+            )
         scan = self.state.latest
         if scan is None:
             return self.says(Status.FAILURE, "waiting for the first camera frame")
@@ -433,6 +410,13 @@ class SelectScanTarget(AttentionBehaviour):
         if age > self.config.staleness_s:
             return self.says(
                 Status.FAILURE, f"the newest saliency map is {age:.1f} s old: waiting for a frame"
+            )
+        if scan.salient != c.saliency_stimulus:
+            switched = "off" if scan.salient else "on"
+            return self.says(
+                Status.FAILURE,
+                f"saliency switched {switched} since frame {scan.seq} was mapped: "
+                "waiting for the next frame",
             )
         habituated = self.state.memory.apply_to_map(
             scan.saliency,
@@ -442,8 +426,11 @@ class SelectScanTarget(AttentionBehaviour):
             yaw_offset=self.config.x_offset_to_head_yaw,
             pitch_offset=self.config.y_offset_to_head_pitch,
         )
+        if not c.saliency_stimulus:  # faces alone: their bumps' edges are no place
+            core = np.float32(FACE_CORE * c.face_saliency_boost)
+            habituated = np.where(habituated >= core, habituated, np.float32(0.0))
         moving: npt.NDArray[np.bool_] | None = None
-        blobs = scan.moving
+        blobs = scan.moving if c.motion_stimulus else ()
         if blobs and self.config.motion_saliency_boost > 0.0:
             full = (scan.camera.height, scan.camera.width)
             habituated, moving = raise_motion(
@@ -495,8 +482,13 @@ class SelectScanTarget(AttentionBehaviour):
                 f"motion at pixel ({px.x:.0f}, {px.y:.0f}), salience {winner.value:.2f}"
                 f"{lead}; {remembered_n}"
             )
-        else:
+        elif c.saliency_stimulus:
             why = f"salience {winner.value:.2f} at pixel ({px.x:.0f}, {px.y:.0f}); {remembered_n}"
+        else:
+            why = (
+                f"faces and motion only (saliency switched off): salience {winner.value:.2f} "
+                f"at pixel ({px.x:.0f}, {px.y:.0f}); {remembered_n}"
+            )
         self.set("goal", GazeGoal(target, why))
         return self.says(Status.SUCCESS, why)
 
@@ -505,24 +497,24 @@ class SelectScanTarget(AttentionBehaviour):
         head gets there, from its track (:mod:`attention_bt.model.pursuit`); None when
         the winner is not the tracked thing, it did not move in the newest frame, or it
         has no velocity yet."""
-        track = self.state.track
+        track = self.state.watch.track
         if not track.sightings:
             return None
         stamp, yaw, pitch = track.sightings[-1]
         if stamp < scan.stamp:
             return None  # not seen moving in the newest frame: it may have stopped
         there = to_world(then, scan.heading)
-        if _apart(there, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
+        if apart(there, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
             return None
         if track.velocity() is None:
             return None
-        amplitude = _apart(then, scan.head)
+        amplitude = apart(then, scan.head)
         c = self.config
         lead = move_duration(amplitude, c.peak_head_velocity, PEPPER_HEAD.yaw_velocity) + LEAD_S
         ahead = track.predict(self.now(), lead)
         if ahead is None or ahead == HeadAngles(yaw, pitch):
             return None  # standing still
-        step = _apart(ahead, there)
+        step = apart(ahead, there)
         if step > MOTION_LEAD_MAX:  # a noisy velocity, or a thing about to stop
             f = MOTION_LEAD_MAX / step
             ahead = HeadAngles(
@@ -560,7 +552,15 @@ class SelectScanTarget(AttentionBehaviour):
         self.state.fixation = ScanFixation(
             to_world(target, heading), False, after_interrupt, self.now()
         )
-        why = f"nothing salient in view: turning to yaw {math.degrees(target.yaw):+.0f} deg"
+        turning = f"turning to yaw {math.degrees(target.yaw):+.0f} deg"
+        why = f"nothing salient in view: {turning}"
+        if not c.saliency_stimulus:
+            left = " or ".join(
+                kind
+                for kind, on in (("face", c.face_stimulus), ("motion", c.motion_stimulus))
+                if on
+            )
+            why = f"saliency switched off and no {left} in view: looking round the range, {turning}"
         self.set("goal", GazeGoal(target, why))
         return self.says(Status.SUCCESS, why)
 

@@ -1,7 +1,10 @@
 """Social attention (D5.3 sections 3.6 and 4.5): choose whom to look at.
 
 Four cases, one behaviour each (the social subtree is a selector over them): faces
-and voice, faces only, voice only, nothing. Two strategies (``socialAttentionMode``):
+and voice, faces only, voice only, nothing. When nobody is there to attend (no face,
+no voice, nobody engaged), what moves in the camera image draws the gaze before the
+head stays still (:class:`ChooseMotionTarget`, while ``motionStimulus``): a person
+alone looks at what moves. Two strategies (``socialAttentionMode``):
 
 - ``saliency``: faces weighted by distance (closer is more salient; unknown depth is
   assumed ``unknownFaceDepth``), a voice inside the camera's horizontal view at the
@@ -37,7 +40,15 @@ from attention_bt.model.geometry import (
 )
 from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.memory import AttentionMemory
-from attention_bt.model.percepts import FaceFrame, VoiceReading, engaged_face, face_distance
+from attention_bt.model.motion_watch import MotionWatch, grey_frame
+from attention_bt.model.movement import MotionBlob
+from attention_bt.model.percepts import (
+    CameraFrame,
+    FaceFrame,
+    VoiceReading,
+    engaged_face,
+    face_distance,
+)
 from attention_bt.model.pursuit import STILL_SPEED, Track
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
 from attention_bt.model.voices import VoiceTrack
@@ -67,6 +78,13 @@ FACE_FRAMES_TO_CHOOSE = 2
 it is the person already fixated). A detector's false positive, seen once, then no
 more, cannot turn the robot away (one did for a whole run at a 2 % false-positive
 rate); a real face waits one message, 0.1 s at 10 Hz."""
+
+
+MOTION_GAZE_S = 1.0
+"""Seconds social mode keeps looking where something moved after it was last seen
+moving (nobody else to attend): frames give no motion while the head turns fast (a
+saccade), so the look outlasts the turn; a thing that keeps moving renews it with each
+frame, one that stops is looked at for this long, then the head stays where it is."""
 
 
 @dataclass(frozen=True)
@@ -113,8 +131,19 @@ class Fixation:
     calling: bool = False  # a voice from outside the view (policy orient) turned to
 
 
+@dataclass(frozen=True)
+class MotionGaze:
+    """A look at what moved (nobody to attend): where in the room (odometry frame),
+    until when, and why."""
+
+    world: HeadAngles
+    until: float
+    why: str
+
+
 class SocialState:
-    """What social mode keeps between ticks (``social_state``): fixation, memory, rng.
+    """What social mode keeps between ticks (``social_state``): fixation, memory, rng;
+    and, for when nobody is there, the frames watched for motion and the look at it.
 
     Made fresh by :class:`BeginSocial` each time the mode starts.
     """
@@ -134,6 +163,10 @@ class SocialState:
         self.frames: deque[tuple[float, list[HeadAngles]]] = deque(
             maxlen=FACE_FRAMES_TO_CHOOSE
         )  # the last face messages (capture stamp, faces in the room's frame)
+        self.watch = MotionWatch()  # nobody to attend: the frames compared for motion
+        self.watched: int | None = None  # the sequence number of the last frame compared
+        self.motion_gaze: MotionGaze | None = None  # looking where something moved
+        self.motion_tick: int | None = None  # the tick ChooseMotionTarget last ran
 
     def summary(self, now: float) -> str:
         """One line for the live tree: the fixation and what memory holds."""
@@ -142,6 +175,9 @@ class SocialState:
         fix = self.fixation
         if self.engaged is not None:
             remembered += f"; engaged with {self.engaged.label or 'a person'}"
+        gaze = self.motion_gaze
+        if fix is None and gaze is not None and now < gaze.until:
+            return f"nobody to attend: looking where something moved; {remembered}"
         if fix is None or now >= fix.until:
             return f"no fixation; {remembered}"
         who = fix.target.label or f"{fix.target.kind} {fix.target.index}"
@@ -401,13 +437,27 @@ class ChooseSocialTarget(AttentionBehaviour):
         return self._commit(stay, f"semi-engaged with {who}{unseen}", now, keep=True)
 
     def _engaged_face(self, eng: Engaged, faces: list[Target]) -> Target | None:
-        """The engaged person among the faces: by label, else near where they were."""
+        """The engaged person among the faces: by label, else the face nearest where
+        they were last seen (within twice the habituation radius). A face tracker gives
+        a person a new label when it loses them for a moment (a blink, a turn of the
+        head): the face found there takes the engagement over, under its label."""
         heading = self._heading()
         if eng.label:
-            return next((f for f in faces if f.label == eng.label), None)
+            same = next((f for f in faces if f.label == eng.label), None)
+            if same is not None:
+                return same
         near = self.config.habituation_radius * 2.0
-        close = [f for f in faces if _same_place(to_world(f.angles, heading), eng.world, near)]
-        return close[0] if close else None
+
+        def off(face: Target) -> float:
+            world = to_world(face.angles, heading)
+            return math.hypot(wrap_angle(world.yaw - eng.world.yaw), world.pitch - eng.world.pitch)
+
+        close = [f for f in faces if off(f) <= near]
+        if not close:
+            return None
+        face = min(close, key=off)
+        eng.label = face.label or eng.label
+        return face
 
     def _new_voice(
         self, faces: list[Target], voice: Target | None, eng: Engaged, now: float
@@ -636,8 +686,116 @@ class ChooseSocialTarget(AttentionBehaviour):
         return _same_place(world, old.world, self.config.habituation_radius * 2.0)
 
 
+class ChooseMotionTarget(AttentionBehaviour):
+    """Nobody to attend (no face, no voice: the cases before it failed): look at what
+    moves in the camera image, as a person alone turns to what moves.
+
+    Each new camera frame is compared with the one about 0.1 s before it
+    (:class:`~attention_bt.model.motion_watch.MotionWatch`, as scanning does:
+    compensated for the head's and the base's own turn, ``motionThreshold``); the
+    strongest moving thing is the goal (its direction at capture, brought into the base
+    frame of now), renewed with each frame that shows it moving, and kept for
+    :data:`MOTION_GAZE_S` after the last. SUCCESS while it is; FAILURE otherwise, and the
+    next case holds the head still: nothing moves, no fresh frame, ``motionStimulus``
+    off (no frame is kept then), or a person social mode is engaged with (semi or full
+    engagement) is out of sight but not yet lost (``engagementLostTime``: others,
+    motion too, are ignored until then).
+
+    It runs only in the ticks in which no face or voice case did: after a tick in which
+    one did, the look at motion is over (a face or a voice wins over motion).
+    """
+
+    READS = ("image", "pose", "tick", "social_state")
+    WRITES = ("goal", "social_state")
+
+    def __init__(
+        self,
+        config: AttentionConfig,
+        name: str = "Choose: motion",
+        namespace: str = DEFAULT_NAMESPACE,
+    ) -> None:
+        super().__init__(name, namespace)
+        self.config = config
+        self.camera = config.camera_spec()
+
+    def update(self) -> Status:
+        state = _social_state(self)
+        if state is None:
+            return self.says(Status.FAILURE, "social mode has not begun: no social_state")
+        now = self.now()
+        tick = int(self.get("tick", 0))
+        if state.motion_tick is None or state.motion_tick != tick - 1:
+            state.motion_gaze = None  # a face or a voice was attended meanwhile
+        state.motion_tick = tick
+        if not self.config.motion_stimulus:
+            state.watch.forget()
+            state.motion_gaze = None
+            return self.says(Status.FAILURE, "motion switched off (motionStimulus)")
+        engaged = self._engaged(state, now)
+        if engaged is not None:
+            state.motion_gaze = None
+            return self.says(Status.FAILURE, engaged)
+        heading = self._heading()
+        found, why_not = self._watch(state)
+        if found is not None:
+            state.fixation = None  # nobody is fixated: the head follows what moves
+            why = (
+                f"nobody to attend: something moves at pixel ({found.x:.0f}, {found.y:.0f}), "
+                f"strength {found.strength:.2f}"
+            )
+            state.motion_gaze = MotionGaze(
+                to_world(found.direction, found.heading), now + MOTION_GAZE_S, why
+            )
+            self.set("goal", GazeGoal(rebase(found.direction, found.heading, heading), why))
+            return self.says(Status.SUCCESS, why)
+        gaze = state.motion_gaze
+        if gaze is not None and now < gaze.until:
+            why = f"{gaze.why} ({gaze.until - now:.1f} s more; {why_not})"
+            self.set("goal", GazeGoal(from_world(gaze.world, heading), gaze.why))
+            return self.says(Status.SUCCESS, why)
+        state.motion_gaze = None
+        return self.says(Status.FAILURE, why_not)
+
+    def _watch(self, state: SocialState) -> tuple[MotionBlob | None, str]:
+        """The strongest fresh motion in the newest frame (None: none), and why none."""
+        image: CameraFrame | None = self.get("image")
+        if image is None:
+            return None, "no fresh camera frame"
+        if image.seq == state.watched:
+            return None, f"frame {image.seq} already compared"
+        state.watched = image.seq
+        try:
+            current = grey_frame(image, self.camera)
+        except ValueError as err:
+            return None, f"frame {image.seq}: {err}: skipped"
+        seen = state.watch.see(current, self.config)
+        if seen.motion is None:
+            return None, f"frame {image.seq}: no frame to compare it with (or a fast head turn)"
+        if seen.strongest is None:
+            return None, f"frame {image.seq}: nothing moves in view"
+        return seen.strongest, ""
+
+    def _engaged(self, state: SocialState, now: float) -> str | None:
+        """Why motion is ignored for a person engaged with and not yet lost; None when
+        nobody is engaged (and forgets one lost)."""
+        c, eng = self.config, state.engaged
+        if c.engagement_mode == "unengaged" or eng is None:
+            return None
+        unseen = now - eng.last_seen
+        if unseen > c.engagement_lost_s:
+            state.engaged = state.glance = None  # lost: nobody is engaged now
+            return None
+        who = eng.label or "a person"
+        return f"engaged with {who} (unseen for {unseen:.1f} s): motion ignored"
+
+    def _heading(self) -> float | None:
+        pose: Pose2D | None = self.get("pose")
+        return pose.theta if pose is not None else None
+
+
 class NothingToAttend(AttentionBehaviour):
-    """Case 4: no face, no voice. The head stays where it is (the goal is None)."""
+    """Case 4: no face, no voice, and nothing moving that draws the gaze (or motion
+    switched off). The head stays where it is (the goal is None)."""
 
     READS = ("social_state",)
     WRITES = ("goal", "social_state")

@@ -10,6 +10,8 @@ used.
   off-axis angle and the joint-rate view of the camera's aim;
 - :mod:`~attention_bt.metrics.social`: voice onsets, orienting, time on faces, shares,
   dwells;
+- :mod:`~attention_bt.metrics.engagement`: social mode's engagement modes: the share of
+  time on the engaged person, glances at new voices and the return;
 - :mod:`~attention_bt.metrics.search`: seeking's outcome and location's aim error;
 - :mod:`~attention_bt.metrics.scanning`: fixations, distinct directions, revisits, the
   first fixation on a face;
@@ -21,6 +23,7 @@ Units: seconds, degrees (ground-truth fields end in ``_deg``; joint angles in a 
 are radians, as on ``/joint_states``). Yaw positive LEFT, pitch positive DOWN.
 """
 
+from attention_bt.metrics.engagement import engaged_person, engaged_share, glances
 from attention_bt.metrics.scanning import fixations
 from attention_bt.metrics.summary import Summary, format_table, summarise
 from attention_bt.metrics.trace import Trace, dense_view, truth_offset
@@ -29,8 +32,11 @@ __all__ = [
     "Summary",
     "Trace",
     "dense_view",
+    "engaged_person",
+    "engaged_share",
     "fixations",
     "format_table",
+    "glances",
     "summarise",
     "truth_offset",
 ]

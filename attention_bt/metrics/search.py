@@ -53,14 +53,19 @@ class LocationAim:
     settle_s: float | None  # request -> error first <= 1 deg
 
 
-def location_aims(trace: Trace, *, settle_window_s: float = 1.0) -> list[LocationAim]:
-    """For each location request: the camera ray's angle from the point
-    (:func:`attention_bt.model.kinematics.aim_error`, ground-truth head and base), median
-    over the last ``settle_window_s`` before the next request (or the end)."""
-    reqs = [(t, p) for t, m, p in trace.requests if m == "location"]
+def location_aims(
+    trace: Trace, *, settle_window_s: float = 1.0, mode: str = "location"
+) -> list[LocationAim]:
+    """For each request of ``mode`` (``location``; ``look_at``: a point published on
+    ``/overtAttention/look_at``, recorded in the world frame): the camera ray's angle
+    from the point (:func:`attention_bt.model.kinematics.aim_error`, ground-truth head
+    and base), median over the last ``settle_window_s`` before the next request of any
+    mode (or the end)."""
+    times = sorted(t for t, _, _ in trace.requests)
+    reqs = [(t, p) for t, m, p in trace.requests if m == mode]
     out: list[LocationAim] = []
-    for i, (t0, point) in enumerate(reqs):
-        t1 = reqs[i + 1][0] if i + 1 < len(reqs) else trace.end
+    for t0, point in reqs:
+        t1 = next((t for t in times if t > t0), trace.end)
         errors: list[tuple[float, float]] = []
         for r in trace.truth_in(t0, t1):
             head = HeadAngles(

@@ -10,7 +10,7 @@ samples aimed at a face.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,6 +25,7 @@ from attention_bt.metrics.trace import (
     Trace,
     aimed_at,
     dense_view,
+    truth_period,
 )
 
 ORIENT_WITHIN_DEG = 10.0  # the optical axis this close to a speaker: oriented
@@ -171,12 +172,6 @@ class Shares:
         return self.per_person_s.get(pid, 0.0) / self.social_s if self.social_s else float("nan")
 
 
-def _sample_period(records: Sequence[Mapping[str, Any]]) -> float:
-    if len(records) < 2:
-        return 0.1
-    return float(np.median(np.diff([r["wall"] for r in records])))
-
-
 def social_shares(
     trace: Trace,
     *,
@@ -192,7 +187,7 @@ def social_shares(
     direction changed by more than 0.3 deg, 3 deg/s, since the previous sample) and
     still."""
     records = trace.truth_in(trace.start + warmup_s, trace.end)
-    dt = _sample_period(records)
+    dt = truth_period(records)
     social = on = moving = still = 0.0
     per: dict[str, float] = {}
     prev: Mapping[str, Any] | None = None
@@ -242,7 +237,7 @@ def dwells(
     elsewhere). A run cut by the start or the end of the recording is left out (its
     true length is unknown). Duration = samples x truth period."""
     records = trace.truth_in(trace.start + warmup_s, trace.end)
-    dt = _sample_period(records)
+    dt = truth_period(records)
     out: list[Dwell] = []
     current: str | None = None
     first = 0

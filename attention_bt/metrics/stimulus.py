@@ -23,7 +23,9 @@ second.
     ``view_deg`` narrows the image to its middle, away from the edges where nothing is
     ever chosen) and starts with the camera already within 8 deg of it. A start the
     camera does not reach within :data:`HORIZON_S` is a miss (in ``missed``, not in the
-    median). None when no start was reached.
+    median); one not reached yet when the records end sooner than that after it is not
+    judged (in ``unfinished``: a run that stops cannot say what came next). None when
+    no start was reached.
 
 ``self_motion_fixations``
     Fixations chosen on motion (a new goal in the trace's ``tree`` snapshots whose
@@ -92,9 +94,10 @@ class MotionStimulus:
     ``latencies``: seconds from each reached start to the camera within 8 deg of it.
     ``starts``: the starts counted (in view, not already looked at, while scanning);
     ``missed``: of those, not reached within :data:`HORIZON_S`; ``out_of_view`` and
-    ``already_on``: starts left out. ``motion_fixations``: goals chosen on motion
-    (None: no tree snapshots), of which ``self_motion_fixations`` were on no moving
-    object.
+    ``already_on``: starts left out; ``unfinished``: starts too near the records' end to
+    judge (not reached, with less than the horizon after them). ``motion_fixations``:
+    goals chosen on motion (None: no tree snapshots), of which ``self_motion_fixations``
+    were on no moving object.
     """
 
     motion_fixation_s: float | None
@@ -105,6 +108,7 @@ class MotionStimulus:
     already_on: int
     motion_fixations: int | None
     self_motion_fixations: int | None
+    unfinished: int = 0
 
 
 def _objects(record: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
@@ -254,7 +258,8 @@ def motion_stimulus(
     anywhere in the image, the record's ``visible``).
     """
     latencies: list[float] = []
-    starts = missed = out_of_view = already_on = 0
+    starts = missed = out_of_view = already_on = unfinished = 0
+    end = float(trace.truth[-1]["wall"]) if trace.truth else 0.0
     for start in motion_starts(trace.truth):
         if not _scanning_at(trace, start.wall):
             continue
@@ -269,8 +274,11 @@ def motion_stimulus(
         if start.off_axis_deg <= within_deg:
             already_on += 1
             continue
-        starts += 1
         seconds = _reached(trace, start, within_deg, horizon_s)
+        if seconds is None and end < start.wall + horizon_s:
+            unfinished += 1
+            continue
+        starts += 1
         if seconds is None:
             missed += 1
         else:
@@ -288,6 +296,7 @@ def motion_stimulus(
         missed=missed,
         out_of_view=out_of_view,
         already_on=already_on,
+        unfinished=unfinished,
         motion_fixations=motion_fixations,
         self_motion_fixations=self_motion,
     )

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from attention_bt.metrics.engagement import engaged_share, glances
 from attention_bt.metrics.motion import (
     counter_delta,
     head_motion,
@@ -35,7 +36,13 @@ from attention_bt.metrics.social import (
     settled_aims,
     social_shares,
 )
-from attention_bt.metrics.trace import WARMUP_S, Trace, dense_view
+from attention_bt.metrics.stimulus import motion_stimulus
+from attention_bt.metrics.trace import WARMUP_S, Dense, Trace, dense_view
+
+MOTION_VIEW_DEG = (28.0, 16.0)
+"""A start of motion counts when the object is this near the image's centre (yaw,
+pitch half-widths, deg): the 69.5 x 42.5 deg view less its edges, where scanning never
+looks (as ``tests/ros/test_motion_stimulus.py``)."""
 
 
 @dataclass(frozen=True)
@@ -70,15 +77,32 @@ def _limit(limit: float, unit: str) -> str:
 
 
 def _at_most(
-    key: str, label: str, value: float | None, limit: float, unit: str, detail: str
+    key: str,
+    label: str,
+    value: float | None,
+    limit: float,
+    unit: str,
+    detail: str,
+    *,
+    strict: bool = False,
 ) -> Row:
-    """The row of a metric whose target is ``value <= limit`` (infinite: "never")."""
+    """The row of a metric whose target is ``value <= limit`` (infinite: "never");
+    ``strict``: ``value < limit``."""
     ok, miss = True, ""
     if value is None or not math.isfinite(value):
         ok, miss = False, "not measured / never happened"
-    elif value > limit:
+    elif value > limit or (strict and value == limit):
         ok, miss = False, f"{_fmt(value - limit, unit)} over"
-    return Row(key, label, value, unit, f"<= {_limit(limit, unit)}", ok, miss, detail)
+    target = f"{'<' if strict else '<='} {_limit(limit, unit)}"
+    return Row(key, label, value, unit, target, ok, miss, detail)
+
+
+def _none_of(key: str, label: str, count: int | None, what: str, detail: str = "") -> Row:
+    """The row of a count whose target is none (None: not measured)."""
+    if count is None:
+        return Row(key, label, None, "", "0", False, "not measured", detail)
+    miss = "" if count == 0 else f"{count} {what}"
+    return Row(key, label, float(count), "", "0", count == 0, miss, detail)
 
 
 def _at_least(
@@ -117,6 +141,72 @@ def _p(values: Sequence[float], q: float) -> float | None:
     return float(ranked[k])
 
 
+def _orient_row(
+    key: str,
+    label: str,
+    runs: Sequence[Trace],
+    dense_cache: Mapping[int, Dense],
+    half_hfov_deg: float,
+    limit: float,
+    *,
+    strict: bool = False,
+) -> tuple[Row, list[OrientEvent]]:
+    """Time to orient to a new voice over ``runs`` (median, never oriented infinite)
+    and the onsets it was made of."""
+    events: list[OrientEvent] = []
+    for tr in runs:
+        events.extend(orient_events(tr, dense_cache[id(tr)], half_hfov_deg=half_hfov_deg))
+    lat = [e.latency if e.latency is not None else math.inf for e in events]
+    orient = _median(lat) if lat else None
+    inview = [x for x, e in zip(lat, events, strict=True) if e.in_view]
+    outview = [x for x, e in zip(lat, events, strict=True) if not e.in_view]
+    blocked = [x for x, e in zip(lat, events, strict=True) if not e.in_view and e.face_in_view]
+    missed = sum(1 for x in lat if not math.isfinite(x))
+    react = [e.reaction for e in events if e.in_view and e.reaction is not None]
+    travel = [
+        e.latency - e.reaction
+        for e in events
+        if e.in_view and e.reaction is not None and e.latency is not None
+    ]
+    detail = (
+        f"{len(events)} onsets; p90 {_fmt(_p(lat, 90), 's')}; {missed} never oriented; "
+        f"in view median {_fmt(_median(inview), 's')} (n={len(inview)}: reaction "
+        f"{_fmt(_median(react), 's')} + travel {_fmt(_median(travel), 's')}), "
+        f"out of view {_fmt(_median(outview), 's')} (n={len(outview)}, "
+        f"{len(blocked)} with another face in view)"
+    )
+    return _at_most(key, label, orient, limit, "s", detail, strict=strict), events
+
+
+def _on_face_row(key: str, label: str, runs: Sequence[Trace], limit: float) -> Row:
+    """The share of social time aimed at a face over ``runs``, pooled."""
+    total = on = off_moving = off_still = present = present_on = 0.0
+    per_run: list[str] = []
+    for tr in runs:
+        s = social_shares(tr)
+        total += s.social_s
+        on += s.on_face_s
+        off_moving += s.off_moving_s
+        off_still += s.off_still_s
+        per_run.append(f"{tr.name} {100 * s.on_face:.0f} %")
+        anyone = social_shares(tr, stimulus_only=False)
+        present += anyone.social_s
+        present_on += anyone.on_face_s
+    share = on / total if total > 0 else None
+    present_share = present_on / present if present > 0 else None
+    return _at_least(
+        key,
+        label,
+        share,
+        limit,
+        "%",
+        f"{total:.0f} s with someone to attend (with anyone present, perceivable "
+        f"or not: {present:.0f} s, {_fmt(present_share, '%')} on a face); "
+        f"off a face {off_moving:.1f} s turning, "
+        f"{off_still:.1f} s at rest; " + ", ".join(per_run),
+    )
+
+
 @dataclass
 class Summary:
     rows: list[Row]
@@ -142,63 +232,21 @@ def summarise(
     def by_role(role: str) -> list[Trace]:
         return [tr for tr in traces if role in tr.roles]
 
-    # -- orienting to a voice
-    events: list[OrientEvent] = []
-    for tr in by_role("orient"):
-        events.extend(orient_events(tr, dense_cache[id(tr)], half_hfov_deg=half_hfov_deg))
-    lat = [e.latency if e.latency is not None else math.inf for e in events]
-    orient = _median(lat) if lat else None
-    inview = [x for x, e in zip(lat, events, strict=True) if e.in_view]
-    outview = [x for x, e in zip(lat, events, strict=True) if not e.in_view]
-    blocked = [x for x, e in zip(lat, events, strict=True) if not e.in_view and e.face_in_view]
-    missed = sum(1 for x in lat if not math.isfinite(x))
-    react = [e.reaction for e in events if e.in_view and e.reaction is not None]
-    travel = [
-        e.latency - e.reaction
-        for e in events
-        if e.in_view and e.reaction is not None and e.latency is not None
-    ]
-    detail = (
-        f"{len(events)} onsets; p90 {_fmt(_p(lat, 90), 's')}; {missed} never oriented; "
-        f"in view median {_fmt(_median(inview), 's')} (n={len(inview)}: reaction "
-        f"{_fmt(_median(react), 's')} + travel {_fmt(_median(travel), 's')}), "
-        f"out of view {_fmt(_median(outview), 's')} (n={len(outview)}, "
-        f"{len(blocked)} with another face in view)"
-    )
-    rows.append(
-        _at_most(
-            "orient_voice_s", "time to orient to a new voice (median)", orient, 0.8, "s", detail
-        )
-    )
-    details["orient_events"] = [e.__dict__ for e in events]
-
-    # -- time on faces, shares, dwells
     social = by_role("social")
-    total = on = off_moving = off_still = present = present_on = 0.0
-    per_run: list[str] = []
-    for tr in social:
-        s = social_shares(tr)
-        total += s.social_s
-        on += s.on_face_s
-        off_moving += s.off_moving_s
-        off_still += s.off_still_s
-        per_run.append(f"{tr.name} {100 * s.on_face:.0f} %")
-        anyone = social_shares(tr, stimulus_only=False)
-        present += anyone.social_s
-        present_on += anyone.on_face_s
-    share = on / total if total > 0 else None
-    present_share = present_on / present if present > 0 else None
+    # -- orienting to a voice, time on faces (D5.3's policy for voices from outside)
+    row, events = _orient_row(
+        "orient_voice_s",
+        "time to orient to a new voice (median)",
+        by_role("orient"),
+        dense_cache,
+        half_hfov_deg,
+        0.8,
+    )
+    rows.append(row)
+    details["orient_events"] = [e.__dict__ for e in events]
     rows.append(
-        _at_least(
-            "social_on_face_share",
-            "social time aimed within 5 deg of a face",
-            share,
-            0.90,
-            "%",
-            f"{total:.0f} s with someone to attend (with anyone present, perceivable "
-            f"or not: {present:.0f} s, {_fmt(present_share, '%')} on a face); "
-            f"off a face {off_moving:.1f} s turning, "
-            f"{off_still:.1f} s at rest; " + ", ".join(per_run),
+        _on_face_row(
+            "social_on_face_share", "social time aimed within 5 deg of a face", social, 0.90
         )
     )
 
@@ -573,6 +621,124 @@ def summarise(
         )
     )
 
+    # -- engagement modes (engagementMode full, semi)
+    full = [(tr, engaged_share(tr)) for tr in by_role("engaged_full")]
+    full_s = sum(e.present_s for _, e in full)
+    on_engaged = sum(e.on_s for _, e in full)
+    rows.append(
+        _at_least(
+            "fully_engaged_share",
+            "fully engaged: time on the engaged person, two others talking",
+            on_engaged / full_s if full_s > 0 else None,
+            0.95,
+            "%",
+            f"{full_s:.0f} s; on another face {sum(e.others_s for _, e in full):.1f} s; "
+            + ", ".join(f"{tr.name} {100 * e.share:.0f} % on person {e.person}" for tr, e in full),
+        )
+    )
+    semi = [(tr.name, g) for tr in by_role("glances") for g in glances(tr)]
+    glanced_at = [g for _, g in semi if g.glanced is not None]
+    returns = [g.returned if g.returned is not None else math.inf for g in glanced_at]
+    rows.append(
+        _at_most(
+            "glance_return_s",
+            "semi-engaged: new voice to back on the engaged person after a glance (median)",
+            _median(returns),
+            2.0,
+            "s",
+            f"{len(semi)} voices, {len(glanced_at)} glanced at (onset to glance median "
+            f"{_fmt(_median(g.glanced for g in glanced_at if g.glanced is not None), 's')}); "
+            f"return p90 {_fmt(_p(returns, 90), 's')}; "
+            f"{sum(1 for x in returns if not math.isfinite(x))} not back before the next voice",
+        )
+    )
+    rows.append(
+        _none_of(
+            "glances_missed",
+            "semi-engaged: new voices not glanced at",
+            len(semi) - len(glanced_at) if by_role("glances") else None,
+            "voices",
+        )
+    )
+    details["glances"] = [{"run": name, **g.__dict__} for name, g in semi]
+
+    # -- voices from outside the view, policy voiceOutsideView orient
+    policy = by_role("orient_policy")
+    row, events = _orient_row(
+        "orient_voice_s_orient_policy",
+        "orient policy: time to orient to a new voice (median)",
+        policy,
+        dense_cache,
+        half_hfov_deg,
+        1.0,
+        strict=True,
+    )
+    rows.append(row)
+    details["orient_events_orient_policy"] = [e.__dict__ for e in events]
+    rows.append(
+        _none_of(
+            "voices_unanswered_orient_policy",
+            "orient policy: voices never oriented to",
+            sum(1 for e in events if e.latency is None) if policy else None,
+            "voices",
+            f"of {len(events)} onsets",
+        )
+    )
+    rows.append(
+        _on_face_row(
+            "social_on_face_share_orient_policy",
+            "orient policy: social time aimed within 5 deg of a face",
+            policy,
+            0.85,
+        )
+    )
+
+    # -- motion as a stimulus (scanning)
+    moved = [(tr.name, motion_stimulus(tr, view_deg=MOTION_VIEW_DEG)) for tr in by_role("motion")]
+    reached = [x for _, m in moved for x in m.latencies]
+    rows.append(
+        _at_most(
+            "motion_fixation_s",
+            "motion: start of motion to the camera on the object (median)",
+            _median(reached),
+            1.0,
+            "s",
+            f"{sum(m.starts for _, m in moved)} starts counted, "
+            f"{sum(m.missed for _, m in moved)} not reached within 3 s; left out: "
+            f"{sum(m.out_of_view for _, m in moved)} out of view, "
+            f"{sum(m.already_on for _, m in moved)} already looked at; "
+            f"max {_fmt(max(reached) if reached else None, 's')}",
+        )
+    )
+    chosen = [m.motion_fixations for _, m in moved if m.motion_fixations is not None]
+    selfish = [m.self_motion_fixations for _, m in moved if m.self_motion_fixations is not None]
+    rows.append(
+        _none_of(
+            "self_motion_fixations",
+            "motion: goals chosen on motion that was not there",
+            sum(selfish) if selfish else None,
+            "goals",
+            f"of {sum(chosen)} goals chosen on motion" if chosen else "no tree snapshots",
+        )
+    )
+    details["motion"] = [{"run": name, **m.__dict__} for name, m in moved]
+
+    # -- look at a point in any frame (/overtAttention/look_at)
+    looks = [a for tr in by_role("look_at") for a in location_aims(tr, mode="look_at")]
+    look_errs = [a.error_deg for a in looks if math.isfinite(a.error_deg)]
+    rows.append(
+        _at_most(
+            "look_at_error_deg",
+            "look_at: aim error at a point, settled (worst point)",
+            max(look_errs) if look_errs else None,
+            1.0,
+            "deg",
+            f"{len(looks)} points; median {_fmt(_median(look_errs), 'deg')}; settle median "
+            f"{_fmt(_median(a.settle_s for a in looks if a.settle_s is not None), 's')}",
+        )
+    )
+    details["look_at"] = [a.__dict__ for a in looks]
+
     json_keys = (
         "orient_voice_s",
         "social_on_face_share",
@@ -592,8 +758,25 @@ def summarise(
         "reversals_per_shift",
         "settled_aim_deg",
         "settled_aim_p90_deg",
+        "fully_engaged_share",
+        "glance_return_s",
+        "glances_missed",
+        "orient_voice_s_orient_policy",
+        "voices_unanswered_orient_policy",
+        "social_on_face_share_orient_policy",
+        "motion_fixation_s",
+        "self_motion_fixations",
+        "look_at_error_deg",
     )
-    counts = ("scan_revisits", "limit_violations", "velocity_steps", "reversals_per_shift")
+    counts = (
+        "scan_revisits",
+        "limit_violations",
+        "velocity_steps",
+        "reversals_per_shift",
+        "glances_missed",
+        "voices_unanswered_orient_policy",
+        "self_motion_fixations",
+    )
     values = {r.key: r.value for r in rows}
     out: dict[str, float | int | None] = {}
     for k in json_keys:

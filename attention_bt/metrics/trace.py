@@ -97,6 +97,15 @@ def truth_offset(recv: Sequence[float], sim_t: Sequence[float]) -> float:
     return float(np.percentile(d, 5.0))
 
 
+def truth_period(records: Sequence[Mapping[str, Any]]) -> float:
+    """The ground truth's sample period (s): the median gap between ``records``' wall
+    times (0.1 s, the simulator's 10 Hz, for fewer than two). Each record of a share
+    or a dwell stands for this long."""
+    if len(records) < 2:
+        return 0.1
+    return float(np.median(np.diff([r["wall"] for r in records])))
+
+
 def off_axis_deg(camera_yaw_deg: float, camera_pitch_deg: float) -> float:
     """Angle (degrees) between the optical axis and a direction given as azimuth and
     elevation relative to it (the ground truth's ``camera_yaw_deg``/``camera_pitch_deg``)."""

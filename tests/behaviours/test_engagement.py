@@ -40,6 +40,25 @@ def test_fully_engaged_stays_with_the_engaged_person_while_others_talk() -> None
     assert rig.read("social_state").engaged.label == "ana"
 
 
+def test_fully_engaged_keeps_the_person_when_the_face_tracker_relabels_them() -> None:
+    # the tracker loses ana for a moment and finds her again as a new track ("ana-2"),
+    # at the same place, while ben talks: the engagement moves to the new label
+    rig = engaged_social("full", engagement_lost_s=1.0)
+    ana = rig.world.people[0]
+    rig.world.add_person(25.0, depth=2.5, label="ben")
+    rig.world.speak_from(25.0)
+    ana.visible = False
+    rig.tick(4)
+    ana.visible, ana.label = True, "ana-2"
+    samples = []
+    for _ in range(80):  # four seconds: longer than she may be lost
+        rig.world.speak_from(25.0)
+        rig.tick()
+        samples.append(on(rig, 0.0))
+    assert all(samples), "stays with her under her new label"
+    assert rig.read("social_state").engaged.label == "ana-2"
+
+
 def test_fully_engaged_lets_go_once_the_person_is_lost() -> None:
     rig = engaged_social("full", engagement_lost_s=1.0)
     ana = rig.world.people[0]

@@ -37,17 +37,24 @@ def scanning(panorama: Panorama | None = None) -> Rig:
     return rig
 
 
-def selections(rig: Rig, ticks: int) -> list[tuple[int, HeadAngles]]:
-    """Tick; each winner the selector picks, with the frame count it was picked at."""
+def picks(rig: Rig, ticks: int) -> list[tuple[int, HeadAngles, str]]:
+    """Tick; each winner the selector picks, with the frame count it was picked at and
+    the reason it gave."""
     select = rig.node("Select scan target")
-    picked: list[tuple[int, HeadAngles]] = []
+    picked: list[tuple[int, HeadAngles, str]] = []
     for _ in range(ticks):
         rig.tick()
         if rig.history[-1].visited.get(select.name) == Status.SUCCESS:
             goal = rig.goal_angles()
             assert goal is not None
-            picked.append((select.state.frames, goal))  # type: ignore[attr-defined]
+            frames = select.state.frames  # type: ignore[attr-defined]
+            picked.append((frames, goal, select.feedback_message))
     return picked
+
+
+def selections(rig: Rig, ticks: int) -> list[tuple[int, HeadAngles]]:
+    """Tick; each winner the selector picks, with the frame count it was picked at."""
+    return [(frames, goal) for frames, goal, _ in picks(rig, ticks)]
 
 
 def apart(a: HeadAngles, b: HeadAngles) -> float:
@@ -213,8 +220,9 @@ def test_the_heads_own_scanning_moves_over_a_still_room_draw_no_motion_fixation(
     assert state.motion_fixations == 0 and "on motion" not in state.summary(0.0)
 
 
-def test_an_object_that_starts_moving_draws_a_fixation_within_a_second() -> None:
-    rig = scanning(spots())
+def still_disc_away_from_the_gaze(rig: Rig) -> str:
+    """A still disc among the lamps (its id); ticks until scanning fixates more than
+    15 deg from it with it in view."""
     oid = rig.world.add_object(0.0, -9.0)  # still, a lamp among the lamps
     rig.tick(60)
     fixating = rig.node("Fixate")
@@ -225,6 +233,12 @@ def test_an_object_that_starts_moving_draws_a_fixation_within_a_second() -> None
         return fixating.status == Status.RUNNING and off_axis(rig, oid) > rad(15.0) and in_view
 
     rig.tick_until(far_from_the_gaze_and_in_view, limit=600, what="the gaze away from the disc")
+    return oid
+
+
+def test_an_object_that_starts_moving_draws_a_fixation_within_a_second() -> None:
+    rig = scanning(spots())
+    oid = still_disc_away_from_the_gaze(rig)
     start = rig.robot.clock.now()
     away = -30.0 if rig.world.looking().yaw > 0.0 else 30.0
     rig.world.move_object(oid, away, -9.0, 2.0)  # 15 deg/s, away from the gaze

@@ -195,7 +195,10 @@ def test_waits_count_only_their_person_and_time_out_with_a_reason(node: Events) 
     assert ask.status == Status.SUCCESS, ask.feedback_message
     assert her.status == Status.SUCCESS, her.feedback_message
     assert her.event is not None and her.event.person == "1"
-    assert her.feedback_message.startswith("person_lost 1 at yaw -4"), her.feedback_message
+    assert her.feedback_message.startswith("person_lost 1 at yaw "), her.feedback_message
+    # last seen near the image's edge as the head turned away (jitter and the pixel
+    # model there: up to ~10 deg off, as when first tracked)
+    assert abs(deg(her.event.direction.yaw) + 40.0) < 12.0, her.feedback_message
     assert someone_else.status == Status.FAILURE
     assert someone_else.event is None
     said = someone_else.feedback_message

@@ -147,7 +147,10 @@ def test_lost_joint_states_hold_the_head_and_it_moves_again_within_half_a_second
     first = rig.goals()
     rig.set_mode("location", 1.5, -1.2, 1.0)  # ahead-right: a move of 77 deg, 2.4 s
     wait_for("the move right", lambda: rig.goals() > first, 10)
-    rig.joints.send_signal(signal.SIGUSR1)  # mid-move, /joint_states falls silent
+    # under way (10 deg gone, not just sent: on a loaded machine the goal may take a
+    # while to reach the head), then /joint_states falls silent mid-move
+    wait_for("the head turning right", lambda: camera_yaw(rig.latest()) < 29.0, 5)
+    rig.joints.send_signal(signal.SIGUSR1)
     wait_wall(0.2)
     moving = rig.goals()
     # the target jumps back left: the last joint reading is from before the head moved
@@ -169,12 +172,19 @@ def test_lost_joint_states_hold_the_head_and_it_moves_again_within_half_a_second
     assert "joint states are back" in _read(rig.node_log)
 
 
+def camera_yaw(record: dict[str, Any]) -> float:
+    """Where the camera looks in the world (deg), from a ground-truth record."""
+    return float(record["camera"]["world_yaw_deg"])
+
+
 def _off_axis_deg(record: dict[str, Any], pid: str) -> float:
     person = next(p for p in record["people"] if p["id"] == pid)
     return math.hypot(person["camera_yaw_deg"], person["camera_pitch_deg"])
 
 
-@pytest.mark.parametrize("rig", ["walker.yaml"], indirect=True)
+# motion off: with it on, the camera still sees the walker move and social mode, with
+# no face to attend, rightly looks at what moves (tests/behaviours/test_social_motion.py)
+@pytest.mark.parametrize("rig", ["walker.yaml _motionStimulus:=false"], indirect=True)
 def test_a_face_that_stops_arriving_is_not_chased_and_social_comes_back(rig: Rig) -> None:
     rig.set_mode("social")
     wait_for("social following the walker", lambda: rig.goals() >= 3, 20)

@@ -1,5 +1,5 @@
 """The node's health on /diagnostics, and the camera subscribed only when a mode needs
-it, on a real master of this module's own.
+it (scanning; social while motionStimulus is on), on a real master of this module's own.
 
 The simulator (``--ideal``, nobody in the room) serves the head and publishes joint
 states, the pose, faces and frames; its faces go to ``/sim/faces`` and reach the node
@@ -87,6 +87,19 @@ def test_head_and_mode_verdicts() -> None:
     assert (verdict.level, verdict.message) == (OK, "seeking/1")
     assert ("running", "seeking") in verdict.values
     assert mode_verdict(None, None, None).message == "no mode requested yet"
+
+
+def test_the_camera_is_needed_in_scanning_in_social_while_motion_is_on_and_when_verbose() -> None:
+    from ros_adapter.sensors import camera_needed
+
+    assert camera_needed(["scanning", "scanning"], False, False) == "scanning reads frames"
+    assert camera_needed(["social", "social"], False, True) == "social watches for motion"
+    assert camera_needed(["social", "social"], False, False) is None  # motionStimulus false
+    assert camera_needed(["disabled", "scanning"], False, False) == "scanning reads frames"
+    assert camera_needed(["social", None], False, True) == "social watches for motion"
+    for state in ("seeking", "location", "disabled", None):
+        assert camera_needed([state, state], False, True) is None
+        assert camera_needed([state, state], True, True) == "verbose mode draws on them"
 
 
 # --- on a real master ------------------------------------------------------------------
@@ -252,7 +265,7 @@ def test_faces_that_stop_read_warn_within_2_s_and_ok_once_back(rig: Rig) -> None
     assert float(back["values"]["age_s"]) <= CONFIG.staleness_s
 
 
-def test_the_camera_is_subscribed_only_while_scanning_and_scanning_still_works(
+def test_the_camera_is_subscribed_only_while_scanning_or_social_and_scanning_still_works(
     rig: Rig,
 ) -> None:
     assert NODE not in rig.camera_subscribers(), "subscribed to the camera in disabled"
@@ -270,6 +283,21 @@ def test_the_camera_is_subscribed_only_while_scanning_and_scanning_still_works(
         lambda: float((rig.newest("camera", t0) or camera)["values"]["rate_hz"]) > 3.0,
         5,
     )
+
+    # social watches for motion while nobody is there (motionStimulus is on): it keeps
+    # the camera, and its frames keep arriving
+    t_social = time.time()
+    rig.set_mode("social")
+
+    def social_reported() -> dict[str, Any] | None:
+        mode = rig.newest("mode", t_social)
+        return mode if mode is not None and mode["values"]["requested"] == "social" else None
+
+    since = float(wait_for("social on /diagnostics", social_reported, 5)["t"])
+    assert NODE in rig.camera_subscribers(), "no camera subscription in social"
+    camera = rig.wait_level("camera", OK, since, 5)
+    assert not camera["message"].startswith("not needed"), camera["message"]
+    assert float(camera["values"]["rate_hz"]) > 3.0
 
     for state, xyz in (("seeking", ()), ("location", (2.0, 0.5, 1.0)), ("disabled", ())):
         t1 = time.time()
@@ -290,3 +318,4 @@ def test_the_camera_is_subscribed_only_while_scanning_and_scanning_still_works(
     said = rig.node_says()
     assert said.count(f"camera {CAMERA_TOPIC}: subscribing (scanning reads frames)") == 1
     assert said.count(f"camera {CAMERA_TOPIC}: not subscribed (not needed in seeking)") == 1
+    assert f"camera {CAMERA_TOPIC}: not subscribed (not needed in social)" not in said
