@@ -217,6 +217,15 @@ KEYS: tuple[Key, ...] = (
     ),
     Key("head_busy", "bool", "-", ("LookAt",), (), "a head move (or realignment) is under way"),
     Key(
+        "handover",
+        "bool",
+        "-",
+        ("BeginScanning", "UpdateSaliency"),
+        ("LookAt",),
+        "the fixation under way is ended only for a new target at once (motion "
+        "interrupted it): its head move runs on, and the next goal retargets from it",
+    ),
+    Key(
         "diagnostics",
         "Diagnostics | None",
         "-",

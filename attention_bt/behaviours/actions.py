@@ -46,7 +46,10 @@ class LookAt(AttentionBehaviour):
     controller reports success), FAILURE if the move fails or times out. With
     ``realign``, an arrival beyond the realignment threshold turns the base while the
     head counter-rotates, and SUCCESS comes when that is done too. Cancels the move in
-    ``terminate()`` when preempted.
+    ``terminate()`` when preempted, unless ``handover`` says the preemption is only for
+    a new target at once (scanning's motion interrupt): then the move runs on, and the
+    next goal, when this behaviour is entered again, retargets it rather than stopping
+    the head dead and starting from rest.
 
     A new target while the head moves adds a minimum-jerk move over the difference to
     the plan under way (:class:`~attention_bt.model.superposition.GazePlan`, the way
@@ -58,7 +61,7 @@ class LookAt(AttentionBehaviour):
     cancelled and the head holds, RUNNING and saying so, until they return.
     """
 
-    READS = ("goal", "joints")
+    READS = ("goal", "joints", "handover")
     WRITES = ("head_busy",)
 
     def __init__(
@@ -81,8 +84,18 @@ class LookAt(AttentionBehaviour):
         self._deadline = 0.0
         self._realign_until: float | None = None
         self._realign_text = ""
+        self._handed_over = False  # preempted for a new target: the move ran on
 
     def initialise(self) -> None:
+        handed_over, self._handed_over = self._handed_over, False
+        if (
+            handed_over
+            and self._sent is not None
+            and self._plan is not None
+            and self._plan.moving_at(self.now())
+            and self.ports.head.status() is MoveStatus.ACTIVE
+        ):
+            return  # the move under way is the one the next goal retargets
         self._sent = None
         self._trajectory = None
         self._realign_until = None
@@ -210,6 +223,17 @@ class LookAt(AttentionBehaviour):
         self.set("head_busy", False)
 
     def terminate(self, new_status: Status) -> None:
+        if (
+            new_status == Status.INVALID
+            and self._sent is not None
+            and self._realign_until is None
+            and self.get("handover") is True
+        ):
+            # ended only for a new target at once: stopping the head dead and starting
+            # again from rest would jolt it; the next goal retargets the move instead
+            self._handed_over = True
+            self.feedback_message = "preempted for a new target: the move runs on"
+            return
         if new_status == Status.INVALID and (self._sent is not None or self._realign_until):
             # a newer move (another behaviour's, sent this tick) keeps the head busy
             ours = self.ports.head.cancel(self._move)

@@ -166,7 +166,7 @@ class BeginScanning(AttentionBehaviour):
     """Starts scanning from a clean state: no map, no memory, no goal, no motion.
     Always SUCCESS."""
 
-    WRITES = ("scan_state", "goal", "diagnostics", "motion")
+    WRITES = ("scan_state", "goal", "diagnostics", "motion", "handover")
 
     def __init__(
         self,
@@ -182,6 +182,7 @@ class BeginScanning(AttentionBehaviour):
         self.set("goal", None)
         self.set("diagnostics", None)
         self.set("motion", None)
+        self.set("handover", False)
         return self.says(Status.SUCCESS, "scanning: no map, nothing remembered")
 
 
@@ -217,7 +218,7 @@ class UpdateSaliency(AttentionBehaviour):
     """
 
     READS = ("image", "faces", "scan_state")
-    WRITES = ("scan_state", "motion")
+    WRITES = ("scan_state", "motion", "handover")
 
     def __init__(
         self,
@@ -234,6 +235,7 @@ class UpdateSaliency(AttentionBehaviour):
         state = _scan_state(self)
         if state is None:
             return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
+        self.set("handover", False)  # raised only for the tick that interrupts
         c = self.config
         if not c.motion_stimulus:
             state.watch.forget()  # no frame kept: switched on again, it starts afresh
@@ -294,6 +296,7 @@ class UpdateSaliency(AttentionBehaviour):
         if away is None:
             return self.says(Status.SUCCESS, f"{mapped}, {where}")
         state.interrupted = True
+        self.set("handover", True)  # the head's move runs on: the next goal retargets it
         return self.says(
             Status.FAILURE,
             f"frame {image.seq}: {where}, {math.degrees(away):.0f} deg from the fixation: "

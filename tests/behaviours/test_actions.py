@@ -370,6 +370,31 @@ def test_dwell_holds_for_its_time_then_succeeds() -> None:
     assert rig.log == []
 
 
+def test_look_at_preempted_for_a_new_target_lets_the_move_run_and_retargets_it() -> None:
+    # scanning's motion interrupt: the fixation ends only to choose again at once
+    rig, look = look_at_rig()
+    rig.write("goal", goal(40.0))
+    rig.tick(3)
+    assert look.status == Status.RUNNING
+    rig.write("handover", True)
+    look.stop(Status.INVALID)
+    assert rig.commands("cancel") == []
+    assert look.feedback_message == "preempted for a new target: the move runs on"
+    before = rig.head().yaw
+    rig.robot.clock.advance(0.05)
+    assert rig.head().yaw > before, "the head goes on moving"
+    rig.write("handover", False)
+    rig.write("goal", goal(20.0))
+    rig.tick()
+    first, second = rig.commands("send")
+    assert second.trajectory is not None
+    start = second.trajectory.state_at(0.0)
+    assert math.degrees(start.velocities[1]) > 20.0, "retargeted in motion, not from rest"
+    rig.tick_until(lambda: look.status != Status.RUNNING, limit=400)
+    assert look.status == Status.SUCCESS
+    assert abs(math.degrees(rig.head().yaw) - 20.0) < 1.0
+
+
 def test_a_behaviour_cancels_only_its_own_move() -> None:
     """Two behaviours share the head: one preempted in the same tick that another sends
     a move (a selector switching branches) must not cancel the newer move."""
