@@ -377,9 +377,34 @@ def main(argv: list[str] | None = None) -> int:
     from rospy.client import load_command_line_node_params
 
     raw = sys.argv if argv is None else argv
-    parser = argparse.ArgumentParser(prog="attention-node", description=__doc__.splitlines()[0])
-    parser.add_argument("--config", type=Path, default=None, help="configuration .ini file")
-    parser.add_argument("--platform", choices=("robot", "simulator"), default=None)
+    parser = argparse.ArgumentParser(
+        prog="attention-node",
+        description=(
+            "The overtAttention node: the attention tree on a Pepper (social, scanning, "
+            "seeking, location and disabled modes), wire-compatible with the original C++ "
+            "node of cssr_system: the service /overtAttention/set_mode and the status "
+            "topic /overtAttention/mode, with the same names and md5sums "
+            "(docs/interfaces.md)."
+        ),
+        epilog=(
+            "Private parameters _key:=value override any configuration key, e.g. "
+            "attention-node _tickRate:=10 _engagementMode:=semi _verboseMode:=true. "
+            f"Every key, with its unit, default and allowed range: {DEFAULT_CONFIG}. "
+            "A bad file, key or value stops start-up with a message naming it."
+        ),
+    )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help=f"configuration .ini file (default {DEFAULT_CONFIG.name}; or _config:=FILE)",
+    )
+    parser.add_argument(
+        "--platform",
+        choices=("robot", "simulator"),
+        default=None,
+        help="whose topic names to use (default: the file's platform key)",
+    )
     args = parser.parse_args(rospy.myargv(raw)[1:])
     # Check the file and the command line's _key:=value parameters before touching ROS,
     # so a bad configuration stops start-up at once (even with no master running).

@@ -66,12 +66,32 @@ def _topics(config_path: Path, platform: str) -> dict[str, str]:
 def record(argv: Sequence[str] | None = None) -> int:
     """``attention-record``: the session's topics into a bag, until Ctrl-C or
     ``--duration``."""
-    parser = argparse.ArgumentParser(prog="attention-record", description=record.__doc__)
-    parser.add_argument("--out", type=Path, default=Path("attention.bag"))
+    parser = argparse.ArgumentParser(
+        prog="attention-record",
+        description=(
+            "Record a session into a rosbag (rosbag Python API): joint states, the face "
+            "detector's and the sound localiser's messages, the pose and the node's status "
+            "on /overtAttention/mode, under the topic names of the platform's topics file "
+            "(no camera frames). Stops on Ctrl-C, SIGTERM or after --duration. Judge the "
+            "bag afterwards with attention-quality --bag FILE."
+        ),
+    )
+    parser.add_argument(
+        "--out", type=Path, default=Path("attention.bag"), help="bag file (attention.bag)"
+    )
     parser.add_argument("--duration", type=float, default=None, help="seconds, then stop")
-    parser.add_argument("--platform", choices=("robot", "simulator"), default="robot")
-    parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG)
-    parser.add_argument("--with-truth", action="store_true", help="also the simulator's truth")
+    parser.add_argument(
+        "--platform",
+        choices=("robot", "simulator"),
+        default="robot",
+        help="whose topic names to record (robot: config/pepperTopics.dat)",
+    )
+    parser.add_argument(
+        "--config", type=Path, default=DEFAULT_CONFIG, help=f"configuration ({DEFAULT_CONFIG.name})"
+    )
+    parser.add_argument(
+        "--with-truth", action="store_true", help="also the simulator's ground truth"
+    )
     import rospy
 
     args = parser.parse_args(rospy.myargv(list(sys.argv if argv is None else argv))[1:])
@@ -236,10 +256,26 @@ def _plots(session: Session, out: Path) -> list[Path]:
 
 def quality(argv: Sequence[str] | None = None) -> int:
     """``attention-quality --bag FILE``: the figures of a recorded session."""
-    parser = argparse.ArgumentParser(prog="attention-quality", description=quality.__doc__)
-    parser.add_argument("--bag", type=Path, required=True)
-    parser.add_argument("--platform", choices=("robot", "simulator"), default="robot")
-    parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG)
+    parser = argparse.ArgumentParser(
+        prog="attention-quality",
+        description=(
+            "The figures of a session recorded with attention-record, with no ground truth: "
+            "time with a face within 5 deg of the image centre while faces are present, "
+            "the dwell distribution, time to orient to a new voice, head velocity and "
+            "jerk, joint-limit violations, the mode and status timeline. Prints a table, "
+            "then one JSON object as the last line; plots go to --out."
+        ),
+    )
+    parser.add_argument("--bag", type=Path, required=True, help="the recorded bag")
+    parser.add_argument(
+        "--platform",
+        choices=("robot", "simulator"),
+        default="robot",
+        help="whose topic names the bag has (as recorded)",
+    )
+    parser.add_argument(
+        "--config", type=Path, default=DEFAULT_CONFIG, help=f"configuration ({DEFAULT_CONFIG.name})"
+    )
     parser.add_argument("--out", type=Path, default=None, help="folder for the plots")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
     if not args.bag.exists():
