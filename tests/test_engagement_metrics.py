@@ -223,7 +223,8 @@ def voice_trace(turn_after: float | None) -> Trace:
     never). Joint states at 50 Hz, ground truth at 10 Hz."""
     aim = aim_at_point(*SPEAKER, Pose2D(0.0, 0.0, 0.0))
     turned_at = math.inf if turn_after is None else 2.0 + turn_after
-    joints, truth = [], []
+    joints: list[tuple[float, ...]] = []
+    truth: list[dict[str, Any]] = []
     for k in range(500):
         t = k / 50.0
         yaw = aim.yaw if t >= turned_at - 1e-9 else 0.0

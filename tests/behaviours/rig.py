@@ -58,6 +58,12 @@ def deg(radians: float) -> float:
     return math.degrees(radians)
 
 
+def status_of(behaviour: py_trees.behaviour.Behaviour) -> Status:
+    """``behaviour.status``, read afresh: after a tick, where mypy would keep the status
+    narrowed by an earlier assert (it does not know that ticking changes it)."""
+    return behaviour.status
+
+
 # ----------------------------------------------------------------------------------
 # The world
 # ----------------------------------------------------------------------------------

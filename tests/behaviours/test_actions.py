@@ -17,7 +17,7 @@ from attention_bt.model.motion import minimum_jerk
 from attention_bt.ports import MoveStatus
 from attention_bt.sim.fakes import CENTRE
 
-from .rig import Rig, deg, rad, sent_targets
+from .rig import Rig, deg, rad, sent_targets, status_of
 
 CONFIG = AttentionConfig()
 TOLERANCE = CONFIG.arrival_tolerance
@@ -48,7 +48,7 @@ def test_look_at_runs_while_the_head_moves_and_succeeds_on_arrival() -> None:
     assert look.feedback_message.endswith(": test goal")
     assert rig.read("head_busy") is True
     ticks = rig.tick_until(lambda: look.status != Status.RUNNING, limit=100)
-    assert look.status == Status.SUCCESS
+    assert status_of(look) == Status.SUCCESS
     assert look.feedback_message == "arrived at yaw +30 pitch +10 deg: test goal"
     assert rig.read("head_busy") is False
     duration = rig.commands("send")[0].trajectory.duration  # type: ignore[union-attr]
@@ -166,7 +166,7 @@ def test_look_at_fails_when_the_head_controller_rejects_the_move() -> None:
     rig.tick()
     assert look.status == Status.RUNNING
     rig.tick()
-    assert look.status == Status.FAILURE
+    assert status_of(look) == Status.FAILURE
     assert look.feedback_message == "head move to yaw +30 pitch +0 deg failed"
     assert rig.read("head_busy") is False
 
@@ -252,7 +252,7 @@ def test_look_at_realigns_base_and_head_when_arriving_beyond_the_threshold() -> 
     kinds = [c.kind for c in rig.log]
     assert kinds == ["send", "rotate", "send"]  # the move, then base + counter-rotation
     rig.tick_until(lambda: look.status != Status.RUNNING, limit=100)
-    assert look.status == Status.SUCCESS
+    assert status_of(look) == Status.SUCCESS
     assert look.feedback_message == "realigned head and base"
     assert rig.head().yaw == pytest.approx(0.0, abs=1e-9)
     assert rig.robot.base.theta() == pytest.approx(rotate.angle)
@@ -280,7 +280,7 @@ def test_rotate_base_succeeds_when_the_pose_shows_the_turn() -> None:
     [rotate] = rig.commands("rotate")
     assert rotate.angle == pytest.approx(rad(90.0))
     ticks = rig.tick_until(lambda: turn.status != Status.RUNNING, limit=200)
-    assert turn.status == Status.SUCCESS
+    assert status_of(turn) == Status.SUCCESS
     assert turn.feedback_message == "base turned +90 deg"
     # a trapezoid: up to 1 rad/s at 0.75 rad/s^2, cruise, brake (NAOqi's defaults)
     v, a = CONFIG.base_angular_velocity, CONFIG.base_angular_acceleration
@@ -299,7 +299,7 @@ def test_rotate_base_waits_for_the_base_to_come_to_rest() -> None:
     assert deg(rig.robot.base.theta()) == pytest.approx(20.0, abs=3.0)
     assert deg(rig.robot.base.theta()) < 20.0 - 1e-6  # still turning
     rig.tick_until(lambda: turn.status != Status.RUNNING, limit=200)
-    assert turn.status == Status.SUCCESS
+    assert status_of(turn) == Status.SUCCESS
     assert turn.feedback_message == "base turned +20 deg"
     assert deg(rig.robot.base.theta()) == pytest.approx(20.0, abs=1e-9)
 
@@ -364,7 +364,7 @@ def test_dwell_holds_for_its_time_then_succeeds() -> None:
     assert dwell.status == Status.RUNNING
     assert dwell.feedback_message == "holding, 1.0 s left"
     rig.tick_until(lambda: dwell.status != Status.RUNNING, limit=100)
-    assert dwell.status == Status.SUCCESS
+    assert status_of(dwell) == Status.SUCCESS
     assert dwell.feedback_message == "held 1.0 s"
     assert 1.0 - 1e-9 <= rig.history[-1].time <= 1.05 + 1e-9
     assert rig.log == []
@@ -391,7 +391,7 @@ def test_look_at_preempted_for_a_new_target_lets_the_move_run_and_retargets_it()
     start = second.trajectory.state_at(0.0)
     assert math.degrees(start.velocities[1]) > 20.0, "retargeted in motion, not from rest"
     rig.tick_until(lambda: look.status != Status.RUNNING, limit=400)
-    assert look.status == Status.SUCCESS
+    assert status_of(look) == Status.SUCCESS
     assert abs(math.degrees(rig.head().yaw) - 20.0) < 1.0
 
 

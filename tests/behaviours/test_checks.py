@@ -15,7 +15,7 @@ from attention_bt.behaviours.checks import (
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.modes import ModeRequest
 
-from .rig import Rig
+from .rig import Rig, status_of
 
 CONFIG = AttentionConfig()
 
@@ -57,7 +57,7 @@ def test_faces_visible_fails_once_the_last_message_is_stale() -> None:
     assert check.status == Status.SUCCESS
     rig.scripted = True  # the detector stops publishing; its last message ages
     rig.tick(int(CONFIG.staleness_s / 0.05) + 2)
-    assert check.status == Status.FAILURE
+    assert status_of(check) == Status.FAILURE
     assert check.feedback_message == "no fresh face message"
 
 

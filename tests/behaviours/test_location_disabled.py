@@ -94,7 +94,10 @@ def off_axis_at_full_pitch_down(x: float, z: float) -> float:
 
 def test_location_with_the_pitch_out_of_reach_holds_the_best_it_can_and_says_3() -> None:
     rig = location(0.5, 0.0, 0.0)  # the floor at its feet: pitch is clamped
-    out_of_reach = lambda: rig.status_pair() == ("location", 3)  # noqa: E731
+
+    def out_of_reach() -> bool:
+        return rig.status_pair() == ("location", 3)
+
     rig.tick_until(out_of_reach, limit=400, what="location/3")
     assert deg(rig.head().pitch) == pytest.approx(deg(0.6371), abs=deg(CONFIG.arrival_tolerance))
     said = rig.node("Hold the point").feedback_message

@@ -116,7 +116,7 @@ class Run:
     """A scripted run of the whole tree: the rig, and changes to the world by tick."""
 
     rig: Rig
-    events: dict[int, Callable[[], None]] = field(default_factory=dict)
+    events: dict[int, Callable[[], object]] = field(default_factory=dict)
 
     def play(self, ticks: int, before_tick: Callable[[], None] | None = None) -> Iterator[int]:
         """Tick ``ticks`` times, the world's changes first; ``before_tick`` runs just

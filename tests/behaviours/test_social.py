@@ -57,9 +57,10 @@ def test_saliency_the_closer_face_wins() -> None:
     assert said.startswith("2 faces; face 2 at 0.9") or said.startswith("2 faces; face 2 at 1.0")
     assert said.endswith(": weight 0.50 wins")  # 1 / (1 + 1 m)
     near = rad(PARALLAX_DEG)
-    assert rig.goal_angles() == HeadAngles(
-        pytest.approx(rad(15.0), abs=near), pytest.approx(rad(-5.0), abs=near)
-    )
+    goal = rig.goal_angles()
+    assert goal is not None
+    assert goal.yaw == pytest.approx(rad(15.0), abs=near)
+    assert goal.pitch == pytest.approx(rad(-5.0), abs=near)
     rig.tick(20)
     assert looking_at(rig, 15.0, -5.0)
 
@@ -116,8 +117,9 @@ def test_saliency_an_out_of_view_voice_is_attended_when_no_face_is_visible() -> 
     assert rig.node("Choose: voice only").feedback_message == (
         "no face in view; turning to the voice at +100 deg"
     )
-    assert rig.goal_angles() is not None
-    assert deg(rig.goal_angles().yaw) == pytest.approx(100.0)
+    goal = rig.goal_angles()
+    assert goal is not None
+    assert deg(goal.yaw) == pytest.approx(100.0)
     [first] = rig.commands("send")
     assert first.trajectory is not None
     assert deg(first.trajectory.target.yaw) == pytest.approx(100.0)
@@ -162,7 +164,9 @@ def test_random_picks_a_random_face_from_the_seeded_generator() -> None:
         rig.tick()
         if "picked at random" in choice(rig):  # a new choice, not "staying with"
             want = expected.choice(yaws)
-            assert deg(rig.goal_angles().yaw) == pytest.approx(want, abs=PARALLAX_DEG)
+            goal = rig.goal_angles()
+            assert goal is not None
+            assert deg(goal.yaw) == pytest.approx(want, abs=PARALLAX_DEG)
             picked.append(want)
     assert 9 <= len(picked) <= 11, "one choice per fixation"
     assert len(set(picked)) > 1, "a random face, not always the same one"
@@ -261,7 +265,9 @@ def test_a_voice_heard_while_a_face_is_in_view_is_placed_with_its_own_head_pose(
     rig.write("tick", 2)
     rig.tick()
     assert "voice" in choose.feedback_message and "wins" in choose.feedback_message
-    assert deg(rig.goal_angles().yaw) == pytest.approx(math.degrees(0.5) + 10.0, abs=1e-6)
+    goal = rig.goal_angles()
+    assert goal is not None
+    assert deg(goal.yaw) == pytest.approx(math.degrees(0.5) + 10.0, abs=1e-6)
 
 
 def test_habituation_stays_with_the_place_in_the_room_when_the_base_turns() -> None:

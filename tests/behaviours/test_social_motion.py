@@ -11,7 +11,7 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles
 from attention_bt.sim.camera import Panorama as PhotoPanorama
 
-from .rig import Panorama, Rig, deg, rad
+from .rig import Panorama, Rig, deg, rad, status_of
 from .test_live_tuning import tuned
 from .test_scanning import apart, off_axis
 
@@ -50,10 +50,11 @@ def test_a_moving_thing_draws_the_gaze_when_nobody_is_there() -> None:
     rig.world.move_object(oid, 30.0, 0.0, 1.0)  # 15 deg/s, to the right of the view
     rig.tick_until(lambda: goal_reason(rig).startswith(MOTION_REASON), limit=10, what="a goal")
     assert rig.robot.clock.now() - start <= 0.5
-    assert motion.status == Status.SUCCESS
+    assert status_of(motion) == Status.SUCCESS
     assert motion.feedback_message.startswith(MOTION_REASON)
     goal = rig.goal_angles()
-    assert goal is not None and apart(goal, object_direction(rig, oid)) < rad(5.0), deg(goal.yaw)
+    assert goal is not None
+    assert apart(goal, object_direction(rig, oid)) < rad(5.0), deg(goal.yaw)
     assert rig.commands("send"), "the head turns to it"
     rig.tick_until(lambda: off_axis(rig, oid) < rad(8.0), limit=20, what="the gaze on the disc")
     assert rig.robot.clock.now() - start <= 1.0
