@@ -277,6 +277,17 @@ class Recorder:
             rospy.Subscriber("/overtAttention/tree", String, self._tree, queue_size=50)
         self.look_at_pub = rospy.Publisher(LOOK_AT_TOPIC, PointStamped, queue_size=10)
 
+    @staticmethod
+    def forget_node_params() -> None:
+        """Delete the node's private parameters from the master: a node started with
+        ``_key:=value`` leaves them there, and so does its dynamic_reconfigure server
+        (every tunable key), and the next run's node would start with them (a run
+        "with node defaults" after an ``_engagementMode:=semi`` run was semi-engaged)."""
+        import rospy
+
+        with contextlib.suppress(KeyError):
+            rospy.delete_param("/overtAttention")
+
     def reset(self) -> None:
         with self.lock:
             self.truth: list[tuple[float, dict[str, Any]]] = []
@@ -408,6 +419,7 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
     scenario = SCENARIOS / run.scenario
     with bench_lock(lock):
         rec.reset()
+        rec.forget_node_params()  # each run's node starts from its own parameters only
         node = launcher.start(
             [str(BIN / "attention-node"), "_platform:=simulator", *run.node_params],
             log=f"{run.name}-{seed}-node",
