@@ -9,7 +9,8 @@ What runs, all against a ``rosmaster --core`` of its own on a free port
 (``ros_adapter.launcher``: whatever ends the run, SIGTERM, SIGINT and SIGHUP included,
 the master, the node and the helpers are stopped):
 
-- the node under test, ``.venv/bin/attention-node _initialMode:=disabled``, with its
+- the node under test, ``.venv/bin/attention-node _initialMode:=disabled`` (and the
+  detection latencies at 0: this process's faces and voices have none), with its
   default configuration (20 Hz tick, RealSense camera 640x480, saliency strategy);
 - a head helper (this file, ``--helper head``): a FollowJointTrajectory action server
   that executes each goal over its duration on the simulator's kinematic head model
@@ -61,7 +62,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import fcntl
-import functools
 import json
 import math
 import os
@@ -552,11 +552,21 @@ def latency_trials(
         t_pub = time.monotonic()
         publish(yaw)
         end = t_pub + rng.uniform(0.45, 0.65)
-        try:
-            goal = wait_for("a head goal", functools.partial(probe.goals_since, t_pub), 1.0)[0]
-        except TimeoutError:
+        # until the goal comes, the new place is republished at 10 Hz, as a detector
+        # does with every frame (social mode chooses a face it has not followed yet
+        # only once a second message confirms it); latency counts from the first
+        goals: list[Any] = []
+        next_pub = t_pub + 0.1
+        while not goals and time.monotonic() < t_pub + 1.0:
+            goals = probe.goals_since(t_pub)
+            if not goals and time.monotonic() >= next_pub:
+                publish(yaw)
+                next_pub += 0.1
+            time.sleep(0.002)
+        if not goals:
             trials.append(Trial(kind, None, False, 0))
             continue
+        goal = goals[0]
         latency = (goal[0] - t_pub) * 1000.0
         want = clamp_head(HeadAngles(yaw, pitch))
         ok = abs(goal[1] - want.yaw) < math.radians(2.0)
@@ -660,7 +670,19 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     node_cmd = [str(VENV_BIN / "attention-node")]
     if args.node_wrapper:  # e.g. a profiling wrapper that calls ros_adapter.node.main()
         node_cmd = [sys.executable, str(Path(args.node_wrapper).resolve())]
-    node = launcher.start([*node_cmd, "_initialMode:=disabled"], log="node")
+    # This process's faces and voices are drawn from the head pose of the moment they
+    # are published: a detector with no latency. The node is told so; with the robot's
+    # 0.15 s it would pose them with the head of 0.15 s before, see them move while the
+    # head turns, and retarget with every message.
+    node = launcher.start(
+        [
+            *node_cmd,
+            "_initialMode:=disabled",
+            "_faceDetectionLatency:=0",
+            "_soundLocalizationLatency:=0",
+        ],
+        log="node",
+    )
     rospy.wait_for_service("/overtAttention/set_mode", timeout=30)
     wait_for("the node's face subscriber", lambda: probe.faces.get_num_connections() > 0, 20)
     wait_for("ticks", lambda: len(probe.periods_between(0.0, math.inf)) > 20, 20)

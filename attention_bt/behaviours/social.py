@@ -558,18 +558,23 @@ class ChooseSocialTarget(AttentionBehaviour):
     ) -> tuple[list[Target], list[Target], int]:
         """The targets and faces without the faces not yet seen in
         :data:`FACE_FRAMES_TO_CHOOSE` consecutive messages (the fixated person always
-        counts as seen), and how many were left out."""
+        counts as seen: where they were, or under their track's label wherever they
+        moved), and how many were left out."""
         st, heading = self.state, self._heading()
         match = self.config.habituation_radius * 2.0
         worlds = {id(f): to_world(f.angles, heading) for f in faces}
         stamp = faces[0].stamp
         if not st.frames or st.frames[-1][0] != stamp:
             st.frames.append((stamp, list(worlds.values())))
-        fixed = st.fixation.world if st.fixation is not None else None
+        fixation = st.fixation
+        fixed = fixation.world if fixation is not None else None
+        followed = fixation.target.label if fixation and fixation.target.kind == "face" else ""
 
         def confirmed(face: Target) -> bool:
             here = worlds[id(face)]
             if fixed is not None and _same_place(here, fixed, match):
+                return True
+            if followed and face.label == followed:
                 return True
             if len(st.frames) < FACE_FRAMES_TO_CHOOSE:
                 return False

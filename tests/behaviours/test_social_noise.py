@@ -76,6 +76,22 @@ def test_a_face_seen_in_two_messages_in_a_row_is_chosen() -> None:
     assert yaw is not None and abs(yaw - 10.0) < 2.0
 
 
+def labelled(face: Face, label: str) -> Face:
+    return Face(face.index, face.x, face.y, face.depth, face.mutual_gaze, label)
+
+
+def test_the_followed_person_is_followed_at_once_wherever_their_track_jumps() -> None:
+    # the fixated person's track, seen 24 deg away in one message (the detector's
+    # re-detection after a fast move): no second message is waited for
+    scene = Scene("faces only")
+    scene.step((labelled(face_at(-12.0), "ana"),))
+    scene.step((labelled(face_at(-12.0), "ana"),))
+    assert abs((scene.goal_yaw_deg() or 0.0) + 12.0) < 2.0
+    scene.step((labelled(face_at(12.0), "ana"),))
+    yaw = scene.goal_yaw_deg()
+    assert yaw is not None and abs(yaw - 12.0) < 2.0
+
+
 def fixated_on_a_face_at(yaw_deg: float) -> Scene:
     """A person at ``yaw_deg`` (in view), chosen and fixated, speaking from there."""
     scene = Scene("faces and voice")
