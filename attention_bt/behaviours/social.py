@@ -423,6 +423,7 @@ class ChooseSocialTarget(AttentionBehaviour):
             )
         glance = st.glance
         if glance is not None and now < glance.until:
+            glance.target = self._glance_speaker(glance.target, faces, voice, eng)
             left = glance.until - now
             why = f"glancing at {glance.target.why} ({left:.1f} s more), then back to {who}"
             return self._commit(glance.target, why, now, keep=True, follow=False)
@@ -458,6 +459,22 @@ class ChooseSocialTarget(AttentionBehaviour):
         face = min(close, key=off)
         eng.label = face.label or eng.label
         return face
+
+    def _glance_speaker(
+        self, target: Target, faces: list[Target], voice: Target | None, eng: Engaged
+    ) -> Target:
+        """A glance begun at a bare voice (its first reading matched no face: one noisy
+        reading may lie 20 deg from the speaker) moves to the speaker's face once the
+        voice's smoothed direction matches one, not the engaged person's."""
+        if target.kind != "voice" or voice is None:
+            return target
+        speaker = self._speaker(faces, voice)
+        if speaker is None:
+            return target
+        heading = self._heading()
+        if _same_place(to_world(speaker.angles, heading), eng.world, self.config.voice_face_match):
+            return target
+        return speaker
 
     def _new_voice(
         self, faces: list[Target], voice: Target | None, eng: Engaged, now: float

@@ -93,6 +93,24 @@ def test_semi_engaged_glances_at_each_new_voice_and_comes_back_within_2_s() -> N
     assert max(returns) <= 2.0
 
 
+def test_a_glance_begun_at_a_stray_reading_moves_to_the_speakers_face() -> None:
+    # ben speaks at +25 deg; the first reading puts him at +45 (a localiser's 2 sigma),
+    # 20 deg off: no face there, the glance starts toward the voice; the next readings
+    # are on him, and the glance ends on his face
+    rig = engaged_social("semi", glance_s=1.0)
+    rig.world.add_person(25.0, depth=2.5, label="ben")
+    rig.tick(10)
+    rig.world.speak_from(45.0)
+    rig.tick(2)
+    rig.world.speak_from(25.0)
+    furthest = 0.0
+    for _ in range(16):  # the rest of the glance
+        rig.tick()
+        furthest = max(furthest, deg(rig.head().yaw))
+    assert furthest < 35.0, "the glance went on to where the stray reading was"
+    assert on(rig, 25.0, within=4.0), "the glance did not end on his face"
+
+
 def test_unengaged_follows_the_specification() -> None:
     rig = engaged_social("unengaged")
     assert rig.read("social_state").engaged is None
