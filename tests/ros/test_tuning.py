@@ -207,6 +207,48 @@ def test_the_client_gets_the_previous_values_back_for_an_unknown_enum_string(rig
     assert rig.node.poll() is None
 
 
+def final_yaw_deg(trajectory: Any) -> float:
+    """Where a head trajectory (as the watcher keeps them) ends, HeadYaw (deg)."""
+    return math.degrees(trajectory.points[-1].positions[trajectory.joint_names.index("HeadYaw")])
+
+
+def test_a_stimulus_switched_off_at_run_time_is_ignored_and_heeded_again(rig: Rig) -> None:
+    """Nobody in the room; this process speaks from 40 deg to the other side of where the
+    head is, as the sound localiser would (degrees from the head's heading, 10 Hz)."""
+    import rospy
+    from cssr_system.srv import setMode
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float32
+
+    voice = rospy.Publisher("/soundDetection/direction", Float32, queue_size=10)
+    assert rospy.ServiceProxy(f"{NODE}/set_mode", setMode)("social", 0, 0, 0).mode_set_success
+    rig.dynparam("set", NODE, "voiceStimulus", "false")
+    rig.wait_log("tuned: voiceStimulus true -> false")
+    time.sleep(1.0)  # social's first moves (none: nobody there) are over
+    joints = rospy.wait_for_message("/joint_states", JointState, timeout=5)
+    head = math.degrees(joints.position[joints.name.index("HeadYaw")])
+    target = -40.0 if head > 0.0 else 40.0
+
+    def speak(seconds: float, t0: float) -> Any:
+        """Publish for ``seconds`` or until a head goal comes; the goal, or None."""
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            voice.publish(Float32(data=target - head))
+            goal = rig.watcher.first_goal_since(t0)
+            if goal is not None:
+                return goal
+            time.sleep(0.1)
+        return None
+
+    t0 = time.monotonic()
+    assert speak(2.0, t0) is None, "a voice switched off turned the head"
+    rig.dynparam("set", NODE, "voiceStimulus", "true")
+    rig.wait_log("tuned: voiceStimulus false -> true")
+    goal = speak(3.0, time.monotonic())
+    assert goal is not None, "the voice switched on again was not turned to"
+    assert abs(final_yaw_deg(goal) - target) < 12.0, (head, target)
+
+
 def test_a_stopped_node_leaves_its_private_parameters_as_it_found_them(rig: Rig) -> None:
     import rospy
 
