@@ -40,7 +40,7 @@ from attention_bt.model.geometry import (
 )
 from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.memory import AttentionMemory
-from attention_bt.model.motion_watch import MotionWatch, grey_frame
+from attention_bt.model.motion_watch import MotionWatch, apart, grey_frame
 from attention_bt.model.movement import MotionBlob
 from attention_bt.model.percepts import (
     CameraFrame,
@@ -450,8 +450,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         near = self.config.habituation_radius * 2.0
 
         def off(face: Target) -> float:
-            world = to_world(face.angles, heading)
-            return math.hypot(wrap_angle(world.yaw - eng.world.yaw), world.pitch - eng.world.pitch)
+            return apart(to_world(face.angles, heading), eng.world)
 
         close = [f for f in faces if off(f) <= near]
         if not close:
