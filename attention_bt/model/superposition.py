@@ -70,6 +70,10 @@ PROBE_S = 0.01
 
 _SLACK = 1.0 + 1e-6
 
+_AFTER_S = 1e-6
+"""A move that follows another starts this long after it ends, not at the same instant
+(where both would count, each at its peak jerk)."""
+
 
 @dataclass(frozen=True)
 class Segment:
@@ -314,8 +318,14 @@ def _cycles(duration: float) -> float:
 
 
 def _candidates(plain: float, remaining: float) -> list[tuple[float, float]]:
-    """(delay, duration) pairs for an added move, the earliest-ending first."""
-    delays = np.arange(0.0, min(LONGEST_DELAY_S, max(remaining, 0.0)) + 1e-9, 2 * CONTROL_PERIOD_S)
+    """(delay, duration) pairs for an added move, the earliest-ending first: started
+    now or a little later, while the move under way runs, or as it ends (then the two
+    follow each other and nothing adds up: that one fits whenever a move from rest
+    would, so a retarget near the end of a move need not replan)."""
+    remaining = max(remaining, 0.0)
+    delays = list(np.arange(0.0, min(LONGEST_DELAY_S, remaining) + 1e-9, 2 * CONTROL_PERIOD_S))
+    if remaining <= LONGEST_DELAY_S:
+        delays.append(remaining + _AFTER_S)
     pairs = {(float(d), _cycles(plain * s)) for d in delays for s in STRETCHES}
     return sorted(pairs, key=lambda pair: (pair[0] + pair[1], pair[0]))
 

@@ -136,6 +136,30 @@ def test_turning_back_mid_move_keeps_the_jerk_near_the_ceiling() -> None:
     assert peak_jerk(q_old) > 5 * peak_jerk(q), "replanning from the state was not harsher"
 
 
+def test_a_correction_as_a_move_ends_follows_it_within_the_jerk_ceiling() -> None:
+    """60 ms before a 25 deg shift comes to rest the target moves 5 deg on. Added at
+    once, the small move's starting jerk sums with the big one's stopping jerk, both
+    the same way and each near the ceiling: no overlap fits, and the plan used to be
+    replanned from the head's state. Now the correction follows as the first move ends:
+    the first runs on, the 5 deg minimum-jerk move after it, within the ceiling."""
+    there = math.radians(25.0)
+    gaze = GazePlan.at(HeadAngles(0.0, 0.0)).retarget(0.0, HeadAngles(there, 0.0), PEAK)
+    t1 = gaze.end
+    now = round((t1 - 0.06) / DT) * DT
+    corrected = gaze.retarget(now, HeadAngles(there + math.radians(5.0), 0.0), PEAK)
+    added = corrected.segments[-1]
+    assert corrected.segments[:-1] == gaze.segments, "the move under way was replanned"
+    assert added.start >= t1
+    t = np.arange(0.0, corrected.end + DT, 0.001)
+    one_then_other = min_jerk(there, t, t1) + min_jerk(
+        math.radians(5.0), t - added.start, added.duration
+    )
+    positions, _, _, _ = corrected.evaluate(t)
+    assert np.allclose(positions[:, 1], one_then_other, atol=1e-12)
+    q = corrected.evaluate(np.arange(0.0, corrected.end + DT, DT))[0]
+    assert peak_jerk(q) <= HUMAN_HEAD_PEAK_JERK * JUNCTION_JERK * 1.01
+
+
 def test_the_trajectory_sent_starts_where_the_plan_is_now_and_moving_as_it_is() -> None:
     gaze = GazePlan.at(HeadAngles(0.0, 0.0)).retarget(0.0, HeadAngles(1.0, 0.2), PEAK)
     gaze = gaze.retarget(0.2, HeadAngles(1.1, 0.1), PEAK)
