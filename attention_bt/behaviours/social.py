@@ -55,6 +55,13 @@ from attention_bt.model.voices import VoiceTrack
 
 CASES = ("faces and voice", "faces only", "voice only")
 
+VOICE_AIM_SCATTER = 1.0 / 3.0
+"""A voice the robot is turned to is re-aimed only when its smoothed direction moves by
+more than this fraction of ``voiceFaceMatch`` (5° at the default 15°). The mean of the
+two or three readings of ``voicePersistTime`` scatters by about that (±10° over the
+square root of three: 6°); re-aiming at each new mean turned the head back and forth
+by a few degrees on its way to a speaker, whose face then gives the exact aim anyway."""
+
 VOICE_READINGS_TO_LEAVE = 2
 """Consecutive voice readings between one and two ``voiceFaceMatch`` from the fixated
 person that end the fixation early (one reading farther away does it alone). With
@@ -65,13 +72,16 @@ the head to a neighbour and back. Two in a row: 1.8 %; one beyond 30° (3 sigma)
 (0.2 s) later otherwise; 60° away, at once."""
 
 DATING_ERROR_S = 0.06
-"""How far off a face message's capture time can be: twice the 30 ms (1 sigma) of a
-detector's delivery jitter (the simulator's). A face message is dated by its arrival
-less ``faceDetectionLatency``, so an image taken while the head turned at ``w`` places
-the face up to ``w`` times this off: 100°/s, 6°. A re-aim of the fixation by less than
-that is within the error of the image itself and is not made (re-aiming from such
-images turned the head back and forth by as much after every shift); a larger one,
-as when catching up with someone walking, is."""
+"""How far off a face message's capture time can be: three times the 30 ms (1 sigma)
+of a detector's delivery jitter (the simulator's; 0.3 % of messages are further off).
+A face message is dated by its arrival less ``faceDetectionLatency``, so an image
+taken while the head turned at ``w`` places the face up to ``w`` times this off:
+100°/s, 9°. A re-aim of the fixation by less than that is within the error of the
+image itself and is not made (re-aiming from such images turned the head back and
+forth by as much after every shift; at twice the jitter, one image in 20 still did,
+5° off at the end of a turn, and the head turned back); a larger one, as when
+catching up with someone walking, is. The next image, taken with the head at rest,
+places the face exactly."""
 
 FACE_FRAMES_TO_CHOOSE = 2
 """A face is chosen only once this many consecutive face messages have shown it (or
@@ -350,8 +360,8 @@ class ChooseSocialTarget(AttentionBehaviour):
 
         if self.case == "voice only":
             assert voice is not None
-            chosen, why = voice, f"no face in view; turning to the {voice.why}"
-            return self._commit(chosen, why, now, keep=False)
+            why = f"no face in view; turning to the {voice.why}"
+            return self._commit(voice, why, now, keep=self._same_voice(voice, now))
 
         fixation = self.state.fixation
         if fixation is not None and fixation.calling and now < fixation.until:
@@ -377,6 +387,10 @@ class ChooseSocialTarget(AttentionBehaviour):
         kept = self._still_fixated(targets, voice, now)
         if kept is not None:
             left = self.state.fixation.until - now if self.state.fixation else 0.0
+            speaker = self._speaker(faces, kept) if kept.kind == "voice" else None
+            if speaker is not None:  # the voice's face has come into view: look at it
+                why = f"staying with {kept.why}: face {speaker.index} speaks ({left:.1f} s more)"
+                return self._commit(speaker, why, now, keep=True)
             return self._commit(
                 kept, f"staying with {kept.why} ({left:.1f} s more)", now, keep=True
             )
@@ -514,6 +528,21 @@ class ChooseSocialTarget(AttentionBehaviour):
         angles = from_world(HeadAngles(smoothed, voice.angles.pitch), heading)
         why = f"the voice calling from outside the view at {math.degrees(angles.yaw):+.0f} deg"
         return Target("voice", 0, "", angles, why, 1.0, voice.stamp)
+
+    def _same_voice(self, voice: Target, now: float) -> bool:
+        """The voice is the one the robot is turned to (a fixation on a voice, not over,
+        within ``voiceFaceMatch`` of it): a new reading of it keeps that fixation."""
+        fixation = self.state.fixation
+        return (
+            fixation is not None
+            and fixation.target.kind == "voice"
+            and now < fixation.until
+            and _same_place(
+                to_world(voice.angles, self._heading()),
+                fixation.world,
+                self.config.voice_face_match,
+            )
+        )
 
     def _still_fixated(
         self, targets: list[Target], voice: Target | None, now: float
@@ -662,6 +691,14 @@ class ChooseSocialTarget(AttentionBehaviour):
             self.state.voices_away = 0
         elif self.state.fixation is not None:
             fixation = self.state.fixation
+            scatter = self.config.voice_face_match * VOICE_AIM_SCATTER
+            if (
+                target.kind == "voice"
+                and fixation.target.kind == "voice"
+                and _same_place(world, fixation.world, scatter)
+            ):  # the same voice, within the scatter of its smoothed direction: no re-aim
+                self.set("goal", GazeGoal(from_world(fixation.world, heading), why))
+                return self.says(Status.SUCCESS, f"{why} (voice within its scatter: aim kept)")
             error = target.head_speed * DATING_ERROR_S
             if (
                 target.kind == "face"
@@ -672,6 +709,8 @@ class ChooseSocialTarget(AttentionBehaviour):
                 self.state.track.add(target.stamp, world)  # the pursuit's fit weighs it
                 self.set("goal", GazeGoal(from_world(fixation.world, self._heading()), why))
                 return self.says(Status.SUCCESS, f"{why} (image taken mid-turn: aim kept)")
+            if fixation.target.kind != target.kind:  # a voice's speaker: a new track
+                self.state.track = Track()
             fixation.target = target
             fixation.world = world
         c = self.config

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from attention_bt.behaviours.social import ChooseSocialTarget, SocialState
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D
@@ -143,6 +145,38 @@ def test_a_voice_from_outside_the_view_is_aimed_at_the_mean_of_its_readings() ->
         assert yaw is not None
         aims.append(yaw)
     assert all(abs(yaw - 90.0) < 5.0 for yaw in aims[2:]), aims
+
+
+def test_a_voice_turned_to_is_re_aimed_only_when_its_mean_moves_beyond_its_scatter() -> None:
+    """Nobody in view, someone calls from about 60 deg. The mean of 60 and 68 (64) is 4
+    deg from the aim: kept; with 70 it is 66, 6 deg away (a third of voiceFaceMatch,
+    5 deg, is the mean's own scatter): the head turns to it."""
+    scene = Scene("voice only")
+    scene.step(voice_deg=60.0)
+    assert scene.goal_yaw_deg() == pytest.approx(60.0, abs=1e-6)
+    said = scene.step(voice_deg=68.0)
+    assert said.endswith("(voice within its scatter: aim kept)")
+    assert scene.goal_yaw_deg() == pytest.approx(60.0, abs=1e-6)
+    scene.step(voice_deg=70.0)
+    assert scene.goal_yaw_deg() == pytest.approx((60.0 + 68.0 + 70.0) / 3.0, abs=0.01)
+
+
+def test_a_voice_stayed_with_gives_way_to_its_speakers_face_when_it_comes_into_view() -> None:
+    """A voice in view at 20 deg outweighs a face at -20 deg and is fixated, though no
+    face is there. When a face appears at 22 deg (where the robot looks: no second
+    message is waited for), the robot looks at it: the speaker, not the voice's
+    scattered readings, and stays with it."""
+    scene = Scene("faces and voice")
+    other = face_at(-20.0, index=1)
+    scene.step((other,), voice_deg=20.0)
+    assert "wins" in scene.step((other,), voice_deg=20.0)
+    assert scene.goal_yaw_deg() == pytest.approx(20.0, abs=1e-6)
+    speaker = face_at(22.0, index=2)
+    said = scene.step((other, speaker), voice_deg=20.0)
+    assert said.startswith("staying with voice") and "face 2 speaks" in said, said
+    yaw = scene.goal_yaw_deg()
+    assert yaw is not None and abs(yaw - 22.0) < 2.0
+    assert scene.step((other, speaker), voice_deg=20.0).startswith("staying with face 2")
 
 
 def test_a_voice_from_elsewhere_is_not_averaged_with_the_last_one() -> None:
