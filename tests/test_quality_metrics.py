@@ -484,7 +484,8 @@ def test_peak_jerk_ratio_is_one_for_the_smooth_move_and_counts_a_velocity_jump()
     # of the move (under 3 deg/s): 0.0006 deg
     assert move is not None and move.amplitude_deg == pytest.approx(30.0, abs=0.001)
     ratio = peak_jerk_ratio(rows, PEAK)
-    assert ratio is not None and ratio.ratio == pytest.approx(1.0, rel=1e-4)
+    assert ratio is not None and ratio.ratio_at_largest == pytest.approx(1.0, rel=1e-4)
+    assert ratio.ratio <= 1.0 + 1e-6  # a smooth move is no jerkier than the jerkiest one
     # then 10 deg back at once: -100 deg/s for 0.1 s, from and to rest. Its second
     # difference is 100 deg/s / (0.02 s)^2 = 250 000 deg/s^3, against the 30 deg
     # move's (the run's largest) smooth jerk
@@ -497,7 +498,38 @@ def test_peak_jerk_ratio_is_one_for_the_smooth_move_and_counts_a_velocity_jump()
     assert ratio is not None
     assert ratio.amplitude_deg == pytest.approx(30.0, abs=0.001)
     assert ratio.peak_jerk_deg_s3 == pytest.approx(250_000.0, rel=1e-6)
-    assert ratio.ratio == pytest.approx(250_000.0 / hand_jerk, rel=1e-4)
+    assert ratio.ratio_at_largest == pytest.approx(250_000.0 / hand_jerk, rel=1e-4)
+    assert ratio.ratio > 20.0  # no smooth move up to 30 deg jerks a tenth as much
+
+
+def test_a_long_turn_does_not_make_an_ordinary_smooth_shift_read_as_a_jerk() -> None:
+    """The 30 deg move, then from there a 120 deg turn back, both as the law makes
+    them. At 200 deg/s the velocity floor sets the turn's duration, 1.875 * 120 / 200
+    = 1.125 s, rounded up to 1.14 s (the jerk floor, cbrt(60 A / 240) = 0.81 s, is
+    shorter), so it jerks far less than the 30 deg move. Over the largest move alone
+    the run reads as jerky; over the jerkiest smooth move up to 120 deg (which is at
+    least the 30 deg move itself, one of them) it cannot exceed 1."""
+    rows, hand_jerk = thirty_degree_move()
+    duration = math.ceil(50.0 * 1.875 * 120.0 / 200.0) / 50.0
+    assert duration == pytest.approx(1.14)
+    t, velocities = rows[-1][0], []
+    for k in range(1, round(duration * 50) + 26):
+        q = 30.0 - quintic_position(120.0, duration, k / 50.0)
+        v = -quintic_velocity(120.0, duration, k / 50.0)
+        rows.append((t + k / 50.0, math.radians(q), -0.2, math.radians(v), 0.0))
+        velocities.append(v)
+    turn_jerk = max(
+        abs(velocities[k + 1] - 2 * velocities[k] + velocities[k - 1]) * 50.0**2
+        for k in range(1, len(velocities) - 1)
+    )
+    assert turn_jerk < hand_jerk / 1.5
+    ratio = peak_jerk_ratio(rows, PEAK)
+    assert ratio is not None
+    assert ratio.amplitude_deg == pytest.approx(120.0, abs=0.01)
+    assert ratio.peak_jerk_deg_s3 == pytest.approx(hand_jerk, rel=1e-6)
+    assert ratio.ratio_at_largest == pytest.approx(hand_jerk / turn_jerk, rel=1e-3)
+    assert ratio.reference_deg_s3 >= hand_jerk * (1 - 1e-6)
+    assert ratio.ratio <= 1.0 + 1e-6
 
 
 def test_largest_move_counts_a_head_that_goes_out_and_back_without_resting() -> None:
@@ -683,7 +715,13 @@ def test_summary_reports_peak_jerk_steps_and_the_new_figures() -> None:
     tr = trace(joints=rows, end=rows[-1][0])
     summary = summarise([tr], peak_velocity=PEAK)
     assert summary.json["peak_jerk_dps3"] == 250_000
-    assert summary.json["peak_jerk_ratio"] == pytest.approx(250_000.0 / hand_jerk, abs=1e-3)
+    assert summary.json["peak_jerk_ratio_at_largest"] == pytest.approx(
+        250_000.0 / hand_jerk, abs=1e-3
+    )
+    over_any = summary.json["peak_jerk_ratio"]
+    over_largest = summary.json["peak_jerk_ratio_at_largest"]
+    assert over_any is not None and over_largest is not None
+    assert 20.0 < over_any <= over_largest
     assert summary.json["velocity_steps"] == 2  # 0 -> -100 and -100 -> 0 deg/s
     st = shifting_trace()
     st.roles = ("shifts",)

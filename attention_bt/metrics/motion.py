@@ -161,40 +161,74 @@ def smooth_move_peak_jerk(
     return head_motion(smooth_move_samples(start, target, peak_velocity, rate_hz)).peak_jerk_deg_s3
 
 
+REFERENCE_STEP_DEG = 1.0
+"""Amplitudes tried for the jerkiest smooth move up to a run's largest: 1 deg apart."""
+
+
 @dataclass(frozen=True)
 class JerkRatio:
-    """A run's peak jerk over that of a single smooth move of its largest amplitude."""
+    """A run's peak jerk over that of the jerkiest single smooth move of an amplitude
+    up to the run's largest (``reference_deg_s3``, at ``reference_amplitude_deg``),
+    and over that of the move of the largest amplitude itself (``largest_deg_s3``)."""
 
     peak_jerk_deg_s3: float
     reference_deg_s3: float
     amplitude_deg: float
+    reference_amplitude_deg: float
+    largest_deg_s3: float
 
     @property
     def ratio(self) -> float:
         return self.peak_jerk_deg_s3 / self.reference_deg_s3
 
+    @property
+    def ratio_at_largest(self) -> float:
+        """Over the smooth move of the largest amplitude only (issue 12's first
+        definition, which takes the largest move to be the jerkiest)."""
+        return self.peak_jerk_deg_s3 / self.largest_deg_s3
+
 
 def peak_jerk_ratio(joints: Sequence[Sequence[float]], peak_velocity: float) -> JerkRatio | None:
-    """The run's peak jerk (:func:`head_motion`) over the peak jerk of a single smooth
-    move of the largest amplitude in the run.
+    """The run's peak jerk (:func:`head_motion`) over the peak jerk of the jerkiest
+    single smooth move the run could have made: a move of any amplitude up to the
+    run's largest.
 
     The run's largest amplitude is the largest distance between consecutive rest
     positions of the head, or further when the head went out further on the way
-    (:func:`largest_move`); the single smooth move is the minimum-jerk move from rest
-    that the controller's motion law makes over it (from the rest position to the
-    furthest point) at ``peak_velocity`` (rad/s, the node's configured peak, 200
-    deg/s by default), sampled at 50 Hz and measured by the same :func:`head_motion`
-    (:func:`smooth_move_peak_jerk`), so both sides are read alike. None when the head
-    never rested twice."""
+    (:func:`largest_move`). A single smooth move is the minimum-jerk move from rest
+    that the controller's motion law makes (at ``peak_velocity``, rad/s, the node's
+    configured peak, 200 deg/s by default), sampled at 50 Hz and measured by the same
+    :func:`head_motion` (:func:`smooth_move_peak_jerk`), so both sides are read alike;
+    the moves tried go from the largest move's rest position along its direction,
+    every :data:`REFERENCE_STEP_DEG` up to its amplitude.
+
+    Why not the largest move alone: at a fixed peak velocity a minimum-jerk move's
+    peak jerk falls as ``1 / A^2`` once the velocity sets its duration (above about
+    60 deg at 200 deg/s), while below that the jerk ceiling holds it about level. A
+    106 deg turn jerks 5 600 deg/s^3, an ordinary 45 deg shift 10 800: a run with both
+    read 1.9 with no retarget at all. The ratio over the largest move alone is kept
+    as :attr:`JerkRatio.ratio_at_largest`. None when the head never rested twice."""
     move = largest_move(joints)
     if move is None:
         return None
     start = HeadAngles(math.radians(move.start.yaw_deg), math.radians(move.start.pitch_deg))
     end = HeadAngles(math.radians(move.yaw_deg), math.radians(move.pitch_deg))
-    reference = smooth_move_peak_jerk(start, end, peak_velocity)
-    if reference <= 0.0:
+    largest = smooth_move_peak_jerk(start, end, peak_velocity)
+    if largest <= 0.0:
         return None
-    return JerkRatio(head_motion(joints).peak_jerk_deg_s3, reference, move.amplitude_deg)
+    reference, at = largest, move.amplitude_deg
+    steps = int(move.amplitude_deg // REFERENCE_STEP_DEG)
+    for k in range(1, steps + 1):
+        f = k * REFERENCE_STEP_DEG / move.amplitude_deg
+        part = HeadAngles(
+            start.yaw + f * (end.yaw - start.yaw), start.pitch + f * (end.pitch - start.pitch)
+        )
+        jerk = smooth_move_peak_jerk(start, part, peak_velocity)
+        if jerk > reference:
+            reference, at = jerk, k * REFERENCE_STEP_DEG
+    return JerkRatio(
+        head_motion(joints).peak_jerk_deg_s3, reference, move.amplitude_deg, at, largest
+    )
 
 
 @dataclass(frozen=True)

@@ -460,18 +460,38 @@ def summarise(
     rows.append(
         _at_most(
             "peak_jerk_ratio",
-            "peak jerk over a single smooth move's of the run's largest amplitude (worst)",
+            "peak jerk over the jerkiest single smooth move up to the run's largest (worst)",
             worst_ratio[0].ratio if worst_ratio else None,
             1.5,
             "",
             (
                 f"worst {worst_ratio[1]}: {_fmt(worst_ratio[0].peak_jerk_deg_s3, 'deg/s^3')} "
-                f"vs {_fmt(worst_ratio[0].reference_deg_s3, 'deg/s^3')} for "
-                f"{worst_ratio[0].amplitude_deg:.1f} deg; "
+                f"vs {_fmt(worst_ratio[0].reference_deg_s3, 'deg/s^3')} for a "
+                f"{worst_ratio[0].reference_amplitude_deg:.0f} deg move (largest "
+                f"{worst_ratio[0].amplitude_deg:.1f} deg); "
                 f"{len(over)} of {len(ratios)} runs over 1.5"
                 + (": " + ", ".join(f"{n} {x:.2f}" for x, n in over[:6]) if over else "")
             )
             if worst_ratio
+            else "",
+        )
+    )
+    worst_largest = max(ratios, key=lambda x: x[0].ratio_at_largest, default=None)
+    rows.append(
+        Row(
+            "peak_jerk_ratio_at_largest",
+            "peak jerk over the smooth move of the run's largest amplitude (worst)",
+            worst_largest[0].ratio_at_largest if worst_largest else None,
+            "",
+            "(none)",
+            None,
+            "",
+            (
+                f"worst {worst_largest[1]}: {worst_largest[0].amplitude_deg:.1f} deg, "
+                f"{_fmt(worst_largest[0].largest_deg_s3, 'deg/s^3')}; larger moves jerk "
+                "less at a fixed peak velocity, so this reads high in runs with a long turn"
+            )
+            if worst_largest
             else "",
         )
     )
@@ -752,6 +772,7 @@ def summarise(
         "limit_violations",
         "peak_jerk_dps3",
         "peak_jerk_ratio",
+        "peak_jerk_ratio_at_largest",
         "velocity_steps",
         "pursuit_lag_deg",
         "pursuit_lag_p90_deg",
