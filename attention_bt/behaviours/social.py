@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import random
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from py_trees.common import Status
 
@@ -82,6 +82,14 @@ forth by as much after every shift; at twice the jitter, one image in 20 still d
 5° off at the end of a turn, and the head turned back); a larger one, as when
 catching up with someone walking, is. The next image, taken with the head at rest,
 places the face exactly."""
+
+FACE_DROPOUT_S = 0.5
+"""A fixation on a face outlives the face's absence from the face messages for this
+long after the capture of the last image that showed it: a detector misses a face in
+one message of ten, and none is seen in images taken mid-turn, so 0.15 s of latency
+plus two or three messages at 10 Hz. Without it one such message ended the fixation
+(the voice-only case, or another face, took over) and the head turned back halfway
+through a shift."""
 
 FACE_FRAMES_TO_CHOOSE = 2
 """A face is chosen only once this many consecutive face messages have shown it (or
@@ -360,6 +368,11 @@ class ChooseSocialTarget(AttentionBehaviour):
 
         if self.case == "voice only":
             assert voice is not None
+            held = self._face_dropped(now)
+            if held is not None:
+                left = self.state.fixation.until - now if self.state.fixation else 0.0
+                why = f"staying with {held.why}, not in this face message ({left:.1f} s more)"
+                return self._commit(held, why, now, keep=True)
             why = f"no face in view; turning to the {voice.why}"
             return self._commit(voice, why, now, keep=self._same_voice(voice, now))
 
@@ -571,7 +584,20 @@ class ChooseSocialTarget(AttentionBehaviour):
                 continue
             if _same_place(to_world(target.angles, self._heading()), fixation.world, match):
                 return target
-        return None
+        return self._face_dropped(now)
+
+    def _face_dropped(self, now: float) -> Target | None:
+        """The fixated face, where it was, if the face messages have lost it for no
+        longer than :data:`FACE_DROPOUT_S` since its last image; else None."""
+        fixation = self.state.fixation
+        if (
+            fixation is None
+            or now >= fixation.until
+            or fixation.target.kind != "face"
+            or now - fixation.target.stamp > FACE_DROPOUT_S
+        ):
+            return None
+        return replace(fixation.target, angles=from_world(fixation.world, self._heading()))
 
     def _smoothed(self, heard: HeadAngles, stamp: float) -> HeadAngles:
         """A voice just heard from ``heard`` (base frame of now), aimed at the mean of

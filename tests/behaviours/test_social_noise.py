@@ -78,6 +78,45 @@ def test_a_face_seen_in_two_messages_in_a_row_is_chosen() -> None:
     assert yaw is not None and abs(yaw - 10.0) < 2.0
 
 
+def test_a_fixated_face_missed_by_the_detector_for_a_moment_keeps_the_fixation() -> None:
+    """Fixated on the nearer of two people, at 10 deg; the next messages show only the
+    other one (a detector misses a face in one message of ten, and sees none in an
+    image taken mid-turn). The robot stays with the first for half a second after
+    their last image, then chooses again."""
+    scene = Scene("faces only")
+    near = Face(1, float(CAMERA.column_of(rad(10.0))), CAMERA.height / 2, 1.0, False, "")
+    far = face_at(-20.0, index=2)
+    scene.step((near, far))
+    scene.step((near, far))
+    assert scene.goal_yaw_deg() == pytest.approx(10.0, abs=2.0)
+    aimed = scene.goal_yaw_deg()
+    held = []
+    for _ in range(10):  # 0.05 to 0.50 s after the last image of them (a tick each)
+        said = scene.step((far,))
+        held.append(said.startswith("staying with face 1") and scene.goal_yaw_deg() == aimed)
+    assert all(held), held
+    said = scene.step((far,))  # 0.55 s
+    assert scene.goal_yaw_deg() == pytest.approx(-20.0, abs=2.0), said
+
+
+def test_a_face_message_with_no_face_does_not_hand_a_fixation_to_the_voice() -> None:
+    """Fixated on a person at 10 deg; one message then shows nobody while someone
+    speaks from 60 deg (the voice-only case runs): the head stays on the person."""
+    scene = Scene("faces only")
+    scene.step((face_at(10.0),))
+    scene.step((face_at(10.0),))
+    aimed = scene.goal_yaw_deg()
+    assert aimed == pytest.approx(10.0, abs=2.0)
+    scene.choose = scene.rig.single(ChooseSocialTarget(CONFIG, "voice only"), inputs=False)
+    said = scene.step(voice_deg=60.0)
+    assert "not in this face message" in said, said
+    assert scene.goal_yaw_deg() == aimed
+    for _ in range(10):  # half a second on, the person still unseen: the voice
+        said = scene.step(voice_deg=60.0)
+    assert "turning to the voice" in said, said
+    assert scene.goal_yaw_deg() == pytest.approx(60.0, abs=1e-6)
+
+
 def labelled(face: Face, label: str) -> Face:
     return Face(face.index, face.x, face.y, face.depth, face.mutual_gaze, label)
 
