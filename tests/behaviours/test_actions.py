@@ -258,6 +258,23 @@ def test_look_at_realigns_base_and_head_when_arriving_beyond_the_threshold() -> 
     assert rig.robot.base.theta() == pytest.approx(rotate.angle)
 
 
+def test_realignment_keeps_the_camera_within_2_degrees_of_the_target_throughout() -> None:
+    """While the base turns 70 deg under it, the head counter-rotates: the camera's
+    direction in the room (base heading + head yaw) stays within 2 deg of the target's,
+    tick by tick, from the base's first command to the end."""
+    rig, look = look_at_rig(realign=True)
+    rig.write("goal", goal(70.0, why="a face far left"))
+    rig.tick_until(lambda: rig.commands("rotate") != [], limit=100)
+    off = []
+    while look.status == Status.RUNNING:
+        rig.tick()
+        off.append(abs(deg(rig.robot.base.theta() + rig.head().yaw) - 70.0))
+        assert len(off) < 200, "the realignment did not end"
+    turned = deg(rig.robot.base.theta())
+    assert turned == pytest.approx(70.0, abs=0.5), "the base did not turn"
+    assert max(off) <= 2.0, f"the camera strayed {max(off):.2f} deg off the target"
+
+
 def test_look_at_does_not_realign_within_the_threshold() -> None:
     rig, look = look_at_rig(realign=True)
     rig.write("goal", goal(40.0))
