@@ -570,7 +570,7 @@ class ChooseSocialTarget(AttentionBehaviour):
                 return None
         elif voice is not None and any(t.kind == "voice" for t in targets):
             # saliency: only a voice on the map (in view) competes; one outside is ignored
-            heard = self._reading_world() or to_world(voice.angles, self._heading())
+            heard = to_world(voice.angles, self._heading())
             off = abs(wrap_angle(fixation.world.yaw - heard.yaw))
             if self._called_away(voice.stamp, off / self.config.voice_face_match):
                 return None  # a voice calls from elsewhere: choose again now
@@ -613,18 +613,6 @@ class ChooseSocialTarget(AttentionBehaviour):
         voices.add(stamp, world.yaw)
         yaw = voices.around(world.yaw, stamp - c.voice_persist_s, c.voice_face_match)
         return from_world(HeadAngles(yaw, world.pitch), heading)
-
-    def _reading_world(self) -> HeadAngles | None:
-        """The newest voice reading's own direction in the room (odometry frame), not
-        smoothed: whether readings call away is counted on the readings themselves,
-        each independent of the last (a mean over the last ones carries one stray
-        reading into the next means, and two "away" in a row came of a single one)."""
-        voice: VoiceReading | None = self.get("voice")
-        if voice is None or voice.head is None:
-            return None
-        heading = self._heading()
-        then = HeadAngles(wrap_angle(voice.head.yaw + voice.yaw), voice.head.pitch)
-        return to_world(rebase(then, voice.heading, heading), heading)
 
     def _called_away(self, stamp: float, off: float) -> bool:
         """Whether the voice reading of ``stamp``, ``off`` times ``voiceFaceMatch`` from
@@ -747,9 +735,8 @@ class ChooseSocialTarget(AttentionBehaviour):
                 self.state.track.add(target.stamp, world)  # the pursuit's fit weighs it
                 self.set("goal", GazeGoal(from_world(fixation.world, self._heading()), why))
                 return self.says(Status.SUCCESS, f"{why} (image taken mid-turn: aim kept)")
-            if fixation.target.kind != target.kind:  # a voice's speaker: begin afresh
+            if fixation.target.kind != target.kind:  # a voice's speaker: a new track
                 self.state.track = Track()
-                self.state.voices_away = 0  # readings away from the voice, not from them
             fixation.target = target
             fixation.world = world
         c = self.config

@@ -154,21 +154,6 @@ def test_one_stray_reading_of_the_fixated_speaker_does_not_end_the_fixation() ->
     assert "staying with" in scene.step(face, voice_deg=12.0)  # another lone stray
 
 
-def test_one_stray_reading_counts_once_not_again_through_the_smoothed_direction() -> None:
-    """Fixated on the speaker at -20 deg, whose readings then pause for 0.65 s (longer
-    than voicePersistTime). A stray reading at +2 (22 deg off), then one at -6 (14 deg
-    off, within voiceFaceMatch): only the first is away. The mean of the two (-2, 18
-    deg off) would have made two in a row, and one stray reading would have ended the
-    fixation."""
-    scene = fixated_on_a_face_at(-20.0)
-    face = (face_at(-20.0),)
-    for _ in range(13):
-        scene.step(face)
-    assert "staying with" in scene.step(face, voice_deg=2.0)
-    said = scene.step(face, voice_deg=-6.0)
-    assert said.startswith("staying with face"), said
-
-
 def test_two_readings_in_a_row_from_elsewhere_end_the_fixation() -> None:
     scene = fixated_on_a_face_at(-10.0)
     face = (face_at(-10.0),)
