@@ -58,6 +58,13 @@ LONGEST_DELAY_S = 0.3
 """An added move may start up to this much later (while the move under way slows down
 enough for the two to fit within the ceilings together)."""
 
+LONGEST_WAIT_S = 0.5
+"""An added move may wait for the move under way to end if that is this close: the
+two then follow each other, which always fits (a move from rest does). Beyond it, a
+target that no overlapping move reaches within the ceilings is replanned from the
+commanded state instead, braking at once (that reacts sooner, but jerks up to five
+times the ceiling)."""
+
 JUNCTION_JERK = 1.0
 """Where an added move overlaps the one under way, their jerks add; the sum may reach
 this times the jerk ceiling. At 1.25, a turn back from a 30° move 0.15 s into it, to
@@ -324,7 +331,7 @@ def _candidates(plain: float, remaining: float) -> list[tuple[float, float]]:
     would, so a retarget near the end of a move need not replan)."""
     remaining = max(remaining, 0.0)
     delays = list(np.arange(0.0, min(LONGEST_DELAY_S, remaining) + 1e-9, 2 * CONTROL_PERIOD_S))
-    if remaining <= LONGEST_DELAY_S:
+    if remaining <= LONGEST_WAIT_S:
         delays.append(remaining + _AFTER_S)
     pairs = {(float(d), _cycles(plain * s)) for d in delays for s in STRETCHES}
     return sorted(pairs, key=lambda pair: (pair[0] + pair[1], pair[0]))
