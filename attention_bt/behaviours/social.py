@@ -232,6 +232,18 @@ def _social_state(behaviour: AttentionBehaviour) -> SocialState | None:
     return state if isinstance(state, SocialState) else None
 
 
+def _face_lost_for_a_moment(state: SocialState, now: float) -> bool:
+    """The fixation is on a face whose last image is no more than
+    :data:`FACE_DROPOUT_S` old: its absence from the face messages is a moment's."""
+    fixation = state.fixation
+    return (
+        fixation is not None
+        and now < fixation.until
+        and fixation.target.kind == "face"
+        and now - fixation.target.stamp <= FACE_DROPOUT_S
+    )
+
+
 def _same_place(a: HeadAngles, b: HeadAngles, within: float) -> bool:
     return abs(wrap_angle(a.yaw - b.yaw)) <= within and abs(a.pitch - b.pitch) <= within
 
@@ -590,12 +602,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         """The fixated face, where it was, if the face messages have lost it for no
         longer than :data:`FACE_DROPOUT_S` since its last image; else None."""
         fixation = self.state.fixation
-        if (
-            fixation is None
-            or now >= fixation.until
-            or fixation.target.kind != "face"
-            or now - fixation.target.stamp > FACE_DROPOUT_S
-        ):
+        if fixation is None or not _face_lost_for_a_moment(self.state, now):
             return None
         return replace(fixation.target, angles=from_world(fixation.world, self._heading()))
 
@@ -733,6 +740,8 @@ class ChooseSocialTarget(AttentionBehaviour):
                 and not self._pursuing()
             ):  # within what the image's own dating error could place it
                 self.state.track.add(target.stamp, world)  # the pursuit's fit weighs it
+                if target.stamp > fixation.target.stamp:  # seen again: when, for dropouts
+                    fixation.target = replace(fixation.target, stamp=target.stamp)
                 self.set("goal", GazeGoal(from_world(fixation.world, self._heading()), why))
                 return self.says(Status.SUCCESS, f"{why} (image taken mid-turn: aim kept)")
             if fixation.target.kind != target.kind:  # a voice's speaker: a new track
@@ -895,9 +904,17 @@ class NothingToAttend(AttentionBehaviour):
 
     def update(self) -> Status:
         state = _social_state(self)
+        self.set("goal", None)
+        if state is not None and _face_lost_for_a_moment(state, self.now()):
+            assert state.fixation is not None
+            who = state.fixation.target.label or "the face fixated"
+            return self.says(
+                Status.SUCCESS,
+                f"no faces and no voice: the head stays still, still fixating {who} "
+                "(not in the face messages for a moment)",
+            )
         if state is not None:
             state.fixation = None
-        self.set("goal", None)
         return self.says(Status.SUCCESS, "no faces and no voice: the head stays still")
 
 

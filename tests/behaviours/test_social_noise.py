@@ -117,6 +117,32 @@ def test_a_face_message_with_no_face_does_not_hand_a_fixation_to_the_voice() -> 
     assert scene.goal_yaw_deg() == pytest.approx(60.0, abs=1e-6)
 
 
+def test_a_face_fixation_outlives_a_moment_with_no_face_and_no_voice() -> None:
+    """Fixated on 'ana' at -12 deg; the images of her last 0.3 s are taken mid-turn
+    (aim kept), then no face message comes for 0.3 s (the Nothing case runs). When she
+    is seen again at +12 deg, she is followed at once: the fixation held, so her label
+    needs no second message."""
+    from attention_bt.behaviours.social import NothingToAttend
+
+    scene = Scene("faces only")
+    ana = labelled(face_at(-12.0), "ana")
+    scene.step((ana,))
+    scene.step((ana,))
+    for _ in range(6):  # 0.3 s of images taken mid-turn, each within its dating error
+        assert scene.step((ana,), head_speed_dps=100.0).endswith("aim kept)")
+    chooser = scene.choose
+    scene.choose = scene.rig.single(NothingToAttend(), inputs=False)
+    for _ in range(6):  # 0.3 s with no face and no voice
+        said = scene.step()
+    assert "still fixating ana" in said, said
+    scene.choose = chooser
+    scene.rig.single(chooser, inputs=False)
+    said = scene.step((labelled(face_at(12.0), "ana"),))
+    assert said.startswith("staying with face 1 'ana'"), said
+    yaw = scene.goal_yaw_deg()  # her track, which saw her jump, leads her a little
+    assert yaw is not None and abs(yaw - 12.0) < 5.0
+
+
 def labelled(face: Face, label: str) -> Face:
     return Face(face.index, face.x, face.y, face.depth, face.mutual_gaze, label)
 
