@@ -34,9 +34,10 @@ that benchmarks of other people on this machine do not run at the same time):
    +-12 deg of yaw either side of the centre; then the voice jumps between +-15 deg
    (faces gone). A trial publishes the message at the new place when the head has
    settled (at a random phase of the tick), and the latency is from ``publish()`` to
-   the arrival of the next head goal, both in this process. While the head is still,
-   the same place is republished at 10 Hz (as a detector would) until the next trial,
-   0.45-0.65 s later. A goal's target is checked against the place.
+   the arrival of the next head goal, both in this process. The stimulus is
+   republished at 10 Hz throughout, while the head turns and after (as a detector
+   does, from the head's pose of the moment), until the next trial 0.45-0.65 s later.
+   A goal's target is checked against the place.
    (The social fixation follows a person by label, so a face that moves is followed at
    once: no parameter change is needed for every message to retarget.)
 4. social: 10 people at fixed places (yaw +-14 deg, 0.8-4 m, some with mutual gaze),
@@ -544,13 +545,27 @@ def latency_trials(
             probe.sound.publish(probe.sound_msg(yaw))
 
     trials: list[Trial] = []
+    shown: float | None = None  # where the stimulus is now (a detector keeps reporting it)
+
+    def settle() -> None:
+        """Until the head is still: the stimulus where it is, at 10 Hz."""
+        deadline, next_pub = time.monotonic() + 3.0, time.monotonic()
+        while not probe.settled():
+            if time.monotonic() > deadline:
+                raise TimeoutError("the head did not settle within 3 s")
+            if shown is not None and time.monotonic() >= next_pub:
+                publish(shown)
+                next_pub += 0.1
+            time.sleep(0.005)
+
     for i in range(n):
         yaw = places[i % 2]
-        wait_for("the head to settle", probe.settled, 3.0)
+        settle()
         # a random phase relative to the node's tick (and to the 50 Hz joint states)
         time.sleep(rng.uniform(0.0, TICK_S))
         t_pub = time.monotonic()
         publish(yaw)
+        shown = yaw
         end = t_pub + rng.uniform(0.45, 0.65)
         # until the goal comes, the new place is republished at 10 Hz, as a detector
         # does with every frame (social mode chooses a face it has not followed yet
@@ -572,10 +587,11 @@ def latency_trials(
         ok = abs(goal[1] - want.yaw) < math.radians(2.0)
         if kind == "face":
             ok = ok and abs(goal[2] - want.pitch) < math.radians(2.0)
-        # keep the stimulus alive while the head is still, as a detector would
+        # keep the stimulus alive at 10 Hz, as a detector does, while the head turns
+        # to it and after (with the head's pose of the moment: no detection latency)
         next_pub = time.monotonic()
         while time.monotonic() < end:
-            if probe.settled() and time.monotonic() >= next_pub:
+            if time.monotonic() >= next_pub:
                 publish(yaw)
                 next_pub = time.monotonic() + 0.1
             time.sleep(0.005)
