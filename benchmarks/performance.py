@@ -63,6 +63,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import fcntl
+import functools
 import json
 import math
 import os
@@ -101,6 +102,9 @@ PEPPER_JOINTS = [
 OTHER_POSITIONS = [0.0, -0.04, 0.0, 1.55, 0.12, -1.2, -0.52, 0.0, 0.6]
 OTHER_POSITIONS += [1.55, -0.12, 1.2, 0.52, 0.0, 0.6, 0.0, 0.0, 0.0]
 CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+DETECTOR_PERIOD_S = 0.1
+"""The latency trials report their stimulus at 10 Hz, as a face detector does."""
 
 TARGETS = {
     "latency_ms_p99": 55.0,  # one tick period + 5 ms
@@ -545,40 +549,37 @@ def latency_trials(
             probe.sound.publish(probe.sound_msg(yaw))
 
     trials: list[Trial] = []
-    shown: float | None = None  # where the stimulus is now (a detector keeps reporting it)
+    shown: float | None = None  # where the stimulus is now: a detector keeps reporting it
+    next_report = 0.0
 
-    def settle() -> None:
-        """Until the head is still: the stimulus where it is, at 10 Hz."""
-        deadline, next_pub = time.monotonic() + 3.0, time.monotonic()
-        while not probe.settled():
-            if time.monotonic() > deadline:
-                raise TimeoutError("the head did not settle within 3 s")
-            if shown is not None and time.monotonic() >= next_pub:
-                publish(shown)
-                next_pub += 0.1
-            time.sleep(0.005)
+    def report() -> None:
+        """The stimulus where it is, again, if a detector period has passed."""
+        nonlocal next_report
+        if shown is not None and time.monotonic() >= next_report:
+            publish(shown)
+            next_report = time.monotonic() + DETECTOR_PERIOD_S
+
+    def settled() -> bool:
+        report()
+        return probe.settled()
+
+    def goals_since(since: float) -> list[Any]:
+        report()
+        return probe.goals_since(since)
 
     for i in range(n):
         yaw = places[i % 2]
-        settle()
+        wait_for("the head to settle", settled, 3.0)
         # a random phase relative to the node's tick (and to the 50 Hz joint states)
         time.sleep(rng.uniform(0.0, TICK_S))
         t_pub = time.monotonic()
-        publish(yaw)
-        shown = yaw
+        shown, next_report = yaw, t_pub
+        report()  # the new place; latency counts from this first message
         end = t_pub + rng.uniform(0.45, 0.65)
-        # until the goal comes, the new place is republished at 10 Hz, as a detector
-        # does with every frame (social mode chooses a face it has not followed yet
-        # only once a second message confirms it); latency counts from the first
-        goals: list[Any] = []
-        next_pub = t_pub + 0.1
-        while not goals and time.monotonic() < t_pub + 1.0:
-            goals = probe.goals_since(t_pub)
-            if not goals and time.monotonic() >= next_pub:
-                publish(yaw)
-                next_pub += 0.1
-            time.sleep(0.002)
-        if not goals:
+
+        try:
+            goals = wait_for("a head goal", functools.partial(goals_since, t_pub), 1.0)
+        except TimeoutError:
             trials.append(Trial(kind, None, False, 0))
             continue
         goal = goals[0]
@@ -587,13 +588,10 @@ def latency_trials(
         ok = abs(goal[1] - want.yaw) < math.radians(2.0)
         if kind == "face":
             ok = ok and abs(goal[2] - want.pitch) < math.radians(2.0)
-        # keep the stimulus alive at 10 Hz, as a detector does, while the head turns
-        # to it and after (with the head's pose of the moment: no detection latency)
-        next_pub = time.monotonic()
+        # the stimulus stays reported while the head turns to it and after, as a
+        # detector does (from the head's pose of the moment: no detection latency)
         while time.monotonic() < end:
-            if time.monotonic() >= next_pub:
-                publish(yaw)
-                next_pub = time.monotonic() + 0.1
+            report()
             time.sleep(0.005)
         extra = len(probe.goals_since(goal[0] + 1e-6))
         trials.append(Trial(kind, latency, ok, extra))
