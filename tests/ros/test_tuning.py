@@ -117,8 +117,12 @@ class Rig:
         t0 = time.monotonic()
         proxy = rospy.ServiceProxy(f"{NODE}/set_mode", setMode)
         assert proxy("location", *point).mode_set_success == 1
+        # the goal first, with time to spare: a loaded machine delivers it late (one
+        # second was not always enough), and a location/2 still published from the
+        # previous point may arrive before it
+        goal = wait_for("a head goal", lambda: self.watcher.first_goal_since(t0), 20)
         wait_for("location/2", lambda: self.watcher.status_since(t0, "location", 2), 20)
-        return wait_for("a head goal", lambda: self.watcher.first_goal_since(t0), 1)
+        return goal
 
     def client(self) -> Any:
         import dynamic_reconfigure.client
