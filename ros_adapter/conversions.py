@@ -213,6 +213,24 @@ def head_from_joint_state(msg: Any) -> HeadAngles | None:
     return HeadAngles(yaw=yaw, pitch=pitch)
 
 
+def head_velocity_from_joint_state(msg: Any) -> tuple[float, float] | None:
+    """HeadYaw's and HeadPitch's published velocities (rad/s), looked up by name; None
+    when the message has no velocities for both (the field is optional in JointState)
+    or one is not a finite number."""
+    names = [str(n) for n in _as_list(getattr(msg, "name", None))]
+    velocities = _as_list(getattr(msg, "velocity", None))
+    if len(names) != len(velocities) or not {"HeadYaw", "HeadPitch"} <= set(names):
+        return None
+    try:
+        by_name = dict(zip(names, (float(v) for v in velocities), strict=True))
+    except (TypeError, ValueError):
+        return None
+    yaw, pitch = by_name["HeadYaw"], by_name["HeadPitch"]
+    if not (math.isfinite(yaw) and math.isfinite(pitch)):
+        return None
+    return yaw, pitch
+
+
 def joint_state_problem(msg: Any) -> str:
     """Why :func:`head_from_joint_state` returned None (for the log)."""
     names = _as_list(getattr(msg, "name", None))

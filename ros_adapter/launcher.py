@@ -89,7 +89,8 @@ def ros_environment(master_uri: str, home: Path) -> dict[str, str]:
 def master_answers(uri: str) -> bool:
     """Whether a ROS master answers at ``uri`` (a listening port alone is not enough)."""
     try:
-        reply: Any = xmlrpc.client.ServerProxy(uri).getPid("/launcher")
+        with xmlrpc.client.ServerProxy(uri) as master:
+            reply: Any = master.getPid("/launcher")
     except (OSError, xmlrpc.client.Error):
         return False
     return bool(reply[0] == 1)
@@ -111,8 +112,11 @@ def stop_process(
             proc.wait(timeout)
         except subprocess.TimeoutExpired:
             continue
-    out = proc.stdout.read() if proc.stdout and not proc.stdout.closed else ""
-    return out or ""
+    out = ""
+    if proc.stdout and not proc.stdout.closed:
+        out = proc.stdout.read() or ""
+        proc.stdout.close()
+    return out
 
 
 class Stopped(KeyboardInterrupt):

@@ -156,7 +156,7 @@ def read_session(
     topic names; the configured camera and sound latency)."""
     import rosbag
 
-    from .conversions import faces_from_msg, head_from_joint_state
+    from .conversions import faces_from_msg, head_from_joint_state, head_velocity_from_joint_state
 
     config = load_config(config_path, {"platform": platform})
     topics = _topics(config_path, platform)
@@ -167,7 +167,10 @@ def read_session(
             if topic == topics["joints"]:
                 head = head_from_joint_state(msg)
                 if head is not None:
-                    session.joints.append((t, head.yaw, head.pitch))
+                    session.joints.append((_stamp_or(msg, t), head.yaw, head.pitch))
+                    velocity = head_velocity_from_joint_state(msg)
+                    if velocity is not None:
+                        session.joint_velocities.append(velocity)
             elif topic == topics["faces"]:
                 frame, _ = faces_from_msg(msg, session.camera, t, None)
                 session.faces.append((t, frame.faces))
@@ -178,6 +181,14 @@ def read_session(
     return session
 
 
+def _stamp_or(msg: Any, received: float) -> float:
+    """A message's own ``header.stamp`` (when it was measured), or the time the recorder
+    received it when the stamp is zero: a joint state reaches the recorder a varying few
+    milliseconds late, which over 20 ms steps reads as velocity."""
+    stamp = msg.header.stamp.to_sec()
+    return float(stamp) if stamp > 0.0 else received
+
+
 def summarise_session(session: Session) -> dict[str, Any]:
     """The figures of a session, as one JSON-ready mapping."""
     import statistics
@@ -186,7 +197,12 @@ def summarise_session(session: Session) -> dict[str, Any]:
     rests = dwells(session)
     orients = orient_times(session)
     answered = [o for o in orients if o is not None]
-    motion = head_motion([(t, y, p) for t, y, p in session.joints])
+    if len(session.joint_velocities) == len(session.joints):
+        motion = head_motion(
+            [(*j, *v) for j, v in zip(session.joints, session.joint_velocities, strict=True)]
+        )
+    else:  # positions over stamps: up to +-10 % at 200 deg/s (see head_motion)
+        motion = head_motion(session.joints)
     return {
         "duration_s": round(session.end - session.start, 2),
         "face_centred_share": None if share.share is None else round(share.share, 4),

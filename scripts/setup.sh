@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # Install everything the attention controller needs, idempotently:
-#   1. Debian 12's ROS1 packages (only those missing; apt runs only when one is);
+#   1. Debian 12's ROS1 packages (only those missing; apt runs only when one is), then
+#      a check that each is there, naming any that is not and the command to install it;
 #   2. a venv in .venv made from /usr/bin/python3 with system site packages (where
-#      Debian's rospy lives), with this project and its test extras installed;
+#      Debian's rospy lives), holding exactly the locked PyPI packages of
+#      requirements.txt (pip --require-hashes) and this project (editable, built with
+#      the locked setuptools, so nothing outside the lock is resolved). The venv is
+#      made anew whenever requirements.txt or pyproject.toml changes, so it never keeps
+#      a package that the lock no longer has;
 #   3. the project's ROS interface types generated into .venv/ros (see
 #      ros_adapter/msggen.py; a real installed cssr_system/control_msgs is never shadowed).
 # A second run finds everything in place and changes nothing.
@@ -18,28 +23,44 @@ ros_packages=(python3-venv python3-rospy python3-roslaunch python3-rosmaster pyt
   python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev
   ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-trajectory-msgs ros-sensor-msgs ros-tf2-msgs)
 
-missing=()
-for pkg in "${ros_packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
-done
+missing_packages() {
+  local pkg
+  for pkg in "${ros_packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || echo "$pkg"
+  done
+}
+
+mapfile -t missing < <(missing_packages)
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing Debian packages: ${missing[*]}"
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
-
-if [ ! -x .venv/bin/python ]; then
-  echo "setup: creating .venv from /usr/bin/python3 (with system site packages)"
-  /usr/bin/python3 -m venv --system-site-packages .venv
+  if [ -n "$sudo" ] && ! command -v sudo >/dev/null; then
+    echo "setup: missing Debian packages: ${missing[*]}" >&2
+    echo "setup: as root, run: apt-get update && apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "setup: installing Debian packages: ${missing[*]}"
+  $sudo apt-get update -qq || true
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null || true
+  mapfile -t missing < <(missing_packages)
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "setup: these Debian packages are still missing: ${missing[*]}" >&2
+    echo "setup: install them with: sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
 fi
 
 stamp=.venv/.attention-bt-installed
-want=$(sha256sum pyproject.toml | cut -d' ' -f1)
+want=$(cat requirements.txt pyproject.toml | sha256sum | cut -d' ' -f1)
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
-  echo "setup: installing the project and its test extras into .venv"
-  .venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".[test]"
+  [ -d .venv ] && echo "setup: the lock or pyproject.toml changed: making .venv anew"
+  rm -rf .venv
+  echo "setup: creating .venv from /usr/bin/python3 (with system site packages)"
+  /usr/bin/python3 -m venv --system-site-packages .venv
+  echo "setup: installing the locked packages (requirements.txt) and the project into .venv"
+  pip=(.venv/bin/python -m pip install --quiet --disable-pip-version-check)
+  "${pip[@]}" --require-hashes -r requirements.txt
+  "${pip[@]}" --no-deps --no-build-isolation -e .
   echo "$want" > "$stamp"
 fi
 

@@ -191,6 +191,31 @@ def test_joint_state_is_looked_up_by_name_in_any_order() -> None:
     assert cv.head_from_joint_state(swapped) == HeadAngles(yaw=-1.0, pitch=0.3)
 
 
+def test_the_head_joints_published_velocities_are_looked_up_by_name() -> None:
+    msg = JointState(
+        name=["KneePitch", "HeadPitch", "HeadYaw"],
+        position=[0.0, -0.25, 0.5],
+        velocity=[9.0, -0.5, 2.0],
+    )
+    assert cv.head_velocity_from_joint_state(round_trip(msg)) == (2.0, -0.5)
+
+
+@pytest.mark.parametrize(
+    ("names", "velocities"),
+    [
+        (["HeadYaw", "HeadPitch"], []),  # the field is optional: no velocities at all
+        (["HeadYaw", "HeadPitch"], [0.1]),
+        (["HeadYaw", "KneePitch"], [0.1, 0.2]),
+        (["HeadYaw", "HeadPitch"], [math.nan, 0.0]),
+    ],
+)
+def test_joint_states_without_usable_head_velocities_have_none(
+    names: list[str], velocities: list[float]
+) -> None:
+    msg = JointState(name=names, position=[0.0] * len(names), velocity=velocities)
+    assert cv.head_velocity_from_joint_state(msg) is None
+
+
 @pytest.mark.parametrize(
     ("names", "positions", "why"),
     [

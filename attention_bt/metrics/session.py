@@ -13,7 +13,8 @@ into figures:
   long until the head points within :data:`ORIENTED_DEG` of where it was heard (the
   direction made absolute with the head pose when it was heard);
 - :func:`head_limits`: joint readings outside the head's range;
-- head velocity and jerk: :func:`attention_bt.metrics.motion.head_motion`;
+- head velocity and jerk: :func:`attention_bt.metrics.motion.head_motion` (on the
+  published joint velocities when every joint state has them);
 - :func:`status_timeline`: the mode and status changes.
 
 Times are the bag's (the recording machine's clock, seconds); angles degrees unless a
@@ -58,14 +59,18 @@ ORIENT_GIVE_UP_S = 5.0
 class Session:
     """What a recording holds, as plain data.
 
-    ``joints``: ``(t, yaw, pitch)`` radians. ``faces``: ``(t, faces)`` per detector
-    message (pixels, depth). ``voices``: ``(t, degrees)`` head-relative, left positive.
+    ``joints``: ``(t, yaw, pitch)`` radians, ``t`` the message's own stamp where it has
+    one. ``joint_velocities``: ``(yaw, pitch)`` rad/s as each joint state published
+    them, one per ``joints`` entry, or empty when a message had none. ``faces``:
+    ``(t, faces)`` per detector message (pixels, depth). ``voices``: ``(t, degrees)``
+    head-relative, left positive.
     ``status``: ``(t, state, value)``. ``camera``: the camera the faces' pixels are in.
     ``sound_latency_s``: how long after it was heard a sound direction arrives.
     """
 
     camera: CameraSpec
     joints: list[tuple[float, float, float]] = field(default_factory=list)
+    joint_velocities: list[tuple[float, float]] = field(default_factory=list)
     faces: list[tuple[float, tuple[Face, ...]]] = field(default_factory=list)
     voices: list[tuple[float, float]] = field(default_factory=list)
     status: list[tuple[float, str, int]] = field(default_factory=list)

@@ -52,7 +52,8 @@ def commanded(start: HeadAngles, plan: list[tuple[int, HeadAngles]]) -> np.ndarr
 
 def min_jerk(a: float, t: np.ndarray, duration: float) -> np.ndarray:
     tau = np.clip(t / duration, 0.0, 1.0)
-    return a * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
+    q: np.ndarray = a * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
+    return q
 
 
 def peak_jerk(q: np.ndarray) -> float:

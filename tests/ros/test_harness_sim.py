@@ -106,7 +106,8 @@ def camera_yaw(truth: dict[str, Any]) -> float:
 
 
 def person(truth: dict[str, Any], pid: str) -> dict[str, Any]:
-    return next(p for p in truth["people"] if p["id"] == pid)
+    found: dict[str, Any] = next(p for p in truth["people"] if p["id"] == pid)
+    return found
 
 
 def degrees_apart(a: float, b: float) -> float:

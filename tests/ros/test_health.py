@@ -62,8 +62,9 @@ def test_an_input_is_ok_fresh_warn_stale_and_error_when_it_never_came() -> None:
     assert early.level == OK and "no message yet" in early.message
     jumped = input_verdict("/f", newest=12.0, ever=True, **common)
     assert jumped.level == WARN and "clock jumped back" in jumped.message
+    unsubscribed: dict[str, Any] = {**common, "since": None}
     unneeded = input_verdict(
-        "/c", newest=None, ever=False, needed=False, mode="seeking", **{**common, "since": None}
+        "/c", newest=None, ever=False, needed=False, mode="seeking", **unsubscribed
     )
     assert (unneeded.level, unneeded.message) == (OK, "not needed in seeking")
     again = input_verdict("/c", newest=3.0, ever=True, **{**common, "since": 8.0})
