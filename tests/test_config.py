@@ -3,6 +3,7 @@
 import math
 import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -348,3 +349,71 @@ def test_cross_key_checks_accept_the_edges(tmp_path: Path) -> None:
     loaded = load_config(path)
     assert loaded.joint_state_timeout_s == loaded.staleness_s == pytest.approx(0.1)
     assert loaded.seek_rotations * loaded.seek_rotation == pytest.approx(2 * math.pi)
+
+
+# --- a configuration built in code is checked as the file is ----------------------
+
+
+def stored_value(key: str, text: str) -> object:
+    """What the dataclass would hold for ``text`` in the file's unit, converted here
+    (not by the parser under test): degrees to radians, whole numbers as int."""
+    rng = RANGES[key]
+    if rng.whole:
+        return int(text)
+    return math.radians(float(text)) if rng.degrees else float(text)
+
+
+@pytest.mark.parametrize(("key", "inside", "outside", "allowed", "field", "stored"), EDGES)
+def test_a_config_built_in_code_accepts_the_edge_and_refuses_beyond_it(
+    key: str, inside: str, outside: str, allowed: str, field: str, stored: object
+) -> None:
+    if key not in RANGES:  # a list of angles: its own test below
+        return
+    edge: dict[str, Any] = {field: stored}
+    beyond: dict[str, Any] = {field: stored_value(key, outside)}
+    assert getattr(AttentionConfig(**edge), field) == stored
+    with pytest.raises(ConfigError) as err:
+        AttentionConfig(**beyond)
+    assert (err.value.source, err.value.key) == ("AttentionConfig", key)
+    assert allowed in str(err.value)
+
+
+def test_the_documented_embedding_refuses_a_base_faster_than_naoqi_at_construction() -> None:
+    """``AttentionConfig(base_angular_velocity=8.0)`` used to build a tree whose 13th
+    tick raised ValueError in plan_realignment; now it is refused where it is written."""
+    with pytest.raises(ConfigError) as err:
+        AttentionConfig(base_angular_velocity=8.0)
+    assert str(err.value) == (
+        "AttentionConfig: key 'baseAngularVelocity' = '8.0': expected a number in "
+        "[0.1, 2.0] rad/s (NAOqi's maximum base turn rate; below 0.1 a quarter turn takes 16 s)"
+    )
+
+
+@pytest.mark.parametrize(
+    ("change", "key"),
+    [
+        ({"peak_head_velocity": math.nan}, "peakHeadVelocity"),
+        ({"tick_rate_hz": math.inf}, "tickRate"),
+        ({"image_width": 640.0}, "imageWidth"),  # a count must be a whole number
+        ({"habituation_frames": True}, "habituationFrames"),  # a bool is not a count
+        ({"camera": "Kinect"}, "camera"),
+        ({"verbose_mode": "yes"}, "verboseMode"),
+        ({"world_frame": "/odom"}, "worldFrame"),
+        ({"seek_head_angles": ()}, "seekingHeadAngles"),
+        ({"seek_head_angles": (math.radians(150.0),)}, "seekingHeadAngles"),
+        ({"scan_pitch_min": 0.1, "scan_pitch_max": 0.0}, "scanningPitchMin"),
+        ({"seek_rotations": 5}, "seekingRotationAngle"),  # 5 x 90 deg
+    ],
+)
+def test_a_config_built_in_code_refuses_what_the_file_would(
+    change: dict[str, Any], key: str
+) -> None:
+    with pytest.raises(ConfigError) as err:
+        AttentionConfig(**change)
+    assert err.value.key == key
+
+
+def test_the_defaults_and_the_shipped_file_are_valid_configurations() -> None:
+    # each would raise ConfigError, naming the key, if a default left its range
+    assert AttentionConfig().base_angular_velocity == 1.0
+    assert load_config(INI).base_angular_velocity == 1.0

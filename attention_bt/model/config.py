@@ -129,6 +129,14 @@ class AttentionConfig:
     # /overtAttention/look_at
     world_frame: str = "odom"  # the TF frame /robotLocalization/pose is in
 
+    def __post_init__(self) -> None:
+        """Every field within its key's range and the cross-key checks
+        (:func:`check_fields`, :func:`validate`): a configuration built in code, as an
+        embedding controller does, is refused as the .ini loader refuses the same
+        values, naming the file key, the value in the file's unit and the range."""
+        check_fields(self, "AttentionConfig")
+        validate(self, "AttentionConfig")
+
     def camera_spec(self, name: str | None = None) -> CameraSpec:
         """The size and field of view of the named camera (default: the configured one)."""
         cam = name or self.camera
@@ -230,6 +238,27 @@ class Range:
         above = value > self.low if self.open_low else value >= self.low
         return above and value <= self.high
 
+    def holds(self, stored: object) -> bool:
+        """True if ``stored`` (the dataclass's unit: radians where the file speaks
+        degrees) is a value this key's parser could have produced."""
+        if isinstance(stored, bool) or not isinstance(stored, (int, float)):
+            return False
+        if self.whole and not isinstance(stored, int):
+            return False
+        if not math.isfinite(stored):
+            return False
+        if not self.degrees:
+            return self.contains(stored)
+        low, high = math.radians(self.low), math.radians(self.high)
+        above = stored > low if self.open_low else stored >= low
+        return above and stored <= high
+
+    def shown(self, stored: object) -> str:
+        """``stored`` as the file would write it (degrees where the file speaks them)."""
+        if self.degrees and isinstance(stored, (int, float)) and not isinstance(stored, bool):
+            return f"{math.degrees(stored):g}"
+        return str(stored)
+
     def __call__(self, text: str) -> float:
         try:
             value: float = int(text) if self.whole else float(text)
@@ -274,6 +303,19 @@ class AngleList:
             f"expected 1 to {self.most} angles, e.g. -40,0,40,0, each in "
             f"{self.item.interval} {self.item.unit} ({self.item.why})"
         )
+
+    def holds(self, stored: object) -> bool:
+        """True if ``stored`` is a tuple of 1 to ``most`` angles (radians), each in range."""
+        return (
+            isinstance(stored, tuple)
+            and 1 <= len(stored) <= self.most
+            and all(self.item.holds(a) for a in stored)
+        )
+
+    def shown(self, stored: object) -> str:
+        if isinstance(stored, tuple):
+            return ",".join(self.item.shown(a) for a in stored)
+        return str(stored)
 
     def __call__(self, text: str) -> tuple[float, ...]:
         parts = [p for p in text.replace(",", " ").split() if p]
@@ -551,9 +593,10 @@ def config_from_pairs(
             changes[attr] = parse(text)
         except ValueError as err:
             raise ConfigError(source, key, value, str(err) or "bad value") from None
-    config = dataclasses.replace(base or AttentionConfig(), **changes)
-    validate(config, source)
-    return config
+    try:  # each key was checked above; what is left to refuse involves two keys
+        return dataclasses.replace(base or AttentionConfig(), **changes)
+    except ConfigError as err:
+        raise ConfigError(source, err.key, err.value, err.reason) from None
 
 
 def _to_text(value: object) -> str:
@@ -562,6 +605,28 @@ def _to_text(value: object) -> str:
     if isinstance(value, (list, tuple)):
         return ",".join(str(v) for v in value)
     return str(value)
+
+
+def check_fields(config: AttentionConfig, source: str) -> None:
+    """Every field a value that its file key's parser (:data:`KEYS`, the one table for
+    both) could have produced: a number within its :class:`Range`, one of the choices,
+    a boolean, a name. Raises :class:`ConfigError` naming the file key."""
+    for key, (attr, parse) in KEYS.items():
+        value = getattr(config, attr)
+        if isinstance(parse, (Range, AngleList)):
+            if not parse.holds(value):
+                raise ConfigError(source, key, parse.shown(value), parse.expected)
+            continue
+        if parse is _parse_bool:
+            if not isinstance(value, bool):
+                raise ConfigError(source, key, value, "expected true or false")
+            continue
+        try:
+            ok = isinstance(value, str) and parse(value) == value
+        except ValueError as err:
+            raise ConfigError(source, key, value, str(err)) from None
+        if not ok:
+            raise ConfigError(source, key, value, "expected a string as the file gives it")
 
 
 def validate(config: AttentionConfig, source: str) -> None:

@@ -157,7 +157,7 @@ def test_a_new_seeking_request_never_reports_the_old_outcome() -> None:
     assert seen == [("seeking", 1)] * 5
 
 
-@pytest.mark.parametrize("rotations", [0, 1, 2, 3, 4, 5])
+@pytest.mark.parametrize("rotations", [0, 1, 2, 3, 4])  # 5 x 90 deg: a refused configuration
 def test_seeking_makes_no_wasted_base_turn(rotations: int) -> None:
     """Every heading a turn reaches gets a sweep; the only turn without one after it is
     the last, back to the start heading, and only when the turns did not close a circle."""
