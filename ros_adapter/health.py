@@ -215,12 +215,19 @@ class NodeHealth:
 
         now = self._clock()
         if self._ticks and now < self._ticks[-1]:  # the clock jumped back
-            self._ticks.clear()
-            self._updater.last_time = rospy.Time(0)  # else nothing until time catches up
-            self._updater.last_time_period_checked = rospy.Time(0)
+            self.restart()
         self._ticks.append(now)
         with contextlib.suppress(rospy.ROSException):  # shutting down: publisher closed
             self._updater.update()
+
+    def restart(self) -> None:
+        """The clock jumped back: forget the old timeline's ticks, and publish again at
+        once (the updater would wait until time caught up with its last publication)."""
+        import rospy
+
+        self._ticks.clear()
+        self._updater.last_time = rospy.Time(0)
+        self._updater.last_time_period_checked = rospy.Time(0)
 
     # --- the statuses ----------------------------------------------------------------
 

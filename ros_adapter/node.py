@@ -286,20 +286,28 @@ class AttentionNode:
                 break
 
     def _restart_after_clock_jump(self, back: float) -> None:
-        """The clock went back: forget the old timeline's readings, restart the mode."""
+        """The clock went back: the one place the old timeline ends. The readings and
+        pose histories, the arrival records and the health's tick record go together;
+        the running mode starts afresh unless a request the service accepted is
+        waiting (that one is never dropped)."""
         import rospy
 
         self.sensors.forget_all()
+        self.health.restart()
         mode = self._blackboard("mode")
         state = getattr(mode, "state", None)
+        restarted = None
         if isinstance(state, str):
-            location = getattr(mode, "location", None) or (0.0, 0.0, 0.0)
-            self.inbox.put(state, *location)
+            restarted = self.inbox.restart(state, getattr(mode, "location", None))
         rospy.logwarn(
-            "%s: the clock jumped back %.2f s (simulator reset?): readings forgotten, %s restarted",
+            "%s: the clock jumped back %.2f s (simulator reset?): readings forgotten, %s",
             NODE_NAME,
             back,
-            state or "no mode",
+            f"{state} restarted"
+            if restarted is not None
+            else "the waiting request runs next"
+            if isinstance(state, str)
+            else "no mode to restart",
         )
 
     def _want_camera(self) -> None:

@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import threading
 import time
-from collections import deque
 from collections.abc import Callable, Iterable
 from typing import Any
 
@@ -46,6 +45,7 @@ from geometry_msgs.msg import Pose2D as Pose2DMsg
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Float32, Float64
 
+from attention_bt.model.arrivals import ArrivalRecords
 from attention_bt.model.capture import SensorCache
 from attention_bt.model.config import AttentionConfig, TopicMap
 from attention_bt.model.geometry import CameraSpec
@@ -67,10 +67,6 @@ CAMERA_MODES = frozenset({"scanning"})
 MOTION_CAMERA_MODES = frozenset({"social"})
 """The modes that read camera frames for motion alone (``ChooseMotionTarget``, while
 nobody is there to attend): they need the camera only while ``motionStimulus`` is on."""
-
-ARRIVALS_KEPT = 2048
-"""Arrival times kept per topic for its rate: 5 s of a topic at up to 400 Hz."""
-
 
 def camera_needed(states: Iterable[str | None], verbose: bool, motion: bool = False) -> str | None:
     """Why the camera is needed, or None when it is not: one of ``states`` (the newest
@@ -149,16 +145,11 @@ class RosSensorSource:
         self.topic_of[config.camera] = topics.get(config.camera)
         self._camera_key = config.camera
         self._clock = clock
-        self._lock = threading.Lock()  # guards the arrival records
+        self._lock = threading.Lock()  # guards the camera's wish
         self._cache = SensorCache(
             config.face_detection_latency_s, config.sound_localization_latency_s
         )
-        self._first: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
-        self._last: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
-        self._window: dict[str, deque[float]] = {
-            topic: deque(maxlen=ARRIVALS_KEPT) for topic in self.topic_of.values()
-        }
-        self._since: dict[str, float | None] = dict.fromkeys(self.topic_of.values())
+        self._arrivals = ArrivalRecords(self.topic_of.values())
         self._subscribers: list[Any] = []
         self._verbose = config.verbose_mode
         self._camera_sub: Any = None
@@ -177,9 +168,8 @@ class RosSensorSource:
             return self
         self.started_at = self._now()
         t = self.topic_of
-        with self._lock:
-            for key in INPUT_KEYS:
-                self._since[t[key]] = self.started_at
+        for key in INPUT_KEYS:
+            self._arrivals.subscribed(t[key], self.started_at)
         self._subscribers = [
             rospy.Subscriber(t["JointStates"], JointState, self._on_joints, queue_size=10),
             rospy.Subscriber(t["FaceDetection"], rospy.AnyMsg, self._on_faces, queue_size=10),
@@ -241,15 +231,13 @@ class RosSensorSource:
             if wanted and self._camera_sub is None:
                 width, height = self._camera.width, self._camera.height
                 image_buffer = 2 * max(REFERENCE_FRAME_BYTES, width * height * 4) + 65536
-                with self._lock:
-                    self._since[topic] = self._now()
+                self._arrivals.subscribed(topic, self._now())
                 self._camera_sub = rospy.Subscriber(
                     topic, Image, self._on_image, queue_size=1, buff_size=image_buffer
                 )
             elif not wanted and self._camera_sub is not None:
                 sub, self._camera_sub = self._camera_sub, None
-                with self._lock:
-                    self._since[topic] = None
+                self._arrivals.unsubscribed(topic)
                 sub.unregister()
 
     # --- SensorSource ----------------------------------------------------------------
@@ -258,53 +246,43 @@ class RosSensorSource:
         return self._cache.snapshot()
 
     def forget_all(self) -> None:
-        """Drop every cached reading and pose history (after the clock jumped back)."""
+        """The clock jumped back: drop every cached reading and pose history, and
+        start the arrival records on the new timeline (what is subscribed counts as
+        subscribed now; nothing has arrived yet)."""
         self._cache.forget()
-        with self._lock:
-            for window in self._window.values():
-                window.clear()
+        now = self._now()
+        self._arrivals.restart(now)
+        self.started_at = now
 
     # --- start-up reporting ----------------------------------------------------------
 
     def arrivals(self) -> dict[str, float | None]:
         """Topic -> clock time of its latest message (None: nothing yet)."""
-        with self._lock:
-            return dict(self._last)
+        return self._arrivals.newest()
 
     def first_arrivals(self) -> dict[str, float | None]:
         """Topic -> clock time of its first message (None: nothing yet)."""
-        with self._lock:
-            return dict(self._first)
+        return self._arrivals.first()
 
     def waiting_for(self) -> list[str]:
-        """Topics subscribed to that have sent nothing yet, in a stable order (the
-        camera only while it is wanted)."""
+        """Topics that have sent nothing yet, in a stable order (the camera only while
+        it is wanted)."""
         with self._lock:
-            return [
-                topic
-                for topic, t in self._first.items()
-                if t is None and (topic != self.camera_topic or self._camera_wanted)
-            ]
+            camera_wanted = bool(self._camera_wanted)
+        return [
+            topic
+            for topic, t in self._arrivals.first().items()
+            if t is None and (topic != self.camera_topic or camera_wanted)
+        ]
 
     def subscribed_since(self, topic: str) -> float | None:
         """Clock time the topic was (last) subscribed to; None while it is not."""
-        with self._lock:
-            return self._since.get(topic)
+        return self._arrivals.since(topic)
 
     def arrival_rate(self, topic: str, now: float, window_s: float = 5.0) -> float:
-        """Messages a second over the last ``window_s`` since subscribing: the intervals
-        from the first of them to ``now`` (so it falls when messages stop); 0 with
-        fewer than two."""
-        with self._lock:
-            since = self._since.get(topic)
-            times = list(self._window.get(topic, ()))
-        if since is None:
-            return 0.0
-        start = max(now - window_s, since)
-        recent = [t for t in times if start <= t <= now]
-        if len(recent) < 2 or now <= recent[0]:
-            return 0.0
-        return (len(recent) - 1) / (now - recent[0])
+        """Messages a second over the last ``window_s`` since subscribing
+        (:meth:`ArrivalRecords.rate`)."""
+        return self._arrivals.rate(topic, now, window_s)
 
     def log_waiting(self) -> list[str]:
         """Log ``waiting for /a, /b ...`` if anything is still silent; return those topics."""
@@ -325,12 +303,9 @@ class RosSensorSource:
         return float(clock())
 
     def _arrived(self, topic: str, now: float) -> None:
-        """Record an arrival; call with the lock held. Logs a first arrival."""
-        self._last[topic] = now
-        self._window[topic].append(now)
-        if self._first.get(topic) is None:
-            self._first[topic] = now
-            start = self._since.get(topic) or self.started_at
+        """Record an arrival; log a first one."""
+        if self._arrivals.arrived(topic, now):
+            start = self._arrivals.since(topic) or self.started_at
             since = now - start if start is not None else 0.0
             rospy.loginfo("got %s after %.1f s", topic, since)
 
@@ -365,8 +340,7 @@ class RosSensorSource:
         topic = self.topic_of["FaceDetection"]
         msg = self._decode(topic, raw, (face_detection_msg_file, conversions.legacy_face_class()))
         now = self._now()
-        with self._lock:
-            self._arrived(topic, now)
+        self._arrived(topic, now)
         if msg is None:
             return
         frame, problems = conversions.faces_from_msg(msg, self._camera, now, None)
@@ -377,8 +351,7 @@ class RosSensorSource:
         topic = self.topic_of["SoundLocalization"]
         msg = self._decode(topic, raw, _SOUND_TYPES.values())
         now = self._now()
-        with self._lock:
-            self._arrived(topic, now)
+        self._arrived(topic, now)
         if msg is None:
             return
         voice, problems = conversions.voice_from_msg(msg.data, now, None)
@@ -390,8 +363,7 @@ class RosSensorSource:
         topic = self.topic_of["JointStates"]
         head = conversions.head_from_joint_state(msg)
         now = self._now()
-        with self._lock:
-            self._arrived(topic, now)
+        self._arrived(topic, now)
         if head is not None:
             self._cache.put_joints(head, now)
         else:
@@ -401,8 +373,7 @@ class RosSensorSource:
         topic = self.topic_of["RobotPose"]
         pose = conversions.pose_from_msg(msg)
         now = self._now()
-        with self._lock:
-            self._arrived(topic, now)
+        self._arrived(topic, now)
         if pose is not None:
             self._cache.put_pose(pose, now)
         else:
@@ -414,8 +385,7 @@ class RosSensorSource:
         topic = self.topic_of[self._camera_key]
         pixels, problems = conversions.image_from_msg(msg, self._camera)
         now = self._now()
-        with self._lock:
-            self._arrived(topic, now)
+        self._arrived(topic, now)
         if pixels is not None:
             self._cache.put_image(pixels, now, _stamp_seconds(msg))
         size = conversions.image_size_problem(int(msg.width), int(msg.height), self._camera)

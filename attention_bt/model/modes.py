@@ -69,6 +69,21 @@ class ModeInbox:
             self._pending = request
         return request
 
+    def restart(
+        self, state: str, location: tuple[float, float, float] | None = None
+    ) -> ModeRequest | None:
+        """Start the running mode afresh (the clock jumped back), unless a request is
+        already waiting: the service answered 1 to that one, it is newer, and it starts
+        its mode afresh anyway, so it is never overwritten. The restart queued, or None.
+        Raises :class:`ModeRejected` for a state that is not a mode."""
+        mode, where = validate(state, *(location or (0.0, 0.0, 0.0)))
+        with self._lock:
+            if self._pending is not None:
+                return None
+            request = ModeRequest(mode, next(self._seq), where)
+            self._pending = request
+        return request
+
     def take(self) -> ModeRequest | None:
         with self._lock:
             request, self._pending = self._pending, None
