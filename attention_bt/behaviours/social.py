@@ -389,6 +389,10 @@ class ChooseSocialTarget(AttentionBehaviour):
             return self._commit(voice, why, now, keep=self._same_voice(voice, now))
 
         fixation = self.state.fixation
+        if fixation is not None and fixation.calling and self.config.voice_outside_view != "orient":
+            # the policy was tuned to spec mid-turn: as D5.3, the voice from outside the
+            # view is ignored while faces are seen, from this tick on
+            self.state.fixation = fixation = None
         if fixation is not None and fixation.calling and now < fixation.until:
             # turning to a voice from outside the view: until its face comes into view
             speaker = self._speaker(faces, fixation.target)

@@ -70,3 +70,24 @@ def test_a_value_out_of_range_is_refused_exactly_as_at_start_up() -> None:
         tuned(config, baseAngularVelocity=8)
     assert "baseAngularVelocity" in str(err.value) and "[0.1, 2.0] rad/s" in str(err.value)
     assert config == before  # nothing changed
+
+
+def test_the_spec_policy_tuned_in_during_an_orient_turn_ends_the_turn_at_once() -> None:
+    """Keys take effect from the next tick, the orient policy's turn to a voice from
+    outside the view too: under ``spec`` (D5.3) that voice is ignored while a face is in
+    view, so the head goes back to ana instead of turning on to dan at 100 deg."""
+    config = dataclasses.replace(AttentionConfig(), voice_outside_view="orient")
+    rig = Rig.attention(config)
+    rig.world.add_person(0.0, depth=1.5, label="ana")
+    rig.request("social")
+    rig.tick(20)
+    rig.world.add_person(100.0, depth=1.5, label="dan")  # behind the camera's view
+    rig.world.speak_from(100.0)
+    rig.tick_until(lambda: math.degrees(rig.head().yaw) > 15.0, limit=40, what="the turn")
+    tuned(config, voiceOutsideView="spec")
+    furthest = 0.0
+    for _ in range(60):  # three seconds; dan goes on talking
+        rig.tick()
+        furthest = max(furthest, math.degrees(rig.head().yaw))
+    assert furthest < 60.0, "the turn to dan went on under the spec policy"
+    assert abs(math.degrees(rig.head().yaw)) < 5.0, "not back on ana"
