@@ -174,7 +174,7 @@ class SocialState:
         self.voices = VoiceTrack()  # what was heard lately, in the room's frame
         self.engaged: Engaged | None = None  # semi/full engagement: with whom
         self.glance: Glance | None = None  # semi: a look at something new, then back
-        self.glanced_at: float | None = None  # the onset of the last voice glanced at
+        self.glanced_at: deque[float] = deque(maxlen=16)  # onsets of the voices glanced at
         self.rng = rng or random.Random(0)
         self.voice_seen: float | None = None  # the stamp of the last voice reading judged
         self.voices_away = 0  # consecutive readings away from the fixated person
@@ -523,13 +523,17 @@ class ChooseSocialTarget(AttentionBehaviour):
     ) -> Target | None:
         """A voice that has just begun, away from the engaged person, not yet glanced at:
         its speaker's face if one is in view there, else the voice."""
-        onset = self.state.voices.onset(now)
-        if voice is None or onset is None or onset == self.state.glanced_at:
+        if voice is None:
             return None
         heard = to_world(voice.angles, self._heading())
+        # the onset of the voice from where this reading came: another voice that
+        # begins while the first still talks is new too
+        onset = self.state.voices.onset(now, heard.yaw, self.config.voice_persist_spread)
+        if onset is None or onset in self.state.glanced_at:
+            return None
         if abs(wrap_angle(heard.yaw - eng.world.yaw)) <= self.config.voice_face_match:
             return None  # the engaged person speaking
-        self.state.glanced_at = onset
+        self.state.glanced_at.append(onset)
         return self._speaker(faces, voice) or voice
 
     def _calling_voice(

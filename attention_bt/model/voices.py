@@ -64,10 +64,29 @@ class VoiceTrack:
             return wrap_angle(world_yaw)
         return math.atan2(sum(math.sin(y) for y in near), sum(math.cos(y) for y in near))
 
-    def onset(self, now: float) -> float | None:
-        """When the voice being heard now began (its first reading after
-        :data:`SILENCE_S` of silence); None if nothing was heard in the last
-        :data:`SILENCE_S` (the voice has ended)."""
-        if not self.readings or now - self.readings[-1][0] > SILENCE_S:
+    def onset(
+        self, now: float, world_yaw: float | None = None, spread: float = math.pi
+    ) -> float | None:
+        """When the voice being heard now began: its first reading after
+        :data:`SILENCE_S` of silence; None if nothing was heard in the last
+        :data:`SILENCE_S` (the voice has ended).
+
+        With ``world_yaw``, the voice from there: only the readings within ``spread``
+        of it count, so a second voice that starts elsewhere while the first still
+        talks has an onset of its own (one onset for the whole room would make it the
+        first voice's continuation)."""
+        if world_yaw is None:
+            if not self.readings or now - self.readings[-1][0] > SILENCE_S:
+                return None
+            return self._onset
+        near = [
+            stamp for stamp, yaw in self.readings if abs(wrap_angle(yaw - world_yaw)) <= spread
+        ]
+        if not near or now - near[-1] > SILENCE_S:
             return None
-        return self._onset
+        begun = near[-1]
+        for stamp in reversed(near[:-1]):
+            if begun - stamp >= SILENCE_S:
+                break
+            begun = stamp
+        return begun

@@ -149,3 +149,22 @@ def test_a_single_reading_does_not_make_a_voice_for_the_orient_policy() -> None:
     rig.tick(40)
     assert on(rig, 0.0)
     assert math.isfinite(rig.head().yaw)
+
+
+def test_semi_engaged_glances_at_a_second_voice_that_starts_within_a_second() -> None:
+    """ben calls from +30 deg; half a second later, before a second of silence could
+    have ended his voice, cai answers from -30: each is a new voice, each gets a glance
+    (one onset for all directions used to swallow cai's)."""
+    rig = engaged_social("semi")
+    rig.world.add_person(30.0, depth=2.5, label="ben")
+    rig.world.add_person(-30.0, depth=2.5, label="cai")
+    rig.tick(20)
+    at_ben = at_cai = False
+    for k in range(80):  # ben 0.5 s, then cai 1.5 s, then silence
+        rig.world.speak_from(30.0 if k < 10 else -30.0 if k < 40 else None)
+        rig.tick()
+        at_ben = at_ben or on(rig, 30.0)
+        at_cai = at_cai or on(rig, -30.0)
+    assert at_ben, "no glance at ben's voice"
+    assert at_cai, "no glance at cai's voice, begun 0.5 s after ben's"
+    assert on(rig, 0.0, within=3.0), "not back with ana"
