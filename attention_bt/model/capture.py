@@ -57,13 +57,22 @@ class PoseHistory:
 
     ``at(t)`` interpolates linearly between the readings around ``t``. It answers None
     (unknown) before the first reading, across a pause longer than
-    :data:`MAX_GAP_S`, and more than :data:`MAX_AHEAD_S` after the newest one. Not
+    :data:`MAX_GAP_S`, and more than :data:`MAX_AHEAD_S` after the newest one; with
+    ``hold``, the reading before a pause or the newest one instead (a value that is
+    reported only while it changes). The newest reading is kept whatever its age. Not
     thread-safe: :class:`SensorCache` locks around it.
     """
 
-    def __init__(self, keep_s: float = HISTORY_S, *, angular: tuple[bool, ...] = (False,)) -> None:
+    def __init__(
+        self,
+        keep_s: float = HISTORY_S,
+        *,
+        angular: tuple[bool, ...] = (False,),
+        hold: bool = False,
+    ) -> None:
         self.keep_s = keep_s
         self.angular = angular  # per component: wrap differences into (-pi, pi]
+        self.hold = hold
         self._stamps: list[float] = []
         self._values: list[tuple[float, ...]] = []
 
@@ -77,7 +86,9 @@ class PoseHistory:
         self._stamps.append(stamp)
         self._values.append(value)
         cut = bisect.bisect_left(self._stamps, stamp - self.keep_s)
-        if cut:
+        if self.hold:
+            cut -= 1  # the reading before the window still says what held at its start
+        if cut > 0:
             del self._stamps[:cut]
             del self._values[:cut]
 
@@ -93,11 +104,11 @@ class PoseHistory:
         if not stamps or not math.isfinite(t) or t < stamps[0]:
             return None
         if t >= stamps[-1]:
-            return self._values[-1] if t - stamps[-1] <= MAX_AHEAD_S else None
+            return self._values[-1] if self.hold or t - stamps[-1] <= MAX_AHEAD_S else None
         i = bisect.bisect_right(stamps, t)  # stamps[i - 1] <= t < stamps[i]
         t0, t1 = stamps[i - 1], stamps[i]
         if t1 - t0 > MAX_GAP_S:
-            return None
+            return self._values[i - 1] if self.hold else None
         f = (t - t0) / (t1 - t0) if t1 > t0 else 0.0
         out = []
         for k, (a, b) in enumerate(zip(self._values[i - 1], self._values[i], strict=True)):
@@ -137,7 +148,13 @@ class SensorCache:
     sound_latency_s: float = 0.0
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     _head: PoseHistory = field(default_factory=lambda: PoseHistory(angular=(True, False)))
-    _heading: PoseHistory = field(default_factory=lambda: PoseHistory(angular=(True,)))
+    # The heading is held between reports: a localiser may publish only while the base
+    # moves (inputs keep the pose whatever its age, for the same reason), and a capture
+    # heading unknown while the present one is known would mix the base frame with the
+    # world's (a motion gaze jumped by the base heading, 60 deg, that way).
+    _heading: PoseHistory = field(
+        default_factory=lambda: PoseHistory(angular=(True,), hold=True)
+    )
     _faces: FaceFrame | None = None
     _voice: VoiceReading | None = None
     _joints: Stamped | None = None

@@ -174,3 +174,31 @@ def test_the_heads_own_turn_over_a_still_room_draws_no_motion(yaw: float) -> Non
             compared_mid_turn += 1
     assert compared_mid_turn >= 2, "frames taken while the head turned were compared"
     assert abs(deg(rig.head().yaw) - yaw) < 3.0  # the turn was made
+
+
+def test_a_motion_gaze_stays_on_the_thing_when_the_pose_is_reported_only_while_moving() -> None:
+    """The base faces 60 deg and its localiser has stopped publishing (it reports only
+    while the base moves): the capture heading of each frame is the last one reported,
+    as the present one is, so the goal follows the disc (it used to jump by the base's
+    heading, from +42 to -18 deg, between the first goal and the held gaze)."""
+    rig = Rig.attention(AttentionConfig())
+    rig.robot.base.model.theta = rad(60.0)
+    rig.world.show(Panorama(rig.config.camera_spec()))
+    oid = rig.world.add_object(75.0, 0.0)  # 15 deg left of the base's forward axis
+    rig.request("social")
+    rig.tick(20)
+    rig.robot.sensors.publish_pose = False
+    rig.tick(10)  # half a second: no pose is newer than the frames now
+    rig.world.move_object(oid, 90.0, 0.0, 1.0)  # to 30 deg left of the base, 15 deg/s
+    worst = 0.0
+    goals = 0
+    for _ in range(60):
+        rig.tick()
+        goal = rig.goal_angles()
+        if goal is not None and goal_reason(rig).startswith(MOTION_REASON.split(":")[0]):
+            goals += 1
+            thing = object_direction(rig, oid)  # world: the base frame is 60 deg round
+            worst = max(worst, abs(deg(goal.yaw) - (deg(thing.yaw) - 60.0)))
+    assert goals > 0, "the moving disc drew no gaze"
+    assert worst < 10.0, f"a goal {worst:.1f} deg off the disc"
+    assert off_axis(rig, oid) < rad(8.0)

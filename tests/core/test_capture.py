@@ -139,3 +139,23 @@ def test_forgetting_clears_readings_and_histories() -> None:
     snap = cache.snapshot()
     assert (snap.faces, snap.voice, snap.joints, snap.pose, snap.image) == (None,) * 5
     assert cache.capture(0.5).head is None
+
+
+def test_a_held_history_keeps_the_last_report_across_a_pause_and_after_the_newest() -> None:
+    """A localiser that publishes only while the base moves: the heading stays where it
+    was last reported, where the joint history would say "unknown"."""
+    held = PoseHistory(angular=(True,), hold=True)
+    held.add(1.0, (1.0,))
+    held.add(1.0 + MAX_GAP_S + 5.0, (1.2,))  # silent for 5 s, then moving again
+    assert held.at(0.5) is None  # before anything was reported: still unknown
+    assert held.at(3.0) == (1.0,)
+    assert held.at(60.0) == (1.2,)
+
+
+def test_a_capture_long_after_the_last_pose_has_that_pose_s_heading() -> None:
+    cache = SensorCache(face_latency_s=0.15)
+    cache.put_pose(Pose2D(0.0, 0.0, math.radians(60.0)), 0.0)
+    head_sweeping(cache, 0.0, until=5.0)
+    frame = cache.put_faces((), now=5.0)
+    assert frame.heading == pytest.approx(math.radians(60.0))
+    assert frame.head is not None  # the joints, reported at 50 Hz, are known as before
