@@ -83,7 +83,7 @@ KEYS: tuple[Key, ...] = (
         "int",
         "ticks",
         _INPUTS,
-        ("ChooseMotionTarget", "ChooseSocialTarget"),
+        ("ChooseMotionTarget", "ChooseSocialTarget", "LookAt", "UpdateSaliency"),
         "ticks since start",
     ),
     Key("now", "float", "s", _INPUTS, (), "clock time of this tick"),
@@ -120,6 +120,14 @@ KEYS: tuple[Key, ...] = (
         "head joint angles no older than jointStateTimeout, else None",
     ),
     Key(
+        "joint_velocity",
+        "HeadAngles | None",
+        "rad/s",
+        _INPUTS,
+        ("LookAt",),
+        "how fast the head joints turn as measured (the newest joint states), with joints",
+    ),
+    Key(
         "pose",
         "Pose2D | None",
         "m, rad",
@@ -149,8 +157,9 @@ KEYS: tuple[Key, ...] = (
         "dict[str, float | None]",
         "s",
         _INPUTS,
-        (),
-        "age of each input's newest reading (the live tree shows it)",
+        ("LookAt",),
+        "age of each input's newest reading (the live tree shows it; LookAt dates the "
+        "joints by it)",
     ),
     Key(
         "mode",
@@ -218,12 +227,13 @@ KEYS: tuple[Key, ...] = (
     Key("head_busy", "bool", "-", ("LookAt",), (), "a head move (or realignment) is under way"),
     Key(
         "handover",
-        "bool",
-        "-",
+        "int | None",
+        "tick",
         ("BeginScanning", "UpdateSaliency"),
         ("LookAt",),
-        "the fixation under way is ended only for a new target at once (motion "
-        "interrupted it): its head move runs on, and the next goal retargets from it",
+        "the tick on which the fixation under way was ended only for a new target at "
+        "once (motion interrupted it): that tick its head move runs on, and the next "
+        "goal retargets from it; any later tick it means nothing",
     ),
     Key(
         "diagnostics",

@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import enum
 import time
-from dataclasses import dataclass
-from typing import Protocol
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol
 
 from attention_bt.model.modes import ModeRequest
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.percepts import SensorSnapshot
+
+if TYPE_CHECKING:
+    from attention_bt.commanded import CommandedHead
 
 
 class MoveStatus(enum.Enum):
@@ -94,10 +97,18 @@ class ManualClock:
 
 @dataclass
 class Ports:
-    """Everything the tree needs from outside, injected at construction."""
+    """Everything the tree needs from outside, injected at construction; ``command``
+    (:class:`attention_bt.commanded.CommandedHead`) is made from ``head`` here: the one
+    owner of the head's commanded plan, shared by every behaviour of the tree."""
 
     head: HeadPort
     base: BasePort
     sensors: SensorSource
     clock: Clock
     modes: ModeSource | None = None  # None: a behaviour controller owns the mode key
+    command: CommandedHead = field(init=False)
+
+    def __post_init__(self) -> None:
+        from attention_bt.commanded import CommandedHead  # it builds on this module
+
+        self.command = CommandedHead(self.head)

@@ -14,12 +14,12 @@ from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
+from attention_bt.commanded import Measured
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.limits import PEPPER_HEAD, clamp_head
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.realignment import plan_realignment
-from attention_bt.model.superposition import GazePlan
 from attention_bt.ports import MoveStatus
 
 
@@ -46,22 +46,24 @@ class LookAt(AttentionBehaviour):
     controller reports success), FAILURE if the move fails or times out. With
     ``realign``, an arrival beyond the realignment threshold turns the base while the
     head counter-rotates, and SUCCESS comes when that is done too. Cancels the move in
-    ``terminate()`` when preempted, unless ``handover`` says the preemption is only for
-    a new target at once (scanning's motion interrupt): then the move runs on, and the
-    next goal, when this behaviour is entered again, retargets it rather than stopping
-    the head dead and starting from rest.
+    ``terminate()`` when preempted, unless ``handover`` names this tick (scanning's
+    motion interrupt ends a fixation only for a new target at once): then the move
+    runs on, and the next goal retargets it rather than stopping the head dead.
 
-    A new target while the head moves adds a minimum-jerk move over the difference to
-    the plan under way (:class:`~attention_bt.model.superposition.GazePlan`, the way
-    people correct a reach), so a retarget steps neither velocity nor acceleration
-    and adds only the jerk of its own small move; from rest, the move starts at the
-    joint reading.
+    Every move starts from the head's commanded plan, which one object owns for the
+    whole tree (``ports.command``, :class:`~attention_bt.commanded.CommandedHead`): a
+    new target adds a minimum-jerk move over the difference to the plan under way
+    (:class:`~attention_bt.model.superposition.GazePlan`, the way people correct a
+    reach), whichever behaviour sent that plan, so a retarget or a mode switch steps
+    neither velocity nor acceleration. After a move that did not succeed, or with the
+    head measured off its plan, the move starts from the joint states (position and
+    velocity) instead.
     Without fresh joint states (``joints`` None: /joint_states paused or stopped)
     nothing is planned from a position that may be stale: the move under way is
     cancelled and the head holds, RUNNING and saying so, until they return.
     """
 
-    READS = ("goal", "joints", "handover")
+    READS = ("goal", "joints", "joint_velocity", "input_ages", "handover", "tick")
     WRITES = ("head_busy",)
 
     def __init__(
@@ -79,33 +81,23 @@ class LookAt(AttentionBehaviour):
         self._sent: HeadAngles | None = None
         self._move: int | None = None  # the number the head port gave our last move
         self._trajectory: HeadTrajectory | None = None
-        self._plan: GazePlan | None = None  # what the trajectory sent samples
         self._sent_at = 0.0
         self._deadline = 0.0
         self._realign_until: float | None = None
         self._realign_text = ""
-        self._handed_over = False  # preempted for a new target: the move ran on
 
     def initialise(self) -> None:
-        handed_over, self._handed_over = self._handed_over, False
-        if (
-            handed_over
-            and self._sent is not None
-            and self._plan is not None
-            and self._plan.moving_at(self.now())
-            and self.ports.head.status() is MoveStatus.ACTIVE
-        ):
-            return  # the move under way is the one the next goal retargets
         self._sent = None
         self._trajectory = None
         self._realign_until = None
 
-    def _plan_from(self, joints: HeadAngles) -> GazePlan:
-        """The head's commanded motion now: the plan under way (while it runs), else
-        at rest where the joints say."""
-        if self._plan is not None and self._sent is not None and self._plan.moving_at(self.now()):
-            return self._plan
-        return GazePlan.at(joints)
+    def _measured(self, joints: HeadAngles) -> Measured:
+        """The joint states as the commanded plan is checked against them."""
+        now = self.now()
+        ages = self.get("input_ages") or {}
+        age = ages.get("joints")
+        stamp = now - age if isinstance(age, float) and age >= 0.0 else now
+        return Measured(joints, stamp, self.get("joint_velocity"))
 
     def _still_commanded(self) -> bool:
         """The trajectory under way has not reached its end yet (by its own clock)."""
@@ -115,7 +107,7 @@ class LookAt(AttentionBehaviour):
 
     def _hold_without_joints(self) -> Status:
         if self._sent is not None or self._realign_until is not None:
-            ours = self.ports.head.cancel(self._move)
+            ours = self.ports.command.cancel(self._move)
             if self._realign_until is not None:
                 self.ports.base.stop()
             self._sent = None
@@ -144,7 +136,7 @@ class LookAt(AttentionBehaviour):
         if self._realign_until is not None:
             return self._realigning()
         goal = self._goal()
-        head = self.ports.head
+        head = self.ports.command
         if goal is None:
             if self._sent is not None and head.status() is MoveStatus.ACTIVE:
                 return self.says(Status.RUNNING, "no target now: finishing the last move")
@@ -159,10 +151,10 @@ class LookAt(AttentionBehaviour):
             if self._sent is None and _apart(joints, target) <= tolerance:
                 return self._arrived(joints, f"already at {describe(target)} ({goal.reason})")
             now = self.now()
-            plan = self._plan_from(joints).retarget(now, target, self.config.peak_head_velocity)
+            start = head.plan(now, self._measured(joints))
+            plan = start.retarget(now, target, self.config.peak_head_velocity)
             trajectory = plan.trajectory(now)
-            self._plan = plan
-            self._move = head.send(trajectory)
+            self._move = head.send(plan, trajectory)
             self._sent = target
             self._trajectory = trajectory
             self._sent_at = self.now()
@@ -199,7 +191,7 @@ class LookAt(AttentionBehaviour):
             )
             if plan is not None:
                 self.ports.base.rotate(plan.base_rotation)
-                self._move = self.ports.head.send(plan.head_trajectory)
+                self._move = self.ports.command.send_unplanned(plan.head_trajectory)
                 self._realign_until = self.now() + plan.duration
                 self._realign_text = (
                     f"realigning: base turns {_deg(plan.base_rotation)} deg, head counter-rotates"
@@ -211,7 +203,7 @@ class LookAt(AttentionBehaviour):
 
     def _realigning(self) -> Status:
         assert self._realign_until is not None
-        if self.now() < self._realign_until or self.ports.head.status() is MoveStatus.ACTIVE:
+        if self.now() < self._realign_until or self.ports.command.status() is MoveStatus.ACTIVE:
             return self.says(Status.RUNNING, self._realign_text)
         self._realign_until = None
         self._finish()
@@ -223,20 +215,22 @@ class LookAt(AttentionBehaviour):
         self.set("head_busy", False)
 
     def terminate(self, new_status: Status) -> None:
+        handover = self.get("handover")
         if (
             new_status == Status.INVALID
             and self._sent is not None
             and self._realign_until is None
-            and self.get("handover") is True
+            and handover is not None
+            and handover == self.get("tick")
         ):
-            # ended only for a new target at once: stopping the head dead and starting
+            # ended only for a new target at once (raised this tick, never a stale
+            # flag of a mode that no longer runs): stopping the head dead and starting
             # again from rest would jolt it; the next goal retargets the move instead
-            self._handed_over = True
             self.feedback_message = "preempted for a new target: the move runs on"
             return
         if new_status == Status.INVALID and (self._sent is not None or self._realign_until):
             # a newer move (another behaviour's, sent this tick) keeps the head busy
-            ours = self.ports.head.cancel(self._move)
+            ours = self.ports.command.cancel(self._move)
             if self._realign_until is not None:
                 self.ports.base.stop()
             self._sent = None

@@ -29,7 +29,17 @@ class Inputs2BB(AttentionBehaviour):
     feedback lists what is missing or stale.
     """
 
-    EXCLUSIVE = ("tick", "now", "faces", "voice", "joints", "pose", "image", "input_ages")
+    EXCLUSIVE = (
+        "tick",
+        "now",
+        "faces",
+        "voice",
+        "joints",
+        "joint_velocity",
+        "pose",
+        "image",
+        "input_ages",
+    )
 
     FUTURE_S = 0.05  # a stamp this far ahead of the clock is from before a jump back
 
@@ -86,6 +96,7 @@ class Inputs2BB(AttentionBehaviour):
         if snap.joints is None and "no joints" not in missing:
             missing.append("no joints")
         self.set("joints", joints)
+        self.set("joint_velocity", snap.head_velocity if joints is not None else None)
         self.set("pose", snap.pose.value if snap.pose else None)
         if snap.pose is None:
             missing.append("no pose")

@@ -182,7 +182,7 @@ class BeginScanning(AttentionBehaviour):
         self.set("goal", None)
         self.set("diagnostics", None)
         self.set("motion", None)
-        self.set("handover", False)
+        self.set("handover", None)
         return self.says(Status.SUCCESS, "scanning: no map, nothing remembered")
 
 
@@ -217,7 +217,7 @@ class UpdateSaliency(AttentionBehaviour):
     the first image in :class:`SelectScanTarget`.
     """
 
-    READS = ("image", "faces", "scan_state")
+    READS = ("image", "faces", "scan_state", "tick")
     WRITES = ("scan_state", "motion", "handover")
 
     def __init__(
@@ -235,7 +235,7 @@ class UpdateSaliency(AttentionBehaviour):
         state = _scan_state(self)
         if state is None:
             return self.says(Status.FAILURE, "scanning has not begun: no scan_state")
-        self.set("handover", False)  # raised only for the tick that interrupts
+        self.set("handover", None)  # raised only for the tick that interrupts
         c = self.config
         if not c.motion_stimulus:
             state.watch.forget()  # no frame kept: switched on again, it starts afresh
@@ -296,7 +296,9 @@ class UpdateSaliency(AttentionBehaviour):
         if away is None:
             return self.says(Status.SUCCESS, f"{mapped}, {where}")
         state.interrupted = True
-        self.set("handover", True)  # the head's move runs on: the next goal retargets it
+        # the head's move runs on: the next goal retargets it (this tick's only: a
+        # mode that starts next tick must not inherit the flag)
+        self.set("handover", self.get("tick"))
         return self.says(
             Status.FAILURE,
             f"frame {image.seq}: {where}, {math.degrees(away):.0f} deg from the fixation: "

@@ -46,6 +46,10 @@ MAX_AHEAD_S = 0.1
 """A capture this much after the newest reading still takes that reading (the next one
 is on its way); later than that, the pose is unknown."""
 
+VELOCITY_SPAN_S = 0.04
+"""The measured head velocity: the joints' turn over this span up to the newest joint
+state (two periods at 50 Hz), over the span."""
+
 SPEED_SPAN_S = 0.1
 """How the head was moving at a capture: its turn from half this before to half after
 (a face message is dated by its arrival, give or take the detector's jitter, so what
@@ -236,4 +240,25 @@ class SensorCache:
 
     def snapshot(self) -> SensorSnapshot:
         with self._lock:
-            return SensorSnapshot(self._faces, self._voice, self._joints, self._pose, self._image)
+            return SensorSnapshot(
+                self._faces,
+                self._voice,
+                self._joints,
+                self._pose,
+                self._image,
+                self._head_velocity(),
+            )
+
+    def _head_velocity(self) -> HeadAngles | None:
+        """How fast the head turns as measured: over :data:`VELOCITY_SPAN_S` up to the
+        newest joint state; None without joint states that span it."""
+        newest = self._head.newest()
+        if newest is None:
+            return None
+        before = self._head.at(newest[0] - VELOCITY_SPAN_S)
+        if before is None:
+            return None
+        yaw, pitch = newest[1]
+        return HeadAngles(
+            wrap_angle(yaw - before[0]) / VELOCITY_SPAN_S, (pitch - before[1]) / VELOCITY_SPAN_S
+        )

@@ -87,6 +87,7 @@ class SensorSnapshot:
     joints: Stamped | None = None
     pose: Stamped | None = None
     image: CameraFrame | None = None
+    head_velocity: HeadAngles | None = None  # rad/s over the newest joint states
 
 
 def face_distance(face: Face, unknown_depth_m: float) -> tuple[float, bool]:

@@ -75,6 +75,10 @@ single move, against a goal of 1.5."""
 PROBE_S = 0.01
 """Spacing of the points at which a candidate sum is checked against the ceilings."""
 
+MEASURED_REST = 0.05
+"""rad/s: a head measured turning slower than this (3 deg/s, a joint state's jitter
+over two periods) is at rest."""
+
 _SLACK = 1.0 + 1e-6
 
 _AFTER_S = 1e-6
@@ -162,6 +166,32 @@ class GazePlan:
     def at(cls, angles: HeadAngles) -> GazePlan:
         """The head at rest at ``angles``."""
         return cls(np.array([angles.pitch, angles.yaw], dtype=np.float64))
+
+    @classmethod
+    def measured(
+        cls,
+        now: float,
+        angles: HeadAngles,
+        velocity: HeadAngles | None,
+        *,
+        max_acceleration: float = HUMAN_HEAD_PEAK_ACCELERATION,
+    ) -> GazePlan:
+        """The head as its joint states show it at ``now``, for a plan to start from
+        when the commanded one no longer describes it (a goal that did not succeed, a
+        head that lags): at rest at ``angles``, or, turning at ``velocity`` (rad/s),
+        coming smoothly to rest from that speed (one minimum-jerk segment from
+        ``(0, v, 0)`` to rest, half as far as it would coast in that time, over the
+        time the acceleration ceiling needs), so a move added to it starts at the speed
+        the head has instead of stepping it to zero."""
+        plan = cls.at(angles)
+        if velocity is None:
+            return plan
+        v0 = np.array([velocity.pitch, velocity.yaw], dtype=np.float64)
+        if not np.all(np.isfinite(v0)) or float(np.max(np.abs(v0))) < MEASURED_REST:
+            return plan
+        duration = _cycles(1.875 * float(np.max(np.abs(v0))) / max_acceleration)
+        coeffs = quintic_coefficients(np.zeros(2), v0, np.zeros(2), v0 * duration / 2.0, duration)
+        return cls(plan.rest, (Segment(now, duration, coeffs),))
 
     @property
     def end(self) -> float:

@@ -393,14 +393,14 @@ def test_look_at_preempted_for_a_new_target_lets_the_move_run_and_retargets_it()
     rig.write("goal", goal(40.0))
     rig.tick(3)
     assert look.status == Status.RUNNING
-    rig.write("handover", True)
+    rig.write("handover", rig.read("tick"))  # raised on this tick
     look.stop(Status.INVALID)
     assert rig.commands("cancel") == []
     assert look.feedback_message == "preempted for a new target: the move runs on"
     before = rig.head().yaw
     rig.robot.clock.advance(0.05)
     assert rig.head().yaw > before, "the head goes on moving"
-    rig.write("handover", False)
+    rig.write("handover", None)
     rig.write("goal", goal(20.0))
     rig.tick()
     first, second = rig.commands("send")

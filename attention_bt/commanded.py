@@ -1,0 +1,113 @@
+"""What the head is commanded to do: one owner for the gaze plan of every mode.
+
+One concept, as ros_control's trajectory controller has it: one object owns the
+commanded trajectory, every new target is spliced onto it, and on a fault it is
+rebuilt from the measured state. :class:`CommandedHead` wraps the head port and keeps
+the :class:`~attention_bt.model.superposition.GazePlan` of the last move it sent, for
+whichever behaviour sends the next one: a ``LookAt`` of another mode, or the same
+mode's next ``LookAt`` instance, retargets the move under way instead of starting from
+rest (seeking's "Meet the eyes" used to start its move at 0 deg/s while the sweep
+turned the head at 89 deg/s).
+
+The plan is trusted only while the head carries it out. It is rebuilt from the
+measured joint state (position and velocity, :meth:`GazePlan.measured`) when
+
+- the last move did not succeed: rejected, aborted, lost, preempted by another client,
+  a server that restarted (the port says FAILED), or cancelled (the head stopped where
+  it was, not where the plan says);
+- the measured head is more than :data:`TRACKING_TOLERANCE` from where the plan had it
+  at the joint state's time (a head that ignores goals, or lags far behind them).
+
+Owned by :class:`~attention_bt.ports.Ports` (``ports.command``), created with it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from attention_bt.model.geometry import HeadAngles, wrap_angle
+from attention_bt.model.motion import HeadTrajectory
+from attention_bt.model.superposition import GazePlan
+from attention_bt.ports import HeadPort, MoveStatus
+
+TRACKING_TOLERANCE = math.radians(6.0)
+"""The measured head this far (either joint) from where the commanded plan had it at
+the joint state's time: the plan no longer describes the head. A controller tracks its
+trajectory to about a degree; at 200 deg/s a 20 ms lag is 4 deg."""
+
+
+@dataclass(frozen=True)
+class Measured:
+    """The head as its joint states show it: angles (rad) at ``stamp`` (s), and how
+    fast it turns (rad/s; None when not known)."""
+
+    angles: HeadAngles
+    stamp: float
+    velocity: HeadAngles | None = None
+
+
+class CommandedHead:
+    """The head port plus the plan of the move it sent last (see the module text)."""
+
+    def __init__(self, port: HeadPort) -> None:
+        self.port = port
+        self._plan: GazePlan | None = None
+        self._move: int | None = None  # the port's number of the move the plan is of
+        self.rebuilt = 0  # plans rebuilt from the measured state, for the tree's display
+        self.why = "nothing sent yet"
+
+    def plan(self, now: float, head: Measured) -> GazePlan:
+        """The motion to retarget from at ``now``: the plan under way while the head
+        carries it out, else the head as measured (and :attr:`why` says which)."""
+        plan, state = self._plan, self.port.status()
+        if plan is None or not plan.moving_at(now):
+            self._drop("the head at rest where it is")
+            return GazePlan.measured(now, head.angles, head.velocity)
+        if state is not MoveStatus.ACTIVE:
+            self._drop(f"the last move is {state.value}: planned from the joint states")
+            self.rebuilt += 1
+            return GazePlan.measured(now, head.angles, head.velocity)
+        expected = plan.state(min(head.stamp, now)).angles
+        off = max(
+            abs(wrap_angle(expected.yaw - head.angles.yaw)),
+            abs(expected.pitch - head.angles.pitch),
+        )
+        if off > TRACKING_TOLERANCE:
+            self._drop(
+                f"the head is {math.degrees(off):.0f} deg from its plan: planned from the "
+                "joint states"
+            )
+            self.rebuilt += 1
+            return GazePlan.measured(now, head.angles, head.velocity)
+        self.why = "retargeting the move under way"
+        return plan
+
+    def send(self, plan: GazePlan, trajectory: HeadTrajectory) -> int:
+        """Send ``trajectory`` (sampled from ``plan``); the plan is the commanded one from
+        now on. Returns the port's number of the move."""
+        self._move = self.port.send(trajectory)
+        self._plan = plan
+        return self._move
+
+    def send_unplanned(self, trajectory: HeadTrajectory) -> int:
+        """Send a trajectory that no plan describes (a realignment's counter-rotation):
+        the next move starts from the measured state."""
+        self._plan = None
+        self._move = self.port.send(trajectory)
+        return self._move
+
+    def cancel(self, move: int | None = None) -> bool:
+        """Cancel ``move`` (or whatever is under way) unless a newer one was sent; the
+        head stops where it is, so the plan is dropped."""
+        ours = self.port.cancel(move)
+        if ours:
+            self._drop("cancelled: the head stopped where it was")
+        return ours
+
+    def status(self) -> MoveStatus:
+        return self.port.status()
+
+    def _drop(self, why: str) -> None:
+        self._plan = None
+        self.why = why
