@@ -31,10 +31,13 @@ from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.superposition import GazePlan
 from attention_bt.ports import HeadPort, MoveStatus
 
-TRACKING_TOLERANCE = math.radians(6.0)
+TRACKING_TOLERANCE = math.radians(12.0)
 """The measured head this far (either joint) from where the commanded plan had it at
-the joint state's time: the plan no longer describes the head. A controller tracks its
-trajectory to about a degree; at 200 deg/s a 20 ms lag is 4 deg."""
+the joint state's time: the plan no longer describes the head. A position-controlled
+joint trails its trajectory by its lag times its speed: the simulator's 40 ms lag
+trails 8 deg at 200 deg/s (``tests/core/test_commanded.py``), which must not count;
+a head that ignores its goal is caught once its plan is 12 deg on (0.25 s into a
+100 deg move, 0.1 s before its peak speed)."""
 
 
 @dataclass(frozen=True)
