@@ -27,6 +27,7 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles
 
 from .rig import TICK_S, Rig, deg, rad
+from .test_location_disabled import off_axis_of_point
 
 CONFIG = AttentionConfig()
 LATENCY = CONFIG.face_detection_latency_s  # the rig's faces arrive this late
@@ -206,12 +207,16 @@ def test_a_head_move_starts_when_the_goal_is_sent_and_is_done_when_the_head_is_t
     assert started.stamp == pytest.approx(send.time)
     assert send.trajectory is not None
     target = send.trajectory.target
-    assert (started.direction.yaw, started.direction.pitch) == pytest.approx(
-        (target.yaw, target.pitch), abs=1e-9
-    )
+    # where the shift said it was going is where the head (the simulator's) came to
+    # rest, and from there the camera looks at the point (the simulator's projection)
+    rec.tick(20)
+    rest = rig.head()
+    within = deg(CONFIG.arrival_tolerance)
+    assert near(started.direction.yaw, rest.yaw, within)
+    assert near(started.direction.pitch, rest.pitch, within)
+    assert off_axis_of_point(rig, 2.0, 1.0, 1.0) <= CONFIG.arrival_tolerance + rad(0.5)
     [done] = rec.of(GAZE_SHIFT_DONE)
     assert done.stamp >= send.time + send.trajectory.duration - TICK_S
-    within = deg(CONFIG.arrival_tolerance)
     assert near(done.direction.yaw, target.yaw, within)  # where the head stopped: there
     assert near(done.direction.pitch, target.pitch, within)
     assert near(rig.head().yaw, target.yaw, within)

@@ -9,7 +9,7 @@ import pytest
 
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
-from attention_bt.model.kinematics import aim_at_point
+from attention_bt.sim import world as sim_world
 
 from .rig import Rig, deg, rad, sent_targets
 
@@ -26,6 +26,15 @@ def holding(rig: Rig) -> bool:
     return rig.status_pair() == ("location", 2)
 
 
+def off_axis_of_point(rig: Rig, x: float, y: float, z: float) -> float:
+    """How far (rad) the world point lies from the camera's optical axis, by the
+    simulator's projection through Pepper's head (a face placed there)."""
+    point = sim_world.Person("p", (sim_world.Waypoint(0.0, x, y),), face_height=z)
+    pose = Pose2D(0.0, 0.0, wrap_angle(rig.world.base_heading()))
+    (view,) = sim_world.observe([point], 0.0, rig.head(), pose, CONFIG.camera_spec())
+    return math.hypot(view.dyaw, view.dpitch)
+
+
 def test_location_behind_the_robot_turns_the_base_first_then_the_head() -> None:
     # a low point (0.6 m): once the base has turned and come to rest, the head still
     # has to pitch down to it (at 1.2 m it would already be within the tolerance)
@@ -36,12 +45,9 @@ def test_location_behind_the_robot_turns_the_base_first_then_the_head() -> None:
     assert "send" in kinds
     assert kinds.index("rotate") < kinds.index("send")
     assert rig.commands("rotate")[0].angle == pytest.approx(math.atan2(0.4, -2.0))
-    # after the turn the point is straight ahead: the head looks at it
-    pose = Pose2D(0.0, 0.0, wrap_angle(rig.world.base_heading()))
-    aim = aim_at_point(-2.0, 0.4, 0.6, pose)
-    assert aim.reachable
-    assert rig.head().yaw == pytest.approx(aim.yaw, abs=CONFIG.arrival_tolerance)
-    assert rig.head().pitch == pytest.approx(aim.pitch, abs=CONFIG.arrival_tolerance)
+    # after the turn the camera looks at the point: the simulator's own projection of
+    # a face there (its ground truth, not the aim the node computed) is on the axis
+    assert off_axis_of_point(rig, -2.0, 0.4, 0.6) <= CONFIG.arrival_tolerance + rad(0.5)
 
 
 def test_location_holds_the_point_with_status_2_and_no_further_command() -> None:

@@ -6,6 +6,7 @@ import dataclasses
 import math
 import random
 
+import py_trees
 import pytest
 
 from attention_bt.model.config import AttentionConfig
@@ -152,24 +153,37 @@ def test_saliency_turns_to_a_voice_from_elsewhere_in_view() -> None:
 # ----------------------------------------------------------------------------------
 
 
-def test_random_picks_a_random_face_from_the_seeded_generator() -> None:
-    seed = 11
+def random_picks(seed: int, fixations: int = 10) -> list[float]:
+    """The faces (yaw, deg) random mode picks over about ``fixations`` fixations, three
+    people in view, its generator seeded with ``seed``: each new choice's goal, read
+    against where the people stand (not against the generator's calls)."""
+    py_trees.blackboard.Blackboard.clear()  # one tree at a time: each run its own
     rig = social(RANDOM, seed)
     yaws = (-12.0, 0.0, 12.0)  # all three stay in view wherever it looks
     for yaw, depth in zip(yaws, (3.0, 1.0, 2.0), strict=True):
         rig.world.add_person(yaw, depth=depth)
-    expected = random.Random(seed)
     picked: list[float] = []
-    for _ in range(int(10 * RANDOM.social_fixation_s / 0.05)):  # about ten fixations
+    for _ in range(int(fixations * RANDOM.social_fixation_s / 0.05)):
         rig.tick()
         if "picked at random" in choice(rig):  # a new choice, not "staying with"
-            want = expected.choice(yaws)
             goal = rig.goal_angles()
             assert goal is not None
-            assert deg(goal.yaw) == pytest.approx(want, abs=PARALLAX_DEG)
-            picked.append(want)
+            nearest = min(yaws, key=lambda y: abs(deg(goal.yaw) - y))
+            assert deg(goal.yaw) == pytest.approx(nearest, abs=PARALLAX_DEG), "not on a face"
+            picked.append(nearest)
+    return picked
+
+
+def test_random_picks_a_random_face_reproducibly_from_the_seeded_generator() -> None:
+    picked = random_picks(11)
     assert 9 <= len(picked) <= 11, "one choice per fixation"
-    assert len(set(picked)) > 1, "a random face, not always the same one"
+    assert random_picks(11) == picked, "the same seed, the same faces"
+    others = [random_picks(seed) for seed in (1, 2, 3)]
+    assert any(run != picked for run in others), "the seed makes no difference"
+    everyone = [yaw for run in [picked, *others] for yaw in run]
+    counts = [everyone.count(y) for y in (-12.0, 0.0, 12.0)]
+    # ~40 choices among three, uniform: about 13 each; each face picked, none mostly
+    assert min(counts) >= 4 and max(counts) <= 0.6 * len(everyone), counts
 
 
 def test_random_attends_the_voice_on_every_twentieth_tick() -> None:

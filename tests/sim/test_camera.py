@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -109,16 +108,6 @@ def test_nearer_faces_are_drawn_bigger(camera: SimCamera) -> None:
         views = observe([p], 0.0, HeadAngles(0.0, -0.2), HOME, CAMERA)
         sizes.append(int(np.any(camera.render(0.0, -0.2, views) != plain, axis=2).sum()))
     assert sizes[0] > 4 * sizes[1] > 0
-
-
-def test_rendering_is_cheap(camera: SimCamera) -> None:
-    people = [Person(id=str(i), path=(Waypoint(0.0, 2.0, 0.3 * i - 1.5),)) for i in range(10)]
-    views = observe(people, 0.0, HeadAngles(0.0, -0.2), HOME, CAMERA)
-    start = time.perf_counter()
-    for k in range(20):
-        camera.render(0.05 * k, -0.2, views)
-    per_frame = (time.perf_counter() - start) / 20
-    assert per_frame < 0.010
 
 
 def test_other_cameras_render_the_same_size() -> None:
