@@ -19,7 +19,6 @@ Run: ``python -m ros_adapter.cfggen [--out DIR] [--if-changed]``.
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import os
 import shutil
@@ -27,6 +26,8 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from .codegen import generator_main
 
 REPO = Path(__file__).resolve().parent.parent
 CFG = REPO / "config" / "Attention.cfg"
@@ -92,27 +93,19 @@ def generate(out: Path = DEFAULT_OUT, cfg: Path = CFG) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
-    parser.add_argument(
-        "--if-changed", action="store_true", help="do nothing when the sources are unchanged"
+    def module(out: Path) -> Path:
+        return out / "python" / PACKAGE / "cfg" / "AttentionConfig.py"
+
+    return generator_main(
+        argv,
+        description=__doc__.splitlines()[0],
+        default_out=DEFAULT_OUT,
+        digest_name=DIGEST,
+        source_digest=source_digest,
+        generate=lambda out: [f"{MODULE} generated into {generate(out)}"],
+        generated=lambda out: module(out).is_file(),
+        label="dynamic_reconfigure",
     )
-    args = parser.parse_args(argv)
-    out: Path = args.out.resolve()
-    digest_file = out / DIGEST
-    digest = source_digest()
-    module = out / "python" / PACKAGE / "cfg" / "AttentionConfig.py"
-    fresh = digest_file.exists() and digest_file.read_text(encoding="utf-8") == digest
-    if args.if_changed and fresh and module.is_file():
-        return 0
-    try:
-        path = generate(out)
-    except RuntimeError as err:
-        print(f"dynamic_reconfigure: {err}", file=sys.stderr)
-        return 1
-    digest_file.write_text(digest, encoding="utf-8")
-    print(f"dynamic_reconfigure: {MODULE} generated into {path}")
-    return 0
 
 
 if __name__ == "__main__":

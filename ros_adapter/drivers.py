@@ -27,14 +27,12 @@ from __future__ import annotations
 
 import argparse
 import random
-import signal
 import sys
 import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 from attention_bt.model.config import AttentionConfig, ConfigError, TopicMap, load_topics
@@ -262,6 +260,8 @@ def load_driver_topics(path: str, options: DriverOptions) -> TopicMap:
 def main(argv: Sequence[str] | None = None) -> int:
     import rospy
 
+    from .lifecycle import serve
+
     raw = rospy.myargv(list(sys.argv if argv is None else ["attention-drivers", *argv]))[1:]
     args = build_parser().parse_args(raw)
     options = options_from(args)
@@ -272,25 +272,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     rospy.init_node(NODE_NAME, disable_signals=True)
     stop = threading.Event()
-
-    def _stop(signum: int, frame: FrameType | None) -> None:
-        stop.set()
-
-    signal.signal(signal.SIGINT, _stop)
-    signal.signal(signal.SIGTERM, _stop)
     drivers = Drivers(topics, options).start()
     where = f"({options.x:g} m, {options.y:g} m, {options.theta_deg:g} deg)"
-    print(
+    ready = (
         f"attention-drivers: publishing {', '.join(drivers.streams)}; "
-        f"pose {where} on {topics.get('RobotPose')}",
-        flush=True,
+        f"pose {where} on {topics.get('RobotPose')}"
     )
-    try:
-        drivers.run(stop)
-    finally:
-        rospy.signal_shutdown("attention-drivers stopped")
-    print("attention-drivers stopped", flush=True)
-    return 0
+    return serve("attention-drivers", ready, lambda: drivers.run(stop), stop.set)
 
 
 if __name__ == "__main__":

@@ -26,7 +26,6 @@ Run: ``python -m ros_adapter.msggen [--out DIR]`` (``scripts/setup.sh`` does it)
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import os
 import shutil
@@ -35,6 +34,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree
+
+from .codegen import generator_main
 
 REPO = Path(__file__).resolve().parent.parent
 SOURCES = REPO / "msg"
@@ -219,19 +220,15 @@ def generate_all(out: Path = DEFAULT_OUT) -> list[PackageResult]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
-    parser.add_argument(
-        "--if-changed", action="store_true", help="do nothing when the sources are unchanged"
+    return generator_main(
+        argv,
+        description=__doc__.splitlines()[0],
+        default_out=DEFAULT_OUT,
+        digest_name="digest",
+        source_digest=source_digest,
+        generate=lambda out: [f"{r.package}: {r.detail}" for r in generate_all(out)],
+        label="ros interfaces",
     )
-    args = parser.parse_args(argv)
-    out: Path = args.out.resolve()
-    digest_file = out / "digest"
-    if args.if_changed and digest_file.exists() and digest_file.read_text() == source_digest():
-        return 0
-    for result in generate_all(out):
-        print(f"ros interfaces: {result.package}: {result.detail}")
-    return 0
 
 
 if __name__ == "__main__":

@@ -68,6 +68,7 @@ MOTION_CAMERA_MODES = frozenset({"social"})
 """The modes that read camera frames for motion alone (``ChooseMotionTarget``, while
 nobody is there to attend): they need the camera only while ``motionStimulus`` is on."""
 
+
 def camera_needed(states: Iterable[str | None], verbose: bool, motion: bool = False) -> str | None:
     """Why the camera is needed, or None when it is not: one of ``states`` (the newest
     request and the one running) reads frames (scanning; social while ``motion``, the

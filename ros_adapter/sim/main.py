@@ -18,11 +18,9 @@ from __future__ import annotations
 
 import argparse
 import math
-import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from types import FrameType
 
 from attention_bt.model.config import CAMERA_NAMES, ConfigError, TopicMap, load_topics
 from attention_bt.sim.base import SEMANTICS
@@ -139,6 +137,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     import rospy
 
+    from ros_adapter.lifecycle import serve
     from ros_adapter.sim.node import SimNode, SimOptions
 
     options = SimOptions(
@@ -153,26 +152,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     rospy.init_node("attention_sim", disable_signals=True)
     node = SimNode(scenario, topics, options)
-
-    def _shutdown(signum: int, frame: FrameType | None) -> None:
-        node.stop()
-
-    signal.signal(signal.SIGINT, _shutdown)
-    signal.signal(signal.SIGTERM, _shutdown)
     node.start()
-    print(
+    ready = (
         f"attention-sim ready: scenario '{scenario.name}' ({len(scenario.people)} people), "
         f"camera {args.camera} on {topics.get(args.camera)} at {args.camera_rate:g} Hz, "
         f"base {args.base_semantics} on {topics.get('Wheels')}, "
-        f"realism {node.realism.describe()}",
-        flush=True,
+        f"realism {node.realism.describe()}"
     )
-    try:
-        node.run()
-    finally:
-        rospy.signal_shutdown("attention-sim stopped")
-    print("attention-sim stopped", flush=True)
-    return 0
+    return serve("attention-sim", ready, node.run, node.stop)
 
 
 if __name__ == "__main__":

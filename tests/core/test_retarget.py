@@ -1,7 +1,7 @@
-"""Retargeting from the head's current motion: whatever the sequence of new targets,
-the commanded head stays within its position, velocity and acceleration limits and
-its velocity never steps. Checked on the positions actually commanded, splice by
-splice, with finite differences (not the trajectories' own velocity columns)."""
+"""Retargeting from the head's current motion (``motion.retarget``): a move mid-way
+goes on at the speed the head has, from rest it is the minimum-jerk move, and aiming
+at what the camera saw centres it. The properties every sequence of retargets must
+have, for this law and superposition's: ``test_retarget_properties.py``."""
 
 from __future__ import annotations
 
@@ -23,54 +23,6 @@ from attention_bt.model.motion import (
 
 PEAK = math.radians(200.0)
 DT = 0.02  # the trajectories' 50 Hz samples
-
-targets = st.builds(
-    HeadAngles,
-    yaw=st.floats(PEPPER_HEAD.yaw_min, PEPPER_HEAD.yaw_max),
-    pitch=st.floats(PEPPER_HEAD.pitch_min, PEPPER_HEAD.pitch_max),
-)
-retargets = st.lists(st.tuples(st.integers(1, 30), targets), min_size=1, max_size=12)
-
-
-def commanded(start: HeadAngles, plan: list[tuple[int, HeadAngles]]) -> np.ndarray:
-    """The (pitch, yaw) samples the head is commanded through: each new target
-    replaces the trajectory under way after its number of samples."""
-    samples = [np.array([start.pitch, start.yaw])]
-    trajectory = retarget(MotionState.at_rest(start), plan[0][1], PEAK)
-    for after, target in plan[1:]:
-        n = min(after, len(trajectory.times))
-        samples.extend(trajectory.positions[:n])
-        state = trajectory.state_at(n * DT)
-        trajectory = retarget(state, target, PEAK)
-    samples.extend(trajectory.positions)
-    return np.array(samples)
-
-
-@settings(max_examples=80, deadline=None)
-@given(start=targets, plan=retargets)
-def test_any_sequence_of_retargets_stays_within_the_limits(
-    start: HeadAngles, plan: list[tuple[int, HeadAngles]]
-) -> None:
-    q = commanded(start, plan)
-    low = np.array([PEPPER_HEAD.pitch_min, PEPPER_HEAD.yaw_min]) - 1e-9
-    high = np.array([PEPPER_HEAD.pitch_max, PEPPER_HEAD.yaw_max]) + 1e-9
-    assert np.all((q >= low) & (q <= high))
-    v = np.diff(q, axis=0) / DT
-    vmax = np.array([min(PEAK, PEPPER_HEAD.pitch_velocity), min(PEAK, PEPPER_HEAD.yaw_velocity)])
-    assert np.all(np.abs(v) <= vmax * 1.02 + 1e-6), "faster than the peak velocity"
-
-
-@settings(max_examples=80, deadline=None)
-@given(start=targets, plan=retargets)
-def test_the_velocity_never_steps_when_a_new_target_arrives(
-    start: HeadAngles, plan: list[tuple[int, HeadAngles]]
-) -> None:
-    q = commanded(start, plan)
-    v = np.diff(q, axis=0) / DT
-    steps = np.abs(np.diff(v, axis=0)) / DT  # acceleration between samples
-    # the acceleration ceiling, with room for the finite differences' sampling
-    assert np.all(steps <= HUMAN_HEAD_PEAK_ACCELERATION * 1.15), np.max(steps)
-
 
 def test_a_retarget_mid_move_starts_at_the_speed_the_head_has() -> None:
     first = minimum_jerk(HeadAngles(0.0, 0.0), HeadAngles(math.radians(60.0), 0.0), PEAK)

@@ -1,21 +1,17 @@
-"""Retargeting by superposition: whatever the sequence of new targets, the commanded
-head stays within its ranges and its velocity and acceleration ceilings, its velocity
-never steps, it ends at rest on the last target, and a small correction mid-move adds
-only the jerk of a small move. Checked on the positions actually commanded, by finite
-differences, against the minimum-jerk formula written out here."""
+"""Retargeting by superposition: from rest the plan is the minimum-jerk move, a small
+correction mid-move adds only the jerk of a small move, turning back keeps near the
+jerk ceiling; checked on the positions commanded, by finite differences, against the
+minimum-jerk formula written out here. The properties of any sequence of retargets,
+for this law and the replanning one: ``test_retarget_properties.py``."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from attention_bt.model.geometry import HeadAngles
-from attention_bt.model.limits import PEPPER_HEAD
 from attention_bt.model.motion import (
-    HUMAN_HEAD_PEAK_ACCELERATION,
     HUMAN_HEAD_PEAK_JERK,
     MotionState,
     retarget,
@@ -25,31 +21,6 @@ from attention_bt.model.superposition import JUNCTION_JERK, GazePlan
 PEAK = math.radians(200.0)
 DT = 0.02  # the control cycle: targets arrive on it, samples are on it
 
-targets = st.builds(
-    HeadAngles,
-    yaw=st.floats(PEPPER_HEAD.yaw_min, PEPPER_HEAD.yaw_max),
-    pitch=st.floats(PEPPER_HEAD.pitch_min, PEPPER_HEAD.pitch_max),
-)
-retargets = st.lists(st.tuples(st.integers(1, 30), targets), min_size=1, max_size=12)
-
-
-def commanded(start: HeadAngles, plan: list[tuple[int, HeadAngles]]) -> np.ndarray:
-    """The (pitch, yaw) positions the head is commanded through, one per cycle: each
-    new target arrives its number of cycles after the one before, and from then on
-    the head follows the plan that came of it."""
-    gaze = GazePlan.at(start).retarget(0.0, plan[0][1], PEAK)
-    samples = [gaze.evaluate(np.array([0.0]))[0]]
-    tick = 0
-    for after, target in plan[1:]:
-        ticks = np.arange(tick + 1, tick + after + 1, dtype=np.float64) * DT
-        samples.append(gaze.evaluate(ticks)[0])
-        tick += after
-        gaze = gaze.retarget(tick * DT, target, PEAK)
-    rest = np.arange(tick + 1, math.ceil(gaze.end / DT) + 5, dtype=np.float64) * DT
-    samples.append(gaze.evaluate(rest)[0])
-    return np.vstack(samples)
-
-
 def min_jerk(a: float, t: np.ndarray, duration: float) -> np.ndarray:
     tau = np.clip(t / duration, 0.0, 1.0)
     q: np.ndarray = a * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
@@ -58,34 +29,6 @@ def min_jerk(a: float, t: np.ndarray, duration: float) -> np.ndarray:
 
 def peak_jerk(q: np.ndarray) -> float:
     return float(np.max(np.abs(np.diff(q, n=3, axis=0)))) / DT**3
-
-
-@settings(max_examples=80, deadline=None)
-@given(start=targets, plan=retargets)
-def test_any_sequence_of_retargets_stays_within_the_ranges_and_ceilings(
-    start: HeadAngles, plan: list[tuple[int, HeadAngles]]
-) -> None:
-    q = commanded(start, plan)
-    low = np.array([PEPPER_HEAD.pitch_min, PEPPER_HEAD.yaw_min]) - 1e-9
-    high = np.array([PEPPER_HEAD.pitch_max, PEPPER_HEAD.yaw_max]) + 1e-9
-    assert np.all((q >= low) & (q <= high))
-    v = np.diff(q, axis=0) / DT
-    vmax = np.array([min(PEAK, PEPPER_HEAD.pitch_velocity), min(PEAK, PEPPER_HEAD.yaw_velocity)])
-    assert np.all(np.abs(v) <= vmax * 1.02 + 1e-6), "faster than the peak velocity"
-    # a velocity step would show as an acceleration far beyond the ceiling
-    a = np.diff(v, axis=0) / DT
-    assert np.all(np.abs(a) <= HUMAN_HEAD_PEAK_ACCELERATION * 1.1), "the velocity stepped"
-
-
-@settings(max_examples=60, deadline=None)
-@given(start=targets, plan=retargets)
-def test_any_sequence_of_retargets_ends_at_rest_on_the_last_target(
-    start: HeadAngles, plan: list[tuple[int, HeadAngles]]
-) -> None:
-    q = commanded(start, plan)
-    last = plan[-1][1]
-    assert np.allclose(q[-1], [last.pitch, last.yaw], atol=1e-9)
-    assert np.allclose(q[-1], q[-3], atol=1e-12), "still moving at the end"
 
 
 def test_from_rest_the_plan_is_the_minimum_jerk_move() -> None:
