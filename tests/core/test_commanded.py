@@ -44,17 +44,22 @@ class ModelPort:
             self.state = MoveStatus.SUCCEEDED
 
 
+def sent(port: ModelPort, yaw_deg: float) -> tuple[CommandedHead, GazePlan]:
+    """A move from rest at yaw 0 to ``yaw_deg``, sent at time 0 through the owner."""
+    command = CommandedHead(port)
+    start = GazePlan.at(HeadAngles(0.0, -0.2))
+    plan = start.retarget(0.0, HeadAngles(math.radians(yaw_deg), -0.2), PEAK)
+    command.send(plan, plan.trajectory(0.0))
+    return command, plan
+
+
 def measured(port: ModelPort, t: float) -> Measured:
     return Measured(HeadAngles(port.model.yaw, port.model.pitch), t)
 
 
 def test_a_head_that_lags_40_ms_at_200_deg_s_keeps_its_plan() -> None:
     port = ModelPort(time_constant_s=0.04)
-    command = CommandedHead(port)
-    plan = GazePlan.at(HeadAngles(0.0, -0.2)).retarget(
-        0.0, HeadAngles(math.radians(100.0), -0.2), PEAK
-    )
-    command.send(plan, plan.trajectory(0.0))
+    command, plan = sent(port, 100.0)
     worst = 0.0
     for k in range(1, math.ceil(plan.end / STEP)):  # every joint state before the end
         port.step()
@@ -67,10 +72,7 @@ def test_a_head_that_lags_40_ms_at_200_deg_s_keeps_its_plan() -> None:
 
 def test_a_head_that_ignores_its_goal_is_planned_from_where_it_is_once_12_deg_behind() -> None:
     port = ModelPort(time_constant_s=0.0, frozen=True)
-    command = CommandedHead(port)
-    start = GazePlan.at(HeadAngles(0.0, -0.2))
-    plan = start.retarget(0.0, HeadAngles(math.radians(100.0), -0.2), PEAK)
-    command.send(plan, plan.trajectory(0.0))
+    command, plan = sent(port, 100.0)
     t = 0.0
     while command.plan(t, measured(port, t)) is plan:
         t += STEP
@@ -84,11 +86,7 @@ def test_a_head_that_ignores_its_goal_is_planned_from_where_it_is_once_12_deg_be
 
 def test_after_a_failed_move_the_plan_is_the_head_as_measured_moving_as_it_moves() -> None:
     port = ModelPort(time_constant_s=0.0)
-    command = CommandedHead(port)
-    plan = GazePlan.at(HeadAngles(0.0, -0.2)).retarget(
-        0.0, HeadAngles(math.radians(60.0), -0.2), PEAK
-    )
-    command.send(plan, plan.trajectory(0.0))
+    command, plan = sent(port, 60.0)
     port.state = MoveStatus.FAILED  # the server aborted it
     head = Measured(HeadAngles(math.radians(20.0), -0.2), 0.1, HeadAngles(math.radians(150.0), 0.0))
     rebuilt = command.plan(0.1, head)
