@@ -76,6 +76,15 @@ class Key:
 
 
 _INPUTS = ("Inputs2BB",)
+_BEGIN = (
+    "BeginMode",
+    "BeginDisabled",
+    "BeginLocation",
+    "BeginScanning",
+    "BeginSeeking",
+    "BeginSocial",
+)
+"""Every mode's Begin step: each clears every mode's keys (MODE_WORK_KEYS)."""
 
 KEYS: tuple[Key, ...] = (
     Key(
@@ -209,10 +218,7 @@ KEYS: tuple[Key, ...] = (
         "GazeGoal | None",
         "rad",
         (
-            "BeginLocation",
-            "BeginScanning",
-            "BeginSeeking",
-            "BeginSocial",
+            *_BEGIN,
             "ChooseMotionTarget",
             "ChooseSocialTarget",
             "ClearGoal",
@@ -229,7 +235,7 @@ KEYS: tuple[Key, ...] = (
         "handover",
         "int | None",
         "tick",
-        ("BeginScanning", "UpdateSaliency"),
+        (*_BEGIN, "UpdateSaliency"),
         ("LookAt",),
         "the tick on which the fixation under way was ended only for a new target at "
         "once (motion interrupted it): that tick its head move runs on, and the next "
@@ -239,7 +245,7 @@ KEYS: tuple[Key, ...] = (
         "diagnostics",
         "Diagnostics | None",
         "-",
-        ("BeginScanning", "SelectScanTarget"),
+        (*_BEGIN, "SelectScanTarget"),
         (),
         "saliency map, mask and winner for the verbose images",
     ),
@@ -247,41 +253,41 @@ KEYS: tuple[Key, ...] = (
         "motion",
         "MotionBlob | None",
         "rad, s",
-        ("BeginScanning", "UpdateSaliency"),
+        (*_BEGIN, "UpdateSaliency"),
         (),
         "the strongest fresh motion in view while scanning (base-frame direction at its "
         "capture, strength 0..1, capture stamp; attention_bt.model.movement), else None",
     ),
     Key(
         "social_state",
-        "SocialState",
+        "SocialState | None",
         "-",
-        ("BeginSocial", "ChooseMotionTarget", "ChooseSocialTarget", "NothingToAttend"),
+        (*_BEGIN, "ChooseMotionTarget", "ChooseSocialTarget", "NothingToAttend"),
         ("ChooseMotionTarget", "ChooseSocialTarget", "NothingToAttend"),
         "social mode between ticks: fixation, habituation memory, frames watched for "
         "motion while nobody is there",
     ),
     Key(
         "scan_state",
-        "ScanState",
+        "ScanState | None",
         "-",
-        ("BeginScanning", "ReportDiscovery", "SelectScanTarget", "UpdateSaliency"),
+        (*_BEGIN, "ReportDiscovery", "SelectScanTarget", "UpdateSaliency"),
         ("ReportDiscovery", "SelectScanTarget", "UpdateSaliency"),
         "scanning between ticks: newest map, memory, when someone was last seen",
     ),
     Key(
         "seek_state",
-        "SeekState",
+        "SeekState | None",
         "-",
-        ("BeginSeeking", "LatchSeekOutcome"),
+        (*_BEGIN, "LatchSeekOutcome"),
         ("CheckSearchOver", "HoldSearchOutcome", "LatchSeekOutcome"),
         "seeking between ticks: the search's outcome",
     ),
     Key(
         "location_state",
-        "LocationState",
+        "LocationState | None",
         "-",
-        ("BeginLocation", "PlanLocationAim"),
+        (*_BEGIN, "PlanLocationAim"),
         ("HoldLocation", "PlanLocationAim", "TurnBaseForAim"),
         "location between ticks: the planned aim",
     ),
@@ -294,6 +300,20 @@ MODE_STATE_KEYS = {
     "location": "location_state",
 }
 """The key under which each mode keeps its state between ticks (disabled keeps none)."""
+
+MODE_WORK_KEYS = (
+    "goal",
+    "social_state",
+    "scan_state",
+    "seek_state",
+    "location_state",
+    "motion",
+    "handover",
+    "diagnostics",
+)
+"""The keys a mode's work writes: every mode's ``Begin`` step clears them all (the one
+reset point, :class:`attention_bt.behaviours.begin.BeginMode`), so none is seen by the
+next mode."""
 
 KEY_NAMES = tuple(k.name for k in KEYS)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import py_trees
 
 from attention_bt.behaviours.actions import HoldStill, LookAt, SetStatus
+from attention_bt.behaviours.begin import BeginDisabled
 from attention_bt.blackboard import DEFAULT_NAMESPACE
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles
@@ -16,6 +17,7 @@ def create_disabled(
     """Disabled mode (D5.3 4.7)::
 
     Disabled (sequence with memory)
+      Begin disabled        nothing kept from the mode before
       Status disabled/1
       Centre head           neutral pose, once
       Status disabled/2
@@ -27,6 +29,7 @@ def create_disabled(
         "Disabled",
         memory=True,
         children=[
+            BeginDisabled(namespace=ns),
             SetStatus("disabled", 1, namespace=ns),
             LookAt(config, name="Centre head", namespace=ns, target=neutral, realign=False),
             SetStatus("disabled", 2, namespace=ns),

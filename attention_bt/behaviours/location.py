@@ -15,6 +15,7 @@ from py_trees.common import Status
 
 from attention_bt.behaviours.actions import RotateBase
 from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.begin import BeginMode
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D
@@ -37,18 +38,16 @@ def _location_state(behaviour: AttentionBehaviour) -> LocationState | None:
     return state if isinstance(state, LocationState) else None
 
 
-class BeginLocation(AttentionBehaviour):
-    """Starts location mode from a clean state: no aim, no goal. Always SUCCESS."""
-
-    WRITES = ("location_state", "goal")
+class BeginLocation(BeginMode):
+    """Starts location mode from a clean state: no aim, no goal (and nothing another
+    mode wrote: :class:`BeginMode`). Always SUCCESS."""
 
     def __init__(self, name: str = "Begin location", namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name, namespace)
 
-    def update(self) -> Status:
+    def begin(self) -> str:
         self.set("location_state", LocationState())
-        self.set("goal", None)
-        return self.says(Status.SUCCESS, "location: no aim yet")
+        return "location: no aim yet"
 
 
 class Unaimable(str):

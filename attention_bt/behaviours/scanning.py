@@ -51,6 +51,7 @@ import numpy.typing as npt
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.begin import BeginMode
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, Diagnostics, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import (
@@ -162,11 +163,9 @@ class ScanState:
         return f"{mapped}; {len(self.memory)} places habituated or inhibited{moved}"
 
 
-class BeginScanning(AttentionBehaviour):
-    """Starts scanning from a clean state: no map, no memory, no goal, no motion.
-    Always SUCCESS."""
-
-    WRITES = ("scan_state", "goal", "diagnostics", "motion", "handover")
+class BeginScanning(BeginMode):
+    """Starts scanning from a clean state: no map, no memory, no goal, no motion (and
+    nothing another mode wrote: :class:`BeginMode`). Always SUCCESS."""
 
     def __init__(
         self,
@@ -177,13 +176,9 @@ class BeginScanning(AttentionBehaviour):
         super().__init__(name, namespace)
         self.config = config
 
-    def update(self) -> Status:
+    def begin(self) -> str:
         self.set("scan_state", ScanState(self.config))
-        self.set("goal", None)
-        self.set("diagnostics", None)
-        self.set("motion", None)
-        self.set("handover", None)
-        return self.says(Status.SUCCESS, "scanning: no map, nothing remembered")
+        return "scanning: no map, nothing remembered"
 
 
 def _off_segment(p: HeadAngles, a: HeadAngles, b: HeadAngles) -> float:

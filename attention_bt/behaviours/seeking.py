@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.begin import BeginMode
 from attention_bt.blackboard import (
     DEFAULT_NAMESPACE,
     FAILURE,
@@ -57,18 +58,16 @@ def _seek_state(behaviour: AttentionBehaviour) -> SeekState | None:
     return state if isinstance(state, SeekState) else None
 
 
-class BeginSeeking(AttentionBehaviour):
-    """Starts a new search: no outcome yet, no goal. Always SUCCESS."""
-
-    WRITES = ("seek_state", "goal")
+class BeginSeeking(BeginMode):
+    """Starts a new search: no outcome yet, no goal (and nothing another mode wrote:
+    :class:`BeginMode`). Always SUCCESS."""
 
     def __init__(self, name: str = "Begin seeking", namespace: str = DEFAULT_NAMESPACE) -> None:
         super().__init__(name, namespace)
 
-    def update(self) -> Status:
+    def begin(self) -> str:
         self.set("seek_state", SeekState())
-        self.set("goal", None)
-        return self.says(Status.SUCCESS, "seeking: a new search")
+        return "seeking: a new search"
 
 
 class CheckSearchOver(AttentionBehaviour):

@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
+from attention_bt.behaviours.begin import BeginMode
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import (
@@ -202,13 +203,12 @@ class SocialState:
         return f"fixating {who} for {fix.until - now:.1f} s more; {remembered}"
 
 
-class BeginSocial(AttentionBehaviour):
-    """Starts social mode from a clean state: no fixation, nothing habituated, no goal.
+class BeginSocial(BeginMode):
+    """Starts social mode from a clean state: no fixation, nothing habituated, no goal
+    (and nothing another mode wrote: :class:`BeginMode`).
 
     ``rng`` (for the random strategy) is shared across restarts. Always SUCCESS.
     """
-
-    WRITES = ("social_state", "goal")
 
     def __init__(
         self,
@@ -221,10 +221,9 @@ class BeginSocial(AttentionBehaviour):
         self.config = config
         self.rng = rng or random.Random(0)
 
-    def update(self) -> Status:
+    def begin(self) -> str:
         self.set("social_state", SocialState(self.config, self.rng))
-        self.set("goal", None)
-        return self.says(Status.SUCCESS, "social: no fixation, nothing habituated")
+        return "social: no fixation, nothing habituated"
 
 
 def _social_state(behaviour: AttentionBehaviour) -> SocialState | None:
