@@ -3,7 +3,9 @@
 Inputs and action servers run as subprocesses (``nodes/adapter_*.py``); the adapter
 under test lives in the test process, on the session's one rospy node. Every test
 uses names of its own, so servers other tests leave running cannot answer for it.
-Nothing sleeps for a fixed time to make something happen: waits poll with deadlines.
+Nothing sleeps for a fixed time to make something happen: waits poll with deadlines,
+long ones (a loaded machine is slow, and a wait ends as soon as what it waits for
+comes); how fast something happens is judged from stamps, never from a wait's timeout.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from attention_bt.model.modes import ModeInbox
 from attention_bt.model.motion import minimum_jerk
 from attention_bt.ports import MoveStatus
 
-from .harness import RosMaster, wait_for
+from .harness import WAIT_S, RosMaster, wait_for
 from .nodes import adapter_publisher as pub
 
 NODES = Path(__file__).parent / "nodes"
@@ -57,7 +59,7 @@ class Lines:
         for line in self.proc.stdout:
             self._queue.put(line.rstrip("\n"))
 
-    def expect(self, pattern: str, timeout: float = 8.0) -> re.Match[str]:
+    def expect(self, pattern: str, timeout: float = WAIT_S) -> re.Match[str]:
         for line in self.seen:
             match = re.search(pattern, line)
             if match:
@@ -264,7 +266,7 @@ def move(yaw: float, pitch: float = 0.1) -> Any:
 
 
 def test_head_goal_arrives_in_joint_order_and_within_limits(
-    spawn: Callable[..., Lines], head_ports: Callable[[str], Any]
+    spawn: Callable[..., Lines], head_ports: Callable[[str], Any], record_property: Any
 ) -> None:
     action = unique("head")
     server = spawn("adapter_trajectory_server.py", action)
@@ -275,6 +277,7 @@ def test_head_goal_arrives_in_joint_order_and_within_limits(
     traj = move(yaw=3.0, pitch=0.2)  # yaw beyond the limit: clamped by minimum_jerk
     sent = time.time()
     port.send(traj)
+    returned = time.time()
     assert port.status() is MoveStatus.ACTIVE
     goal = server.expect(r"goal n=1 .*")
     line = goal.group(0)
@@ -282,10 +285,15 @@ def test_head_goal_arrives_in_joint_order_and_within_limits(
     assert f"points={len(traj.times)}" in line
     assert "within_limits=True" in line
     assert f"last=0.2000,{PEPPER_HEAD.yaw_max:.4f}" in line
-    recv = re.search(r"recv=([\d.]+)", line)
-    assert recv is not None, line
-    latency = float(recv.group(1)) - sent
-    assert latency < 0.5, f"goal took {latency:.3f} s to reach the server"
+    times = re.search(r"stamp=([\d.]+) recv=([\d.]+)", line)
+    assert times is not None, line
+    stamp, recv = float(times.group(1)), float(times.group(2))
+    # The goal went out during send(), not later: actionlib stamps it as it publishes
+    # (ROS time is wall time here; 1 ms of rounding). How long the delivery then takes
+    # is the machine's, not the port's: recorded, not bounded.
+    assert sent - 1e-3 <= stamp <= returned + 1e-3, (sent, stamp, returned)
+    assert recv >= stamp - 1e-3
+    record_property("goal_delivery_s", round(recv - stamp, 4))
     wait_for("the move to succeed", lambda: port.status() is MoveStatus.SUCCEEDED)
     assert "SUCCEEDED" in port.last_reason
 
@@ -294,7 +302,8 @@ def test_cancel_preempts_the_running_goal(
     spawn: Callable[..., Lines], head_ports: Callable[[str], Any]
 ) -> None:
     action = unique("head_cancel")
-    server = spawn("adapter_trajectory_server.py", action, "--hold", "5")
+    # every goal is held 60 s: one that ends sooner was preempted (the server says which)
+    server = spawn("adapter_trajectory_server.py", action, "--hold", "60")
     server.expect("ready")
     port = head_ports(action)
     wait_for("the head action server", lambda: port.server_available)
@@ -302,11 +311,9 @@ def test_cancel_preempts_the_running_goal(
     port.send(move(yaw=0.5))
     server.expect("goal n=1")
     wait_for("the goal to be active", lambda: port.status() is MoveStatus.ACTIVE)
-    started = time.monotonic()
     port.cancel()
     assert port.status() is MoveStatus.IDLE
-    server.expect("preempted n=1", timeout=4.0)
-    assert time.monotonic() - started < 2.0
+    server.expect("preempted n=1")  # by the cancel: the hold was far from over
     time.sleep(0.1)  # let the PREEMPTED status come back: still IDLE, not FAILED
     assert port.status() is MoveStatus.IDLE
 
@@ -359,22 +366,48 @@ def test_repeated_and_late_cancels_are_quiet(
     assert errors.records == []
 
 
+class FakeTime:
+    """``time.monotonic`` and ``time.sleep`` on a clock that moves only when slept on:
+    ``ros_adapter.head.time`` while there is no server, so what is asserted is how long
+    the port waits by its own schedule, not how long this machine took to run it."""
+
+    def __init__(self) -> None:
+        self.now = 1000.0
+        self.slept = 0.0
+
+    def monotonic(self) -> float:
+        return self.now
+
+    def sleep(self, seconds: float) -> None:
+        self.slept += seconds
+        self.now += seconds
+
+
 def test_send_without_a_server_fails_at_once_and_works_once_it_starts(
-    spawn: Callable[..., Lines], head_ports: Callable[[str], Any]
+    spawn: Callable[..., Lines], head_ports: Callable[[str], Any], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    import ros_adapter.head
+
     action = unique("head_late")
     port = head_ports(action)
-    started = time.monotonic()
-    port.send(move(yaw=0.3))
-    assert time.monotonic() - started < 0.1
-    assert port.status() is MoveStatus.FAILED
-    assert "not available" in port.last_reason
-    port.cancel()  # nothing under way: harmless, and clears the failure
-    assert port.status() is MoveStatus.IDLE
+    clock = FakeTime()
+    with monkeypatch.context() as patch:
+        patch.setattr(ros_adapter.head, "time", clock)
+        started = time.monotonic()
+        port.send(move(yaw=0.3))
+        # at once: no wait at all for the server; and not blocked on anything else
+        # either (that would be the wait's timeout, or for ever: a second is ample)
+        assert clock.slept == 0.0
+        assert time.monotonic() - started < 1.0
+        assert port.status() is MoveStatus.FAILED
+        assert "not available" in port.last_reason
+        port.cancel()  # nothing under way: harmless, and clears the failure
+        assert port.status() is MoveStatus.IDLE
 
-    started = time.monotonic()
-    assert port.neutral(move(yaw=0.0, pitch=-0.2), timeout_s=0.3) is MoveStatus.FAILED
-    assert time.monotonic() - started < 0.6
+        # neutral waits for a server up to its timeout, and no longer (it polls every
+        # 20 ms), then fails as send does
+        assert port.neutral(move(yaw=0.0, pitch=-0.2), timeout_s=0.3) is MoveStatus.FAILED
+        assert 0.3 - 1e-9 <= clock.slept <= 0.3 + 0.02 + 1e-9, clock.slept
 
     server = spawn("adapter_trajectory_server.py", action)
     server.expect("ready")
@@ -383,7 +416,8 @@ def test_send_without_a_server_fails_at_once_and_works_once_it_starts(
     server.expect("goal n=1 joints=HeadPitch,HeadYaw")
     wait_for("the move to succeed", lambda: port.status() is MoveStatus.SUCCEEDED)
     # at shutdown the node sends the head to neutral and waits for it
-    assert port.neutral(move(yaw=0.0, pitch=-0.2), timeout_s=3.0) is MoveStatus.SUCCEEDED
+    # (its timeout is a wall-time wait that returns once the move is done: long here)
+    assert port.neutral(move(yaw=0.0, pitch=-0.2), timeout_s=WAIT_S) is MoveStatus.SUCCEEDED
     server.expect("succeeded n=2")
 
 
@@ -411,21 +445,17 @@ class TwistLog:
         import rospy
         from geometry_msgs.msg import Twist
 
-        self.msgs: list[tuple[float, float]] = []  # (arrival, angular.z)
+        self.msgs: list[float] = []  # angular.z of each Twist, as they arrive
         self._lock = threading.Lock()
         self.sub = rospy.Subscriber(topic, Twist, self._cb, queue_size=100)
 
     def _cb(self, msg: Any) -> None:
         with self._lock:
-            self.msgs.append((time.monotonic(), msg.angular.z))
+            self.msgs.append(msg.angular.z)
 
     def values(self) -> list[float]:
         with self._lock:
-            return [z for _, z in self.msgs]
-
-    def times(self) -> list[float]:
-        with self._lock:
-            return [t for t, _ in self.msgs]
+            return list(self.msgs)
 
 
 @pytest.fixture
@@ -457,17 +487,42 @@ def test_moveto_publishes_one_twist_with_the_angle(base: Callable[..., Any]) -> 
     assert log.values() == [0.5, -1.2]
 
 
+def publish_times(port: Any) -> list[float]:
+    """When ``port`` publishes each Twist from now on (monotonic s): when its timers
+    fired, without the delivery that a Twist's arrival adds (a Twist has no stamp)."""
+    times: list[float] = []
+    publish = port._pub.publish
+
+    def timed(msg: Any) -> None:
+        times.append(time.monotonic())
+        publish(msg)
+
+    port._pub.publish = timed
+    return times
+
+
+LATE_TIMER_S = 0.25
+"""How late the port's one-shot timer may end a rotation (s). rospy timers never fire
+early; how late they fire is the machine's, and this only has to tell a timer late on a
+loaded machine from a wrong duration (for 0.3 s: twice as long, or angle times speed,
+1.2 s)."""
+
+
 def test_velocity_publishes_the_speed_for_the_duration_then_zero(
     base: Callable[..., Any],
 ) -> None:
     port, log = base("velocity", 2.0)
+    published = publish_times(port)
     port.rotate(-0.6)  # 0.3 s at -2 rad/s
     assert port.rotating
     wait_for("the zero Twist", lambda: 0.0 in log.values())
-    values, times = log.values(), log.times()
+    values = log.values()
     assert values[-1] == 0.0 and set(values[:-1]) == {-2.0}
-    assert 3 <= len(values) - 1 <= 5  # one at once, then at 10 Hz
-    assert times[-1] - times[0] == pytest.approx(0.3, abs=0.08)
+    assert len(published) == len(values)
+    lasted = published[-1] - published[0]  # the first speed to the zero
+    assert 0.3 - 1e-3 <= lasted <= 0.3 + LATE_TIMER_S, lasted
+    # one at once, then at 10 Hz until the zero: never faster (a late timer, fewer)
+    assert len(values) - 2 <= lasted / 0.1 + 1e-6, (len(values), lasted)
     assert not port.rotating
 
 
@@ -495,13 +550,13 @@ def mode_service(ros_node: RosMaster) -> Iterator[tuple[Any, ModeInbox]]:
     inbox = ModeInbox()
     service = ModeService(inbox).start()
     assert service.name == SET_MODE_SERVICE == "/overtAttention/set_mode"
-    rospy.wait_for_service(SET_MODE_SERVICE, timeout=5)
+    rospy.wait_for_service(SET_MODE_SERVICE, timeout=WAIT_S)
     yield service, inbox
     service.shutdown()
 
 
 def call_set_mode(ros_node: RosMaster, *args: str) -> int:
-    done = ros_node.run(["rosservice", "call", "/overtAttention/set_mode", *args], timeout=15)
+    done = ros_node.run(["rosservice", "call", "/overtAttention/set_mode", *args])
     assert done.returncode == 0, done.stderr
     match = re.search(r"mode_set_success:\s*(\d+)", done.stdout)
     assert match is not None, done.stdout
@@ -554,7 +609,7 @@ def test_status_publisher_publishes_the_status(ros_node: RosMaster) -> None:
     try:
         wait_for("the Status subscriber", lambda: publisher.subscriber_count > 0)
         publisher.publish(AttentionStatus("scanning", 2))
-        msg = received.get(timeout=5)
+        msg = received.get(timeout=WAIT_S)
         assert (msg.state, msg.value) == ("scanning", 2)
     finally:
         publisher.shutdown()

@@ -10,6 +10,11 @@ from pathlib import Path
 
 from .harness import REPO, free_port, master_answers, ros_environment
 
+DURATION = "40"
+"""The demo's phases fit into about 40 s: the shortest, disabled, then lasts 2 s, in which
+its status must come (a phase does not end early when it does: this is not a wait, and
+25 s left the disabled phase 1.3 s, a tight window on a loaded machine)."""
+
 
 def processes_using(master_uri: str) -> list[int]:
     """PIDs of processes whose environment points at ``master_uri``."""
@@ -31,7 +36,7 @@ def test_headless_demo_runs_every_mode_and_cleans_up() -> None:
     uri = f"http://127.0.0.1:{free_port()}/"
     env = ros_environment(uri, home)  # no master runs there: the demo starts its own
     done = subprocess.run(
-        [str(REPO / ".venv" / "bin" / "attention-demo"), "--headless", "--duration", "25"],
+        [str(REPO / ".venv" / "bin" / "attention-demo"), "--headless", "--duration", DURATION],
         env=env,
         capture_output=True,
         text=True,

@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import random
 import re
+import statistics
 import subprocess
 import threading
 import time
@@ -40,6 +41,9 @@ PREFIX = "/drivertest"
 NODE = "/overtAttention"
 VENV_BIN = REPO / ".venv" / "bin"
 POSE = (1.5, -0.5, 30.0)  # x m, y m, theta deg
+ENGAGE_S = 30.0
+"""How long the node may take to report social/2 from the drivers' faces: a wait, which
+ends as soon as it comes (on a loaded machine the node takes seconds to start)."""
 
 
 # --- without ROS ---------------------------------------------------------------------
@@ -158,13 +162,22 @@ def test_drivers_publish_faces_sound_pose_and_joints_of_the_right_types(
     assert len(joints.position) == 2
 
 
+TICKS = 200
+"""How many of the drivers' loop ticks (50 Hz: 4 s) the rates are read over."""
+
+
 def test_drivers_publish_at_their_rates(drivers: subprocess.Popen[str]) -> None:
+    """One loop publishes the joint states every tick (stamped), the faces every 5th and
+    the sound every 10th, so the rates are read off the joint states' stamps and the
+    others counted against them, never over a wall-time window: a loaded machine delays
+    the delivery, and a late loop skips a tick rather than bursting."""
     import rospy
     from cssr_system.msg import face_detection_msg_file
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Float32
 
-    counts = {"faces": 0, "sound": 0, "joints": 0}
+    counts = {"faces": 0, "sound": 0}
+    ticks: list[tuple[float, int, int]] = []  # each joint state: stamp, faces, sound so far
     lock = threading.Lock()
 
     def counter(stream: str) -> Callable[[Any], None]:
@@ -174,24 +187,34 @@ def test_drivers_publish_at_their_rates(drivers: subprocess.Popen[str]) -> None:
 
         return count
 
+    def tick(msg: Any) -> None:
+        with lock:
+            ticks.append((msg.header.stamp.to_sec(), counts["faces"], counts["sound"]))
+
     subs = [
         rospy.Subscriber(f"{PREFIX}/faceDetection/data", face_detection_msg_file, counter("faces")),
         rospy.Subscriber(f"{PREFIX}/soundDetection/direction", Float32, counter("sound")),
-        rospy.Subscriber(f"{PREFIX}/joint_states", JointState, counter("joints")),
+        rospy.Subscriber(f"{PREFIX}/joint_states", JointState, tick),
     ]
-    poll(lambda: all(s.get_num_connections() > 0 for s in subs), 10, "connections")
-    time.sleep(0.3)  # let every connection deliver its first message
+    try:
+        poll(lambda: all(s.get_num_connections() > 0 for s in subs), 30, "connections")
+        skip = 10  # the first messages of every connection come in whatever order
+        poll(lambda: len(ticks) > skip + TICKS, 60, f"{skip + TICKS} joint states")
+    finally:
+        for sub in subs:
+            sub.unregister()
     with lock:
-        start = dict(counts)
-    time.sleep(2.0)  # two seconds of each stream
-    with lock:
-        got = {k: counts[k] - start[k] for k in counts}
-    for sub in subs:
-        sub.unregister()
-    # 10, 5 and 50 Hz over 2 s, with room for a loaded 2-core CI machine
-    assert 14 <= got["faces"] <= 24, got
-    assert 7 <= got["sound"] <= 12, got
-    assert 70 <= got["joints"] <= 110, got
+        (start, faces0, sound0), (end, faces1, sound1) = ticks[skip], ticks[skip + TICKS]
+        stamps = [t for t, _, _ in ticks[skip : skip + TICKS + 1]]
+    periods = [b - a for a, b in zip(stamps, stamps[1:], strict=False)]
+    # 50 Hz: the loop's period is what most ticks take (a late tick is followed by a
+    # short one, or skips), and it is never faster
+    assert statistics.median(periods) == pytest.approx(1 / 50, rel=0.1), periods
+    assert TICKS / (end - start) <= 50.5, end - start
+    # 10 and 5 Hz: every 5th and 10th tick, so 40 and 20 of 200; the two ends of the
+    # window are arrivals on three connections, each a message or so apart
+    assert abs(faces1 - faces0 - TICKS / 5) <= 3, faces1 - faces0
+    assert abs(sound1 - sound0 - TICKS / 10) <= 3, sound1 - sound0
 
 
 def test_the_node_takes_social_mode_from_the_drivers_without_a_head_server(
@@ -225,7 +248,7 @@ def test_the_node_takes_social_mode_from_the_drivers_without_a_head_server(
             20,
         )
         replied = served and node.poll() is None and set_social() == 1
-        engaged = replied and within(lambda: ("social", 2) in statuses, 10)
+        engaged = replied and within(lambda: ("social", 2) in statuses, ENGAGE_S)
         alive = node.poll() is None
     finally:
         sub.unregister()
@@ -233,7 +256,7 @@ def test_the_node_takes_social_mode_from_the_drivers_without_a_head_server(
         forget_parameters(NODE)
     said = f"the node said:\n{out[-3000:]}"
     assert replied, f"set_mode social did not answer 1; {said}"
-    assert engaged, f"no social/2 (a face within 3 m) in 10 s; {said}"
+    assert engaged, f"no social/2 (a face within 3 m) in {ENGAGE_S:.0f} s; {said}"
     assert alive, f"the node stopped without a head action server; {said}"
     assert node.returncode == 0, said
     assert "Traceback" not in out, said

@@ -134,9 +134,11 @@ def test_fully_engaged_stays_on_the_near_person_while_the_others_talk(
 ) -> None:
     began = time.monotonic()
     with rig("engaged_two_talking.yaml", ["_engagementMode:=full"]) as box:
-        records = box.until_script(WARMUP_S + FULL_WINDOW_S, 30)
+        records = box.until_script(WARMUP_S + FULL_WINDOW_S, 60)
     watched = [r for r in records if WARMUP_S <= r["t"] < WARMUP_S + FULL_WINDOW_S]
-    assert len(watched) >= 0.9 * FULL_WINDOW_S * 10, len(watched)  # 10 Hz
+    # the records (10 Hz) cover the window on the simulator's clock (counted, they would
+    # also count the ticks a loaded simulator skips)
+    assert watched and watched[-1]["t"] - watched[0]["t"] >= 0.9 * FULL_WINDOW_S, len(watched)
     talked = {pid for r in watched for pid in r["speaking"]}
     assert talked == {"2", "3"}, talked  # both others talked meanwhile
     on = sum(1 for r in watched if aimed_at(r, ON_FACE_WITHIN_DEG) == "1")
@@ -156,7 +158,7 @@ def test_orient_policy_turns_to_a_voice_from_outside_the_view(record_property: A
     (person2,) = [p for p in scenario.people if p.id == "2"]
     onset, end = person2.speaks[0]
     with rig("voice_side.yaml", ["_voiceOutsideView:=orient"]) as box:
-        records = box.until_script(onset + ORIENT_WITHIN_S, 30)
+        records = box.until_script(onset + ORIENT_WITHIN_S, 60)
     at_onset = next(r for r in records if r["t"] >= onset)
     seen = {p["id"]: bool(p["visible"]) for p in at_onset["people"]}
     assert seen == {"1": True, "2": False}, f"{seen}\n{story(records)}"  # the case tested

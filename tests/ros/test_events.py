@@ -21,7 +21,7 @@ from typing import Any
 
 import pytest
 
-from .harness import REPO, RosMaster, wait_for
+from .harness import REPO, WAIT_S, RosMaster, wait_for
 
 VENV_BIN = REPO / ".venv" / "bin"
 EVENTS = "/overtAttention/events"
@@ -88,14 +88,13 @@ def node(ros_node: RosMaster, tmp_path_factory: pytest.TempPathFactory) -> Itera
                 python=False,
             )
         )
-        rospy.wait_for_service("/overtAttention/set_mode", timeout=20)
+        rospy.wait_for_service("/overtAttention/set_mode", timeout=WAIT_S)
         events = Events()
         procs.append(ros_node.spawn(sim_command(scenario), python=False))
-        wait_for("the node's events publisher", lambda: events.sub.get_num_connections() > 0, 15)
+        wait_for("the node's events publisher", lambda: events.sub.get_num_connections() > 0)
         wait_for(
             "the simulated head action server",
             lambda: HEAD in ros_node.run(["rostopic", "list"]).stdout,
-            20,
         )
         yield events
     finally:
@@ -136,19 +135,20 @@ def test_events_arrive_and_a_controller_waits_on_them(node: Events) -> None:
         return py_trees.composites.Parallel(
             f"Ask {state} and wait",
             policy=ParallelPolicy.SuccessOnAll(synchronise=True),
-            children=[SetAttentionMode(state), wait],
+            children=[SetAttentionMode(state, timeout_s=WAIT_S), wait],
         )
 
-    seek, engaged = wait_for_seek_outcome(timeout_s=40.0), wait_for_engaged("1", timeout_s=15.0)
+    # waits (wall time) that end as soon as the event comes: long, for a loaded machine
+    seek, engaged = wait_for_seek_outcome(timeout_s=40.0), wait_for_engaged("1", WAIT_S)
     root = py_trees.composites.Sequence(
         "Controller",
         memory=True,
         children=[ask_and_wait("seeking", seek), ask_and_wait("social", engaged)],
     )
     tree = py_trees.trees.BehaviourTree(root)
-    tree.setup(timeout=15.0)
+    tree.setup(timeout=WAIT_S)
     t0 = time.monotonic()
-    tick(tree, t0 + 60.0)
+    tick(tree, t0 + 40.0 + 3 * WAIT_S)  # the waits above, one after another
 
     assert seek.status == Status.SUCCESS, seek.feedback_message
     assert seek.event is not None and seek.event.kind == "seek_found"
@@ -179,12 +179,14 @@ def test_waits_count_only_their_person_and_time_out_with_a_reason(node: Events) 
 
     with pytest.raises(ValueError, match="unknown kind"):
         WaitForAttentionEvent("person_found")
-    ask = SetAttentionMode("disabled")  # the head centres: she is out of view, lost after 1 s
-    her, someone_else = wait_for_person_lost("1", 8.0), wait_for_person_lost("2", 4.0)
+    # the head centres: she is out of view, lost after 1 s (waited for, WAIT_S at most);
+    # nobody else is ever lost: that wait runs out, after 4 s
+    ask = SetAttentionMode("disabled", timeout_s=WAIT_S)
+    her, someone_else = wait_for_person_lost("1", WAIT_S), wait_for_person_lost("2", 4.0)
     behaviours = (ask, her, someone_else)
     for behaviour in behaviours:
-        behaviour.setup(timeout=15.0)
-    deadline = time.monotonic() + 15.0
+        behaviour.setup(timeout=WAIT_S)
+    deadline = time.monotonic() + 2 * WAIT_S
     while time.monotonic() < deadline:
         for behaviour in behaviours:
             if behaviour.status in (Status.INVALID, Status.RUNNING):

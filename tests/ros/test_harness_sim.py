@@ -42,7 +42,7 @@ from attention_bt.model.config import load_config
 from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.kinematics import aim_error
 
-from .harness import REPO, RosMaster, wait_for
+from .harness import REPO, WAIT_S, RosMaster, wait_for
 
 PREFIX = "/harness"
 TRUTH = f"{PREFIX}/ground_truth"
@@ -87,7 +87,7 @@ def set_mode(state: str, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> int:
     import rospy
     from cssr_system.srv import setMode
 
-    rospy.wait_for_service(SERVICE, timeout=15)
+    rospy.wait_for_service(SERVICE, timeout=WAIT_S)
     return int(rospy.ServiceProxy(SERVICE, setMode)(state, x, y, z).mode_set_success)
 
 
@@ -174,7 +174,7 @@ class Observer:
         with self._lock:
             return self._truth[-1][1] if self._truth else None
 
-    def fresh_truth(self, after: float, timeout: float = 2.0) -> dict[str, Any]:
+    def fresh_truth(self, after: float, timeout: float = WAIT_S) -> dict[str, Any]:
         """The first ground truth record that arrives after ``after``."""
         records: list[dict[str, Any]] = wait_for(
             "fresh ground truth", lambda: self.truth_since(after), timeout
@@ -199,7 +199,7 @@ class Observer:
         )
         return found
 
-    def wait_still(self, since: float, timeout: float = 5.0) -> dict[str, Any]:
+    def wait_still(self, since: float, timeout: float = WAIT_S) -> dict[str, Any]:
         """The first record after ``since`` at which head and base stopped moving."""
 
         def settled() -> dict[str, Any] | None:
@@ -232,7 +232,7 @@ def ask(observer: Observer, state: str, *location: float) -> float:
     other = "social" if state == "disabled" else "disabled"
     asked = time.monotonic()
     assert set_mode(other) == 1
-    since, _ = observer.wait_status(other, (1, 2, 3), asked, timeout=5)
+    since, _ = observer.wait_status(other, (1, 2, 3), asked, timeout=WAIT_S)
     assert set_mode(state, *location) == 1
     return since
 
@@ -298,7 +298,6 @@ def node(ros_node: RosMaster, topics_file: Path, observer: Observer) -> Iterator
     wait_for(
         f"{SERVICE} served by {NODE}",
         lambda: proc.poll() is not None or rosservice.get_service_node(SERVICE) == NODE,
-        20,
     )
     assert proc.poll() is None, RosMaster.stop_process(proc)
     yield proc
@@ -336,14 +335,11 @@ def world(
             python=False,
         )
         procs.append(proc)
-        wait_for(
-            f"{scenario.name} running", lambda: proc.poll() is not None or observer.latest(), 20
-        )
+        wait_for(f"{scenario.name} running", lambda: proc.poll() is not None or observer.latest())
         assert proc.poll() is None, RosMaster.stop_process(proc)
         wait_for(
             "the node connected to the simulator's head, base and every input",
             lambda: needed <= connected_peers(NODE, SIM),
-            10,
         )
 
     yield start
@@ -371,7 +367,7 @@ def test_seeking_reports_2_when_someone_looks_at_the_robot(
 ) -> None:
     world(SCENARIOS / scenario)
     t0 = ask(observer, "seeking")
-    at, value = observer.wait_status("seeking", (2, 3), t0, timeout=35)
+    at, value = observer.wait_status("seeking", (2, 3), t0, timeout=60)
     assert value == 2, "seeking gave up with someone looking at the robot"
     truth = observer.fresh_truth(at)
     assert "1" in truth["mutual_gaze"], f"the simulator sees no mutual gaze: {truth}"
@@ -388,7 +384,7 @@ def test_seeking_reports_3_after_a_full_circle_when_nobody_is_there(
     world(SCENARIOS / "nobody.yaml")
     before = observer.fresh_truth(time.monotonic())
     t0 = ask(observer, "seeking")
-    at, value = observer.wait_status("seeking", (2, 3), t0, timeout=45)
+    at, value = observer.wait_status("seeking", (2, 3), t0, timeout=90)  # ~30 s
     assert value == 3, "seeking found mutual gaze in an empty room"
     after = observer.wait_still(at)
     turns = after["base_commands"]["commands"] - before["base_commands"]["commands"]
@@ -415,8 +411,8 @@ def test_social_ends_aimed_at_the_person_who_speaks(
     end."""
     world(SCENARIOS / "social_speaker.yaml")
     t0 = ask(observer, "social")
-    observer.wait_status("social", (2,), t0, timeout=10)
-    wait_for("9 s of the scenario", lambda: (observer.latest() or {}).get("t", 0.0) >= 9.0, 15)
+    observer.wait_status("social", (2,), t0, timeout=WAIT_S)
+    wait_for("9 s of the scenario", lambda: (observer.latest() or {}).get("t", 0.0) >= 9.0)
     speech = [r for r in observer.truth_since(t0) if r["t"] >= 3.0]  # 1 s to turn to them
     assert speech and all(r["speaking"] == ["2"] for r in speech)
 
@@ -430,7 +426,7 @@ def test_social_ends_aimed_at_the_person_who_speaks(
     record_property("share_on_silent_face", round(on_silent, 2))
     assert on_speaker >= 0.6
     assert on_speaker >= 3 * on_silent
-    at_rest = observer.wait_still(time.monotonic(), timeout=5)
+    at_rest = observer.wait_still(time.monotonic())
     record_property("at_rest_off_speaker_deg", round(off(at_rest, "2"), 2))
     assert off(at_rest, "2") <= 10.0, f"at rest {camera_yaw(at_rest):+.1f} deg, not on the speaker"
 
@@ -451,7 +447,7 @@ def test_location_camera_ray_passes_within_2_degrees_of_the_point(
 ) -> None:
     world(SCENARIOS / "nobody.yaml")
     t0 = ask(observer, "location", *point)
-    at, _ = observer.wait_status("location", (2,), t0, timeout=15)
+    at, _ = observer.wait_status("location", (2,), t0, timeout=WAIT_S)
     truth = observer.wait_still(at)
     error = math.degrees(aim_error(head(truth), pose(truth), np.array(point)))
     record_property("aimed_s", round(at - t0, 1))
@@ -477,14 +473,16 @@ def test_disabled_centres_the_head_and_then_stays_still(
 ) -> None:
     world(scenario_file(HEAD_TURNED))
     t0 = ask(observer, "disabled")
-    at, _ = observer.wait_status("disabled", (2,), t0, timeout=10)
+    at, _ = observer.wait_status("disabled", (2,), t0, timeout=WAIT_S)
     centred = observer.wait_still(at)
     assert centred["head"]["yaw_deg"] == pytest.approx(math.degrees(NEUTRAL.yaw), abs=2.0)
     assert centred["head"]["pitch_deg"] == pytest.approx(math.degrees(NEUTRAL.pitch), abs=2.0)
     watch_from = time.monotonic()
     time.sleep(3.0)  # disabled: nothing may happen, for a while
     held = observer.truth_since(watch_from)
-    assert len(held) >= 20, "ground truth stopped"
+    # watched for most of the 3 s of the simulator's own clock (not counted in records,
+    # which a loaded machine delays or the simulator skips)
+    assert held and held[-1]["t"] - held[0]["t"] >= 2.0, "ground truth stopped"
     for record in held:
         assert record["head"] == centred["head"]
         assert record["head_goals"]["goals"] == centred["head_goals"]["goals"]
@@ -508,7 +506,7 @@ def test_scanning_looks_in_several_directions_within_its_range(
         looked = distinct(fixations(samples[moved[0] :]), apart_deg=8.0) if moved else []
         return looked if len(looked) >= 3 else []
 
-    looked = wait_for("fixations in 3 directions at least 8 deg apart", three_directions, 10)
+    looked = wait_for("fixations in 3 directions at least 8 deg apart", three_directions)
     samples = observer.truth_since(t0)
     record_property("fixation_yaws_deg", [round(d, 1) for d in looked])
     yaw_limit = math.degrees(CONFIG.scan_yaw_limit) + RANGE_TOLERANCE_DEG

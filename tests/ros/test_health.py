@@ -9,6 +9,10 @@ sound goes to ``/sim/sound``, which nothing relays: the node's sound never arriv
 (:mod:`tests.ros.nodes.diagnostics_recorder`), the camera's subscribers from the master's
 system state, and whether scanning works from the simulator's ground truth (the head
 goals it received).
+
+Rates and delays are judged from what the node measured on its own clock (a status's
+age, its tick's periods) and from the simulator's own count of what it published,
+never from how soon this process sees a status: a loaded machine delays everything.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from attention_bt.model.modes import ModeRequest
 from ros_adapter.health import (
     ERROR,
     OK,
+    TICK_RATE_ERROR,
     WARN,
     head_verdict,
     input_verdict,
@@ -45,6 +50,8 @@ NODES = Path(__file__).resolve().parent / "nodes"
 CONFIG = load_config(REPO / "config" / "overtAttentionConfiguration.ini")
 CAMERA_TOPIC = load_topics(REPO / "config" / "simulatorTopics.dat").get(CONFIG.camera)
 NODE = "/overtAttention"
+DIAGNOSTIC_PERIOD_S = 1.0
+"""diagnostic_updater's period (``~diagnostic_period``, not set here: its default)."""
 
 
 # --- the verdicts, without ROS ---------------------------------------------------------
@@ -130,12 +137,42 @@ class Rig:
         found = self.statuses(name, since)
         return found[-1] if found else None
 
-    def wait_level(self, name: str, level: int, since: float, timeout: float) -> dict[str, Any]:
+    def wait_level(self, name: str, level: int, since: float) -> dict[str, Any]:
         def reached() -> dict[str, Any] | None:
             status = self.newest(name, since)
             return status if status is not None and status["level"] == level else None
 
-        return wait_for(f"{name} at level {level} on /diagnostics", reached, timeout)
+        return wait_for(f"{name} at level {level} on /diagnostics", reached)
+
+    def first_at_level(self, name: str, level: int, since: float) -> dict[str, Any]:
+        """The first status ``name`` at ``level`` since ``since`` (not the newest: one
+        that this process reads late may have had a later one come meanwhile)."""
+
+        def found() -> dict[str, Any] | None:
+            return next((s for s in self.statuses(name, since) if s["level"] == level), None)
+
+        return wait_for(f"{name} at level {level} on /diagnostics", found)
+
+    def beside(self, status: dict[str, Any], name: str) -> dict[str, Any]:
+        """The status ``name`` that came in the same DiagnosticArray as ``status``."""
+        same = [s for s in self.statuses(name, status["t"]) if s["t"] == status["t"]]
+        assert same, f"no {name} status beside {status}"
+        return same[0]
+
+    def faces_published_hz(self, window_s: float = 5.0) -> float:
+        """The simulator's face messages a second over the last ``window_s`` of its own
+        clock (its ground truth counts them): what the node should measure."""
+        records = []
+        for raw in _read(self.truth_log).splitlines():
+            try:
+                records.append(json.loads(raw))
+            except json.JSONDecodeError:
+                continue  # a line being written
+        last = records[-1]
+        first = next(r for r in records if r["t"] >= last["t"] - window_s)
+        count = last["realism"]["face_messages_published"]
+        count -= first["realism"]["face_messages_published"]
+        return float(count / (last["t"] - first["t"]))
 
     def goals(self) -> int:
         for raw in reversed(_read(self.truth_log).splitlines()):
@@ -230,39 +267,64 @@ def rig() -> Iterator[Rig]:
         yield rig
 
 
-def test_diagnostics_report_every_input_the_tick_the_head_and_the_mode(rig: Rig) -> None:
+def test_diagnostics_report_every_input_the_tick_the_head_and_the_mode(
+    rig: Rig, record_property: Any
+) -> None:
     t0 = time.time()
-    rig.wait_level("head", OK, t0, 10)
-    for name in ("faces", "joints", "pose", "tick", "mode"):
-        status = rig.wait_level(name, OK, t0, 5)
+    rig.wait_level("head", OK, t0)
+    ok = {name: rig.wait_level(name, OK, t0) for name in ("faces", "joints", "pose", "mode")}
+    for status in ok.values():
         assert status["hardware_id"] == "pepper-attention"
-    joints = rig.newest("joints", t0)
-    assert joints is not None and float(joints["values"]["rate_hz"]) > 30.0  # 50 Hz
+    joints = ok["joints"]
+    assert float(joints["values"]["rate_hz"]) > 30.0  # 50 Hz
     assert float(joints["values"]["budget_s"]) == CONFIG.joint_state_timeout_s
-    faces = rig.newest("faces", t0)
-    assert faces is not None and 5.0 < float(faces["values"]["rate_hz"]) < 15.0  # 10 Hz
-    tick = rig.newest("tick", t0)
-    assert tick is not None and abs(float(tick["values"]["rate_hz"]) - CONFIG.tick_rate_hz) < 2
+    # 10 Hz, as the simulator published them (its clock and count, not a nominal rate
+    # that a loaded simulator may not keep)
+    faces = float(ok["faces"]["values"]["rate_hz"])
+    published = rig.faces_published_hz()
+    record_property("faces_hz", {"node": faces, "simulator": round(published, 2)})
+    assert abs(faces - published) <= 0.2 * published, (faces, published)
+    # The tick's rate and jitter as the node measured them on its clock, and a verdict
+    # that says what they show: never faster than tickRate (its deadlines are a period
+    # apart; 3 %: the window's first tick may be late), and OK, or WARN (slow or
+    # irregular) when a loaded machine wakes the node late, never ERROR (half the rate)
+    tick = wait_for("the tick on /diagnostics", lambda: rig.newest("tick", t0))
+    assert tick["hardware_id"] == "pepper-attention"
+    assert float(tick["values"]["target_hz"]) == CONFIG.tick_rate_hz
+    rate = float(tick["values"]["rate_hz"])
+    record_property("tick", tick["message"])
+    assert TICK_RATE_ERROR * CONFIG.tick_rate_hz <= rate <= 1.03 * CONFIG.tick_rate_hz, tick
+    assert tick["level"] == OK or (
+        tick["level"] == WARN and tick["message"].startswith(("slow:", "irregular:"))
+    ), tick
     # nothing relays the simulator's sound: it never arrived
-    sound = rig.wait_level("sound", ERROR, t0, 5)
+    sound = rig.wait_level("sound", ERROR, t0)
     assert sound["message"].startswith("never arrived")
-    mode = rig.newest("mode", t0)
-    assert mode is not None and mode["values"]["requested"] == "disabled"
-    camera = rig.wait_level("camera", OK, t0, 5)
+    assert ok["mode"]["values"]["requested"] == "disabled"
+    camera = rig.wait_level("camera", OK, t0)
     assert camera["message"] == "not needed in disabled"
 
 
-def test_faces_that_stop_read_warn_within_2_s_and_ok_once_back(rig: Rig) -> None:
+def test_faces_that_stop_read_warn_within_2_s_and_ok_once_back(
+    rig: Rig, record_property: Any
+) -> None:
     rig.faces.send_signal(signal.SIGUSR1)  # the face detector falls silent
     paused = time.time()
     try:
-        stale = rig.wait_level("faces", WARN, paused, 2.0)
+        stale = rig.first_at_level("faces", WARN, paused)
     finally:
         resumed = time.time()
         rig.faces.send_signal(signal.SIGUSR2)
     assert stale["message"].startswith("stale: newest")
-    assert float(stale["values"]["age_s"]) > CONFIG.staleness_s
-    back = rig.wait_level("faces", OK, resumed, 2.0)
+    # Within 2 s by the node's own clock: the first status after the newest face grew
+    # older than the budget, one updater period later at most, plus the tick that
+    # published it (the longest of the node's recent tick periods, in the same array)
+    age = float(stale["values"]["age_s"])
+    tick = rig.beside(stale, "tick")
+    longest = float(tick["values"]["longest_period_ms"]) / 1000.0
+    record_property("stale_at_age_s", age)
+    assert CONFIG.staleness_s < age <= CONFIG.staleness_s + DIAGNOSTIC_PERIOD_S + longest + 0.01
+    back = rig.wait_level("faces", OK, resumed)
     assert float(back["values"]["age_s"]) <= CONFIG.staleness_s
 
 
@@ -276,13 +338,12 @@ def test_the_camera_is_subscribed_only_while_scanning_or_social_and_scanning_sti
     goals = rig.goals()
     t0 = time.time()
     rig.set_mode("scanning")
-    wait_for("the node subscribed to the camera", lambda: NODE in rig.camera_subscribers(), 5)
-    wait_for("scanning head goals", lambda: rig.goals() >= goals + 2, 20)
-    camera = rig.wait_level("camera", OK, t0, 5)
+    wait_for("the node subscribed to the camera", lambda: NODE in rig.camera_subscribers())
+    wait_for("scanning head goals", lambda: rig.goals() >= goals + 2)
+    camera = rig.wait_level("camera", OK, t0)
     wait_for(
         "camera frames counted on /diagnostics",
         lambda: float((rig.newest("camera", t0) or camera)["values"]["rate_hz"]) > 3.0,
-        5,
     )
 
     # social watches for motion while nobody is there (motionStimulus is on): it keeps
@@ -294,11 +355,17 @@ def test_the_camera_is_subscribed_only_while_scanning_or_social_and_scanning_sti
         mode = rig.newest("mode", t_social)
         return mode if mode is not None and mode["values"]["requested"] == "social" else None
 
-    since = float(wait_for("social on /diagnostics", social_reported, 5)["t"])
+    since = float(wait_for("social on /diagnostics", social_reported)["t"])
     assert NODE in rig.camera_subscribers(), "no camera subscription in social"
-    camera = rig.wait_level("camera", OK, since, 5)
+    camera = rig.wait_level("camera", OK, since)
     assert not camera["message"].startswith("not needed"), camera["message"]
-    assert float(camera["values"]["rate_hz"]) > 3.0
+
+    def frames_arriving() -> bool:
+        newest = rig.newest("camera", since) or camera
+        return newest["level"] == OK and float(newest["values"]["rate_hz"]) > 3.0
+
+    # (the node's count over 5 s: waited for, as a loaded simulator renders frames late)
+    wait_for("camera frames in social counted on /diagnostics", frames_arriving)
 
     for state, xyz in (("seeking", ()), ("location", (2.0, 0.5, 1.0)), ("disabled", ())):
         t1 = time.time()
@@ -308,13 +375,9 @@ def test_the_camera_is_subscribed_only_while_scanning_or_social_and_scanning_sti
             mode = rig.newest("mode", t1)
             return mode is not None and mode["values"]["requested"] == state
 
-        wait_for(f"{state} on /diagnostics", reported, 5)
-        wait_for(
-            f"no camera subscription in {state}",
-            lambda: NODE not in rig.camera_subscribers(),
-            5,
-        )
-        camera = rig.wait_level("camera", OK, t1, 5)
+        wait_for(f"{state} on /diagnostics", reported)
+        wait_for(f"no camera subscription in {state}", lambda: NODE not in rig.camera_subscribers())
+        camera = rig.wait_level("camera", OK, t1)
         assert camera["message"] == f"not needed in {state}"
     said = rig.node_says()
     assert said.count(f"camera {CAMERA_TOPIC}: subscribing (scanning reads frames)") == 1

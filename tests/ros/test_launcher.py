@@ -103,11 +103,12 @@ def programs() -> Iterator[list[Program]]:
 
 def stopped_by(prog: Program, sig: signal.Signals, uri: str) -> None:
     """Send ``sig`` to the program alone (as ``timeout`` does), then check it exits
-    with 128 + ``sig`` and that within a few seconds nothing it started runs."""
+    with 128 + ``sig`` and that nothing it started is left running (waited for: a
+    process a loaded machine lets exit late is not one left behind)."""
     os.kill(prog.proc.pid, sig)
     assert prog.proc.wait(60) == 128 + sig, prog.output()
     try:
-        wait_for("every process it started to end", lambda: not started_on(uri), 5.0)
+        wait_for("every process it started to end", lambda: not started_on(uri), 30.0)
     except TimeoutError:
         pytest.fail(f"left running after {sig.name}: {started_on(uri)}")
     assert not master_answers(uri)

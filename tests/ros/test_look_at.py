@@ -125,9 +125,19 @@ class Rig:
         )
 
     def settled_errors(self, point: Point3, samples: int = 5) -> list[float]:
-        """The aim errors (degrees) of the last ``samples`` truth records (0.5 s)."""
-        time.sleep(SETTLE_S)
-        records = self.truth()[-samples:]
+        """The aim errors (degrees) of the ``samples`` truth records (0.5 s) up to
+        :data:`SETTLE_S` after now, on the simulator's clock (the records' ``t``): the
+        head's lag has died out by then, however late a loaded machine lets this
+        process see the status or the records."""
+        now = self.truth()[-1]["t"]  # the status has come: the simulator is there or later
+
+        def settled() -> list[dict[str, Any]] | None:
+            records = self.truth()
+            if records[-1]["t"] < now + SETTLE_S:
+                return None
+            return [r for r in records if r["t"] <= now + SETTLE_S][-samples:]
+
+        records = wait_for(f"{SETTLE_S} s of the simulator's clock", settled)
         assert len(records) == samples
         return [error_deg(r, point) for r in records]
 
@@ -157,7 +167,7 @@ def test_a_point_in_an_unknown_frame_is_refused_and_changes_nothing(
     wait_for("disabled/2 (the initial mode)", lambda: ("disabled", 2) in rig.modes(), 20)
     looked, moded = len(rig.look_at_statuses()), len(rig.modes())
     rig.look_at("no_such_frame", (2.0, 0.0, 1.2))
-    wait_for("the refusal in the node's log", lambda: "look_at refused" in _read(rig.node_log), 10)
+    wait_for("the refusal in the node's log", lambda: "look_at refused" in _read(rig.node_log))
     said = next(ln for ln in _read(rig.node_log).splitlines() if "look_at refused" in ln)
     assert "no_such_frame" in said and "odom" in said, said
     record_property("refusal", said)

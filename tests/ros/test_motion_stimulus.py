@@ -5,7 +5,11 @@ motion that is not there.
 
 Judged from the simulator's ground truth and the node's tree snapshots, recorded by a
 small subscriber process on one wall clock, and measured by
-:mod:`attention_bt.metrics.stimulus` (the figures the quality benchmark reports).
+:mod:`attention_bt.metrics.stimulus` (the figures the quality benchmark reports). The
+ground truth is timed by the simulator's own clock (each record's ``t``, put on the
+recorder's clock by the record delivered fastest), not by when each record arrived:
+the latency from a start of motion to the camera on the disc is then the simulator's,
+whatever a loaded machine does to the delivery.
 """
 
 from __future__ import annotations
@@ -86,9 +90,11 @@ class Run:
         for line in self.lines():
             data = json.loads(line["data"])
             if line["kind"] == "truth":
-                truth.append({**data, "wall": line["wall"]})
+                truth.append((float(line["wall"]), data))
             else:
                 tree.append((float(line["wall"]), data))
+        # the simulator's t = 0 on the recorder's clock: the least delayed record's
+        zero = min((wall - float(data["t"]) for wall, data in truth), default=0.0)
         return Trace(
             "motion",
             "two_discs",
@@ -97,7 +103,7 @@ class Run:
             requested,
             time.time(),
             roles=("motion",),
-            truth=truth,
+            truth=[{**data, "wall": zero + float(data["t"])} for _, data in truth],
             tree=tree,
             requests=[(requested, "scanning", (0.0, 0.0, 0.0))],
         )

@@ -14,7 +14,7 @@ import re
 import subprocess
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +22,7 @@ import pytest
 
 from attention_bt.model.limits import PEPPER_HEAD
 
-from .harness import REPO, RosMaster, wait_for
+from .harness import REPO, WAIT_S, RosMaster, wait_for
 
 HEAD = "/pepper_dcm/Head_controller/follow_joint_trajectory"
 VENV_BIN = REPO / ".venv" / "bin"
@@ -78,7 +78,7 @@ def set_mode(state: str, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> int:
     import rospy
     from cssr_system.srv import setMode
 
-    rospy.wait_for_service("/overtAttention/set_mode", timeout=15)
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=WAIT_S)
     return int(
         rospy.ServiceProxy("/overtAttention/set_mode", setMode)(state, x, y, z).mode_set_success
     )
@@ -108,7 +108,7 @@ def node(ros_node: RosMaster, sim_topics: Path) -> Iterator[subprocess.Popen[str
     )
     import rospy
 
-    rospy.wait_for_service("/overtAttention/set_mode", timeout=20)
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=WAIT_S)
     yield proc
     RosMaster.stop_process(proc)
     # Private parameters outlive the node: leave none for the next overtAttention.
@@ -141,7 +141,6 @@ def sim(
     wait_for(
         "the simulated head action server",
         lambda: ros_node.run(["rostopic", "list"]).stdout.count(HEAD) > 0,
-        20,
     )
     assert set_mode("seeking") == 1
     wait_for("a head goal once the server appears", lambda: watcher.goals_since(t0), 30)
@@ -161,7 +160,7 @@ class Inputs:
         self.faces = rospy.Publisher("/faceDetection/data", face_detection_msg_file, queue_size=10)
         self.sound = rospy.Publisher("/soundDetection/direction", Float32, queue_size=10)
         self.image = rospy.Publisher("/camera/color/image_raw", Image, queue_size=1)
-        wait_for("the node's face subscriber", lambda: self.faces.get_num_connections() > 0, 15)
+        wait_for("the node's face subscriber", lambda: self.faces.get_num_connections() > 0)
 
     def face(self, x: float, y: float, depth: float, gaze: bool, label: str = "1") -> Any:
         from cssr_system.msg import face_detection_msg_file
@@ -185,6 +184,17 @@ class Inputs:
         while time.monotonic() < end:
             (pub or self.faces).publish(msg)
             time.sleep(0.05)
+
+    def publish_until(self, msg: Any, what: str, done: Callable[[], bool]) -> None:
+        """Publish ``msg`` at 20 Hz, as a detector does, until ``done()`` (a wait: how
+        soon the node answers is the machine's; :data:`WAIT_S` at most)."""
+
+        def published() -> bool:
+            self.faces.publish(msg)
+            time.sleep(0.05)
+            return done()
+
+        wait_for(what, published)
 
 
 @pytest.fixture(scope="module")
@@ -214,14 +224,13 @@ def test_every_mode_is_accepted_and_reported(inputs: Inputs, watcher: Watcher, s
     wait_for(
         f"{state} on /overtAttention/mode",
         lambda: any(t >= t0 and s == state for t, s, _ in watcher.statuses),
-        10,
     )
 
 
 def test_location_is_accepted_and_reported_on_target(inputs: Inputs, watcher: Watcher) -> None:
     t0 = time.monotonic()
     assert set_mode("location", 2.0, 0.5, 1.0) == 1
-    wait_for("location/2", lambda: watcher.status_since(t0, "location", 2), 15)
+    wait_for("location/2", lambda: watcher.status_since(t0, "location", 2))
     assert all(in_limits(g) for g in watcher.goals_since(t0))
 
 
@@ -244,27 +253,32 @@ def test_modes_through_the_rosservice_command_line(ros_node: RosMaster, inputs: 
 def test_social_reports_2_while_a_person_is_near(inputs: Inputs, watcher: Watcher) -> None:
     assert set_mode("social") == 1
     t0 = time.monotonic()
-    inputs.keep_publishing(inputs.face(400, 200, 1.2, False), 1.5)
-    assert watcher.status_since(t0, "social", 2)
-    assert watcher.goals_since(t0), "the head turned to the face"
+    inputs.publish_until(
+        inputs.face(400, 200, 1.2, False),
+        "social/2 and the head turning to the face",
+        lambda: watcher.status_since(t0, "social", 2) and bool(watcher.goals_since(t0)),
+    )
     assert all(in_limits(g) for g in watcher.goals_since(t0))
 
 
 def test_seeking_reports_2_on_mutual_gaze(inputs: Inputs, watcher: Watcher) -> None:
     t0 = time.monotonic()
     assert set_mode("seeking") == 1
-    inputs.keep_publishing(inputs.face(320, 240, 1.0, True), 1.5)
-    assert watcher.status_since(t0, "seeking", 2)
+    inputs.publish_until(
+        inputs.face(320, 240, 1.0, True),
+        "seeking/2",
+        lambda: watcher.status_since(t0, "seeking", 2),
+    )
 
 
 def test_a_mode_switch_cancels_the_running_head_goal(inputs: Inputs, watcher: Watcher) -> None:
     inputs.keep_publishing(inputs.nobody(), 0.3)  # nobody in view: the search goes on
     t0 = time.monotonic()
     assert set_mode("seeking") == 1  # the search starts moving the head at once
-    wait_for("a seeking head goal", lambda: watcher.goals_since(t0), 10)
+    wait_for("a seeking head goal", lambda: watcher.goals_since(t0))
     t1 = time.monotonic()
     assert set_mode("disabled") == 1
-    wait_for("a cancel of the seeking goal", lambda: watcher.cancels_since(t1), 5)
+    wait_for("a cancel of the seeking goal", lambda: watcher.cancels_since(t1))
 
 
 def test_malformed_input_does_not_stop_the_node(
@@ -328,20 +342,31 @@ def test_malformed_input_does_not_stop_the_node(
     wait_for(
         "statuses after the bad input",
         lambda: any(t >= t0 and s == "social" for t, s, _ in watcher.statuses),
-        5,
     )
 
 
 def test_attention_watch_shows_the_running_tree(ros_node: RosMaster, inputs: Inputs) -> None:
     assert set_mode("disabled") == 1
-    time.sleep(0.5)  # one snapshot period, so the latched snapshot shows the new mode
-    done = ros_node.run([str(VENV_BIN / "attention-watch"), "--once", "--no-colour"], timeout=30)
-    assert done.returncode == 0, done.stderr
-    out = done.stdout
+
+    held = r"--> Hold still \[\*\] -- disabled: head centred"
+    seen: list[str] = []
+
+    def watched() -> str | None:
+        """attention-watch's output once its latched snapshot shows the head centred and
+        held (a snapshot period after the head got there, however long the centring
+        took on this machine: asked again until then)."""
+        done = ros_node.run([str(VENV_BIN / "attention-watch"), "--once", "--no-colour"])
+        assert done.returncode == 0, done.stderr
+        seen.append(done.stdout)
+        return done.stdout if re.search(held, done.stdout) else None
+
+    try:
+        out = wait_for("attention-watch showing the head held", watched)
+    except TimeoutError as err:
+        raise AssertionError(seen[-1] if seen else "attention-watch printed nothing") from err
     assert "mode: disabled" in out
     assert "Disabled" in out and "Centre head" in out
     assert "inputs: faces" in out
-    assert re.search(r"--> Hold still \[\*\] -- disabled: head centred", out), out
 
 
 def test_client_behaviours_drive_the_node_from_a_py_trees_controller(inputs: Inputs) -> None:
@@ -357,15 +382,15 @@ def test_client_behaviours_drive_the_node_from_a_py_trees_controller(inputs: Inp
         "Controller",
         memory=True,
         children=[
-            SetAttentionMode("seeking"),
-            is_mutual_gaze_discovered(timeout_s=10.0),
-            SetAttentionMode("bogus", name="Refused mode"),
+            SetAttentionMode("seeking", timeout_s=WAIT_S),
+            is_mutual_gaze_discovered(timeout_s=WAIT_S),
+            SetAttentionMode("bogus", name="Refused mode", timeout_s=WAIT_S),
         ],
     )
     tree = py_trees.trees.BehaviourTree(root)
-    tree.setup(timeout=15.0)
+    tree.setup(timeout=WAIT_S)
     face = inputs.face(320, 240, 1.0, True)
-    deadline = time.monotonic() + 20.0
+    deadline = time.monotonic() + 3 * WAIT_S  # the three waits above, one after another
     while root.status != py_trees.common.Status.FAILURE and time.monotonic() < deadline:
         tree.tick()
         inputs.faces.publish(face)
@@ -411,7 +436,7 @@ def test_verbose_mode_publishes_diagnostic_images(inputs: Inputs) -> None:
         )
         for name in ("saliency", "memory", "annotated")
     ]
-    deadline = time.monotonic() + 15
+    deadline = time.monotonic() + WAIT_S
     shift = 0
     while len(got) < 3 and time.monotonic() < deadline:
         inputs.image.publish(camera_frame(shift))
@@ -450,7 +475,7 @@ def test_on_shutdown_the_head_returns_to_neutral(
 
     assert set_mode("location", 1.0, 1.5, 0.5) == 1  # look away from neutral first
     t_aim = time.monotonic()
-    wait_for("the head to leave neutral", lambda: watcher.goals_since(t_aim), 10)
+    wait_for("the head to leave neutral", lambda: watcher.goals_since(t_aim))
     time.sleep(1.0)
     t0 = time.monotonic()
     RosMaster.stop_process(node)

@@ -4,7 +4,8 @@ The module's simulator runs with the robot's realism (the defaults: the scenario
 ``realism:``); the latency tests start two more, one with realism and one with
 ``--ideal``, and measure when messages arrive against the simulator's own ground truth.
 Rates and delays are judged on the simulator's clock (message stamps, ground-truth
-times) or with bounds that a busy machine can only make easier, never harder.
+times, its own counts) or with bounds that a busy machine can only make easier, never
+harder; waits for what the simulator does are long, and end as soon as it is done.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from typing import Any
 
 import pytest
 
-from .harness import REPO, RosMaster
+from .harness import REPO, WAIT_S, RosMaster
 
 SCENARIO = """
 name: test_talker
@@ -66,7 +67,7 @@ class Sim:
             if "attention-sim ready" in line:
                 self._ready.set()
 
-    def wait_ready(self, timeout: float = 15.0) -> None:
+    def wait_ready(self, timeout: float = WAIT_S) -> None:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if self._ready.wait(0.1):
@@ -189,7 +190,7 @@ def head_client() -> Any:
     from control_msgs.msg import FollowJointTrajectoryAction
 
     client = actionlib.SimpleActionClient(HEAD, FollowJointTrajectoryAction)
-    assert client.wait_for_server(rospy.Duration(10))
+    assert client.wait_for_server(rospy.Duration(WAIT_S))
     return client
 
 
@@ -206,16 +207,21 @@ def test_joint_states_come_at_50_hz_of_the_simulators_own_clock(
     from sensor_msgs.msg import JointState
 
     joints = Arrivals(f"{PREFIX}/joint_states", JointState, queue_size=500)
+
+    def stamped_for(seconds: float) -> bool:
+        msgs = [m for _, _, m in joints.snapshot()]
+        span = msgs[-1].header.stamp.to_sec() - msgs[0].header.stamp.to_sec() if msgs else 0.0
+        return bool(span >= seconds)
+
     try:
-        assert poll(lambda: len(joints.snapshot()) > 0, 10.0)
-        time.sleep(3.0)
+        # 3 s of the simulator's clock, however long this process takes to receive them
+        assert poll(lambda: stamped_for(3.0), WAIT_S)
         msgs = [m for _, _, m in joints.snapshot()]
     finally:
         joints.close()
     stamps = [m.header.stamp.to_sec() for m in msgs]
     assert all(b > a for a, b in zip(stamps, stamps[1:], strict=False)), "stamps not increasing"
     span = stamps[-1] - stamps[0]
-    assert span >= 2.0
     rate = (len(stamps) - 1) / span
     record_property("joint_state_rate_hz", round(rate, 1))
     assert 10.0 <= rate <= 51.0, rate
@@ -230,20 +236,22 @@ def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> N
     joints = Latest(f"{PREFIX}/joint_states", JointState)
     first, second = head_client(), head_client()
     try:
-        assert poll(lambda: joints.msg is not None, 5.0)
+        assert poll(lambda: joints.msg is not None, WAIT_S)
         first.send_goal(trajectory_goal([(0.25, 0.0, 0.25), (0.5, 0.0, 0.5)]))
-        assert first.wait_for_result(rospy.Duration(5))
+        assert first.wait_for_result(rospy.Duration(WAIT_S))
         assert first.get_state() == GoalStatus.SUCCEEDED
         assert first.get_result().error_code == 0
-        assert poll(lambda: abs(head_yaw(joints.msg) - 0.5) < 1e-3, 2.0)
+        assert poll(lambda: abs(head_yaw(joints.msg) - 0.5) < 1e-3, WAIT_S)
 
-        first.send_goal(trajectory_goal([(3.0, 0.0, -0.5)]))  # slow: 1 rad in 3 s
-        assert poll(lambda: head_yaw(joints.msg) < 0.4, 3.0)  # it is moving
+        # slow, 1 rad in 8 s: the second goal comes while it moves, however late this
+        # process sees it start
+        first.send_goal(trajectory_goal([(8.0, 0.0, -0.5)]))
+        assert poll(lambda: head_yaw(joints.msg) < 0.4, WAIT_S)  # it is moving
         second.send_goal(trajectory_goal([(0.3, 0.1, 0.3)]))
-        assert second.wait_for_result(rospy.Duration(5))
+        assert second.wait_for_result(rospy.Duration(WAIT_S))
         assert second.get_state() == GoalStatus.SUCCEEDED
-        assert poll(lambda: first.get_state() == GoalStatus.PREEMPTED, 2.0)
-        assert poll(lambda: abs(head_yaw(joints.msg) - 0.3) < 1e-3, 2.0)
+        assert poll(lambda: first.get_state() == GoalStatus.PREEMPTED, WAIT_S)
+        assert poll(lambda: abs(head_yaw(joints.msg) - 0.3) < 1e-3, WAIT_S)
         time.sleep(0.3)  # the preempted goal must not pull the head on
         assert abs(head_yaw(joints.msg) - 0.3) < 1e-3
     finally:
@@ -258,12 +266,13 @@ def test_a_cancelled_goal_stops_the_head_where_it_is(sim: Sim) -> None:
     joints = Latest(f"{PREFIX}/joint_states", JointState)
     client = head_client()
     try:
-        assert poll(lambda: joints.msg is not None, 2.0)
+        assert poll(lambda: joints.msg is not None, WAIT_S)
         start = head_yaw(joints.msg)
-        client.send_goal(trajectory_goal([(4.0, 0.0, start - 1.0)]))
-        assert poll(lambda: head_yaw(joints.msg) < start - 0.05, 3.0)
+        # slow, 1 rad in 8 s: cancelled while it moves, however late this process sees it
+        client.send_goal(trajectory_goal([(8.0, 0.0, start - 1.0)]))
+        assert poll(lambda: head_yaw(joints.msg) < start - 0.05, WAIT_S)
         client.cancel_goal()
-        assert client.wait_for_result(rospy.Duration(3))
+        assert client.wait_for_result(rospy.Duration(WAIT_S))
         assert client.get_state() == GoalStatus.PREEMPTED
         time.sleep(0.1)
         here = head_yaw(joints.msg)
@@ -284,14 +293,14 @@ def test_an_out_of_limit_goal_is_aborted_as_invalid_and_counted(sim: Sim) -> Non
     client = head_client()
     try:
         client.send_goal(trajectory_goal([(1.0, 0.0, 3.0)]))
-        assert client.wait_for_result(rospy.Duration(5))
+        assert client.wait_for_result(rospy.Duration(WAIT_S))
         assert client.get_state() == GoalStatus.ABORTED
         result = client.get_result()
         assert result.error_code == FollowJointTrajectoryResult.INVALID_GOAL
         assert "HeadYaw" in result.error_string
         assert poll(
             lambda: truth.msg is not None and json.loads(truth.msg.data)["limit_violations"] >= 1,
-            3.0,
+            WAIT_S,
         )
     finally:
         truth.close()
@@ -305,17 +314,17 @@ def test_a_too_fast_goal_is_rate_limited_and_counted_as_a_violation(sim: Sim) ->
     truth = Latest(TRUTH, String)
     client = head_client()
     try:
-        assert poll(lambda: truth.msg is not None, 3.0)
+        assert poll(lambda: truth.msg is not None, WAIT_S)
         before = json.loads(truth.msg.data)
         target = -0.8 if before["head"]["yaw_deg"] > 0 else 0.8  # >= 0.8 rad in 0.02 s
         client.send_goal(trajectory_goal([(0.02, 0.0, target)]))
-        assert client.wait_for_result(rospy.Duration(5))
+        assert client.wait_for_result(rospy.Duration(WAIT_S))
         assert client.get_state() == GoalStatus.SUCCEEDED  # late, at 7.34 rad/s
         assert poll(
             lambda: (
                 json.loads(truth.msg.data)["velocity_violations"] > before["velocity_violations"]
             ),
-            3.0,
+            WAIT_S,
         )
         assert json.loads(truth.msg.data)["head_goals"]["rate_limited_steps"] > 0
     finally:
@@ -329,13 +338,13 @@ def test_a_moveto_twist_turns_the_pose_in_degrees(sim: Sim) -> None:
     pose = Latest(f"{PREFIX}/robotLocalization/pose", Pose2D)
     pub = rospy.Publisher(f"{PREFIX}/pepper_dcm/cmd_moveto", Twist, queue_size=1)
     try:
-        assert poll(lambda: pose.msg is not None and pub.get_num_connections() > 0, 10.0)
+        assert poll(lambda: pose.msg is not None and pub.get_num_connections() > 0, WAIT_S)
         start = pose.msg.theta
         twist = Twist()
         twist.angular.z = 0.5  # radians, relative
         pub.publish(twist)
         target = start + math.degrees(0.5)
-        assert poll(lambda: abs(pose.msg.theta - target) < 0.05, 6.0), pose.msg.theta
+        assert poll(lambda: abs(pose.msg.theta - target) < 0.05, WAIT_S), pose.msg.theta
     finally:
         pose.close()
         pub.unregister()
@@ -346,7 +355,7 @@ def test_face_detections_arrive_with_the_right_type(sim: Sim) -> None:
     from cssr_system.msg import face_detection_msg_file
 
     msg = rospy.wait_for_message(
-        f"{PREFIX}/faceDetection/data", face_detection_msg_file, timeout=10
+        f"{PREFIX}/faceDetection/data", face_detection_msg_file, timeout=WAIT_S
     )
     assert msg._type == "cssr_system/face_detection_msg_file"
     # After the moveto test the person may be out of view, a message may carry a false
@@ -362,7 +371,7 @@ def test_an_image_arrives_640_by_480_rgb8_stamped_at_its_capture(sim: Sim) -> No
 
     frames = Arrivals(f"{PREFIX}/camera/color/image_raw", Image, buff_size=2**24)
     try:
-        assert poll(lambda: len(frames.snapshot()) >= 3, 10.0)
+        assert poll(lambda: len(frames.snapshot()) >= 3, WAIT_S)
         received = frames.snapshot()
     finally:
         frames.close()
@@ -378,9 +387,9 @@ def test_sound_and_ground_truth_arrive(sim: Sim) -> None:
     import rospy
     from std_msgs.msg import Float32, String
 
-    sound = rospy.wait_for_message(f"{PREFIX}/soundDetection/direction", Float32, timeout=10)
+    sound = rospy.wait_for_message(f"{PREFIX}/soundDetection/direction", Float32, timeout=WAIT_S)
     assert math.isfinite(sound.data) and -180.0 <= sound.data <= 180.0
-    truth = json.loads(rospy.wait_for_message(TRUTH, String, timeout=10).data)
+    truth = json.loads(rospy.wait_for_message(TRUTH, String, timeout=WAIT_S).data)
     assert truth["speaking"] == ["7"]
     assert {"t", "base", "head", "camera", "people", "velocity_violations"} <= truth.keys()
     assert truth["people"][0]["id"] == "7"
@@ -411,16 +420,37 @@ def test_velocity_semantics_turns_while_commanded_and_stops_after(
     pose = Latest("/sim2/robotLocalization/pose", Pose2D)
     pub = rospy.Publisher("/sim2/pepper_dcm/cmd_moveto", Twist, queue_size=1)
     try:
-        assert poll(lambda: pose.msg is not None and pub.get_num_connections() > 0, 10.0)
+        assert poll(lambda: pose.msg is not None and pub.get_num_connections() > 0, WAIT_S)
         twist = Twist()
         twist.angular.z = 1.0
-        start = time.monotonic()
         first = pose.msg.theta
-        while time.monotonic() - start < 1.5:
-            pub.publish(twist)
+
+        def turned() -> bool:
+            pub.publish(twist)  # at 10 Hz while it turns, as a controller does
             time.sleep(0.1)
-        assert pose.msg.theta > first + 20.0  # >= ~0.4 rad in 1.5 s with the ramp
-        time.sleep(2.0)  # 0.5 s timeout plus braking from 1 rad/s at 0.75 rad/s^2
+            return bool(pose.msg.theta > first + 20.0)
+
+        # it turns while commanded (20 deg: 1 s of the 0.75 rad/s^2 ramp), however late
+        # a loaded machine delivers the commands
+        assert poll(turned, WAIT_S), pose.msg.theta
+
+        def at_rest() -> float | None:
+            """The base's heading once the simulator says it stopped (its log: 0.5 s
+            without a command, then braking from up to 1 rad/s at 0.75 rad/s^2)."""
+            lines = log.read_text(encoding="utf-8").splitlines()
+            try:
+                last = json.loads(lines[-1]) if lines else None
+            except json.JSONDecodeError:
+                return None  # a line being written
+            if last and abs(last["base_angular_velocity_deg"]) < 1e-3:
+                return float(last["base"]["theta_deg"])
+            return None
+
+        assert poll(lambda: at_rest() is not None, WAIT_S)
+        stopped = at_rest()
+        assert stopped is not None
+        # ... and this process sees it there (its pose messages come after that record)
+        assert poll(lambda: abs(pose.msg.theta - stopped) < 1e-3, WAIT_S), pose.msg.theta
         settled = pose.msg.theta
         time.sleep(0.3)
         assert pose.msg.theta == pytest.approx(settled, abs=1e-3)
@@ -430,7 +460,9 @@ def test_velocity_semantics_turns_while_commanded_and_stops_after(
         code = running.stop()
     assert code == 0, "".join(running.lines)[-2000:]
     records = [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
-    assert len(records) >= 20
+    # logged all along: at least the turn, the 0.5 s timeout and the braking (2.4 s of
+    # the simulator's clock), whatever the records' count on a loaded machine
+    assert records[-1]["t"] - records[0]["t"] >= 2.4
     assert records[-1]["base_semantics"] == "velocity"
 
 
@@ -560,15 +592,23 @@ def test_ideal_publishes_faces_at_capture_whatever_the_scenario_says(
     latency_runs: dict[str, Watch], record_property: Any
 ) -> None:
     """With --ideal the face message of a capture goes out in the same tick as the
-    ground truth of that instant: it arrives before the next ground truth record,
-    published 0.1 s later (with realism it would be published 0.15 s after its
-    capture). A busy machine delays both alike."""
-    ideal = latency_runs["ideal"]
+    ground truth of that instant (with realism it would be published 0.15 s after its
+    capture): by the simulator's own account, no face message is ever on its way when a
+    ground truth record is published, and every one captured is out. (Not judged by
+    the arrivals here, a period apart on two connections: a loaded machine delays one
+    more than the other.)"""
+    ideal, robot = latency_runs["ideal"], latency_runs["robot"]
     k = ideal.first_visible_truth("5")
     records = ideal.records()
     face = ideal.first_face("5")
     record_property("ideal_first_face_after_appearance_s", round(face - ideal.appeared_at(), 3))
-    assert face < records[k + 1][0], "the face message came a ground-truth period late"
+    for _, record in records[k:]:
+        counts = record["realism"]
+        assert counts["on_the_way"]["faces"] == 0, counts
+        assert counts["face_messages_published"] == counts["face_messages_captured"], counts
+    # ... as the robot's latency would show: a face message on its way (two, unless the
+    # detector model missed them)
+    assert any(r["realism"]["on_the_way"]["faces"] > 0 for _, r in robot.records())
     realism = records[-1][1]["realism"]
     assert realism["active"] is False
     assert not any(realism["settings"].values())

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import signal
+import statistics
 import subprocess
 from collections.abc import Iterator
 from pathlib import Path
@@ -126,15 +127,29 @@ def test_every_mode_works_on_simulated_time(
     assert node.poll() is None
 
 
-def test_status_comes_at_the_tick_rate_of_the_simulated_clock(sim_time: Fixture) -> None:
+CLOCK_STEP_S = 1.0 / 200.0
+"""/clock's step (tests.ros.nodes.clock_publisher at 200 Hz): the recorder's simulated
+time of an arrival is that much coarse."""
+
+
+def test_status_comes_at_the_tick_rate_of_the_simulated_clock(
+    sim_time: Fixture, record_property: Any
+) -> None:
     _, recorded, _, _ = sim_time
     start = recorded.latest_time()
-    wait_for("5 s of simulated time", lambda: recorded.latest_time() > start + 5.0, 30)
+    wait_for("5 s of simulated time", lambda: recorded.latest_time() > start + 5.0, 60)
     stamps = [line["t"] for line in recorded.lines() if start < line["t"] <= start + 5.0]
-    rate = len(stamps) / 5.0
-    # the tick rate in simulated seconds (a busy machine slows the wall, not this ratio
-    # much: rospy.Rate sleeps on /clock)
-    assert 0.7 * TICK_RATE_HZ <= rate <= 1.3 * TICK_RATE_HZ
+    # Never faster than the tick rate in simulated seconds (rospy.Rate sleeps on /clock
+    # and never wakes early; 10 %: a status or two at the window's ends) ...
+    assert len(stamps) / 5.0 <= 1.1 * TICK_RATE_HZ, len(stamps)
+    # ... and at it: most statuses a tick apart. Not a count over the window, which a
+    # loaded machine lowers (a node woken more than two ticks late skips a tick, and
+    # /clock runs at wall speed); each interval is blurred by the clock's step at both
+    # ends and by the delivery to the recorder
+    intervals = [b - a for a, b in zip(stamps, stamps[1:], strict=False)]
+    typical = statistics.median(intervals)
+    record_property("status_hz", {"count": len(stamps) / 5.0, "typical": 1.0 / typical})
+    assert typical == pytest.approx(1.0 / TICK_RATE_HZ, abs=2 * CLOCK_STEP_S), intervals
 
 
 def test_the_node_keeps_running_when_the_clock_jumps_back(sim_time: Fixture) -> None:

@@ -17,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from .harness import REPO, RosMaster, wait_for
+from .harness import REPO, WAIT_S, RosMaster, wait_for
 
 VENV_BIN = REPO / ".venv" / "bin"
 LOG_TREE = "/overtAttention/log/tree"
@@ -30,7 +30,7 @@ def set_mode(state: str) -> int:
     import rospy
     from cssr_system.srv import setMode
 
-    rospy.wait_for_service("/overtAttention/set_mode", timeout=15)
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=WAIT_S)
     proxy = rospy.ServiceProxy("/overtAttention/set_mode", setMode)
     return int(proxy(state, 0.0, 0.0, 0.0).mode_set_success)
 
@@ -81,7 +81,7 @@ def node(ros_node: RosMaster) -> Iterator[subprocess.Popen[str]]:
     )
     import rospy
 
-    rospy.wait_for_service("/overtAttention/set_mode", timeout=20)
+    rospy.wait_for_service("/overtAttention/set_mode", timeout=WAIT_S)
     yield proc
     RosMaster.stop_process(proc)
     with contextlib.suppress(KeyError):  # private parameters outlive the node
@@ -102,10 +102,10 @@ def behaviour(msg: Any, name: str) -> Any:
 def test_the_tree_follows_the_mode_asked_for(listener: Listener) -> None:
     t0 = time.monotonic()
     assert set_mode("disabled") == 1
-    wait_for("Disabled? running", lambda: listener.tree_since(t0, "Disabled?", RUNNING), 15)
+    wait_for("Disabled? running", lambda: listener.tree_since(t0, "Disabled?", RUNNING))
     t1 = time.monotonic()
     assert set_mode("scanning") == 1
-    wait_for("Scanning? running", lambda: listener.tree_since(t1, "Scanning?", RUNNING), 10)
+    wait_for("Scanning? running", lambda: listener.tree_since(t1, "Scanning?", RUNNING))
     msg = listener.tree_since(t1, "Scanning?", RUNNING)
     assert behaviour(msg, "Scanning?").is_active
     assert behaviour(msg, "Disabled?").status == INVALID
@@ -120,7 +120,6 @@ def test_the_tree_follows_the_mode_asked_for(listener: Listener) -> None:
     wait_for(
         "a snapshot with Scanning? running",
         lambda: listener.snapshot_since(t1, "-^- Scanning? [*]"),
-        5,
     )
 
 
@@ -133,11 +132,11 @@ def test_the_types_and_a_latched_structure_for_a_late_viewer(
     published = dict(rospy.get_published_topics("/overtAttention"))
     assert published[LOG_TREE] == "py_trees_msgs/BehaviourTree"
     assert published[SNAPSHOT] == published[ASCII_TREE] == "std_msgs/String"
-    structure = rospy.wait_for_message(ASCII_TREE, String, timeout=5).data
+    structure = rospy.wait_for_message(ASCII_TREE, String, timeout=WAIT_S).data
     assert "-^- Scanning?" in structure and "Report status" in structure
     assert "[*]" not in structure and "✓" not in structure  # no statuses
     # A late subscriber to the log tree gets the latched one at once.
     from py_trees_msgs.msg import BehaviourTree
 
-    late = rospy.wait_for_message(LOG_TREE, BehaviourTree, timeout=5)
+    late = rospy.wait_for_message(LOG_TREE, BehaviourTree, timeout=WAIT_S)
     assert {b.name for b in late.behaviours} >= {"Attention", "Modes", "Scanning?"}

@@ -23,7 +23,7 @@ from typing import Any
 
 import pytest
 
-from .harness import REPO, RosMaster, wait_for
+from .harness import REPO, WAIT_S, RosMaster, wait_for
 
 HEAD = "/pepper_dcm/Head_controller/follow_joint_trajectory"
 NODE = "/overtAttention"
@@ -90,7 +90,7 @@ class Rig:
             return ""
         return self.node_log.read_text(encoding="utf-8", errors="replace")
 
-    def wait_log(self, text: str, timeout: float = 5.0) -> str:
+    def wait_log(self, text: str, timeout: float = WAIT_S) -> str:
         """The first line of the node's log that contains ``text``."""
 
         def found() -> str | None:
@@ -150,7 +150,7 @@ def rig(ros_node: RosMaster) -> Iterator[Rig]:
         "tuning-node",
     )
     rospy.wait_for_service(f"{NODE}/set_mode", timeout=30)
-    rospy.wait_for_service(f"{NODE}/set_parameters", timeout=10)
+    rospy.wait_for_service(f"{NODE}/set_parameters", timeout=WAIT_S)
     watcher = Watcher()
     try:
         yield Rig(ros_node, node, ros_node.log_dir / "tuning-node.log", watcher)
@@ -229,7 +229,7 @@ def test_a_stimulus_switched_off_at_run_time_is_ignored_and_heeded_again(rig: Ri
     rig.dynparam("set", NODE, "voiceStimulus", "false")
     rig.wait_log("tuned: voiceStimulus true -> false")
     time.sleep(1.0)  # social's first moves (none: nobody there) are over
-    joints = rospy.wait_for_message("/joint_states", JointState, timeout=5)
+    joints = rospy.wait_for_message("/joint_states", JointState, timeout=WAIT_S)
     head = math.degrees(joints.position[joints.name.index("HeadYaw")])
     target = -40.0 if head > 0.0 else 40.0
 
@@ -248,7 +248,7 @@ def test_a_stimulus_switched_off_at_run_time_is_ignored_and_heeded_again(rig: Ri
     assert speak(2.0, t0) is None, "a voice switched off turned the head"
     rig.dynparam("set", NODE, "voiceStimulus", "true")
     rig.wait_log("tuned: voiceStimulus false -> true")
-    goal = speak(3.0, time.monotonic())
+    goal = speak(WAIT_S, time.monotonic())  # until the head turns: however long that takes
     assert goal is not None, "the voice switched on again was not turned to"
     # where it aims depends on the head pose the node dates the reading with (a move
     # left over from an earlier test shifts it: 110 deg seen once); that is tested in

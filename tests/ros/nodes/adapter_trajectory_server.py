@@ -5,8 +5,11 @@ the longer of its trajectory's duration and ``--hold``; a cancel or a newer goal
 preempts it. It prints one line per event:
 
     ready
-    goal n=1 joints=HeadPitch,HeadYaw points=N within_limits=True last=P,Y recv=T
+    goal n=1 joints=HeadPitch,HeadYaw points=N within_limits=True last=P,Y stamp=S recv=T
     succeeded n=1 | preempted n=1
+
+``stamp`` is the goal id's stamp (the client's ROS time when it sent the goal), ``recv``
+the wall time the goal came in, both in seconds.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ def main() -> None:
         nonlocal count
         count += 1
         recv = time.time()
+        stamp = server.current_goal.get_goal_id().stamp.to_sec()
         traj = goal.trajectory
         names = list(traj.joint_names)
         ok = all(
@@ -54,7 +58,8 @@ def main() -> None:
         duration = traj.points[-1].time_from_start.to_sec() if traj.points else 0.0
         print(
             f"goal n={count} joints={','.join(names)} points={len(traj.points)} "
-            f"within_limits={ok} last={','.join(f'{v:.4f}' for v in last)} recv={recv:.6f}",
+            f"within_limits={ok} last={','.join(f'{v:.4f}' for v in last)} "
+            f"stamp={stamp:.6f} recv={recv:.6f}",
             flush=True,
         )
         end = time.monotonic() + max(duration, args.hold)
