@@ -19,7 +19,6 @@ from __future__ import annotations
 import json
 import math
 import statistics
-import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -171,7 +170,10 @@ def test_a_point_in_an_unknown_frame_is_refused_and_changes_nothing(
     said = next(ln for ln in _read(rig.node_log).splitlines() if "look_at refused" in ln)
     assert "no_such_frame" in said and "odom" in said, said
     record_property("refusal", said)
-    time.sleep(1.0)
+    # a second of the node's ticks after the refusal (it publishes its mode once a
+    # tick): counted, not slept, so a slow machine waits as many ticks as a fast one
+    after = len(rig.modes())
+    wait_for("20 more ticks", lambda: len(rig.modes()) >= after + 20)
     assert rig.look_at_statuses()[looked:] == []  # no look_at status at all, so no 2
     assert set(rig.modes()[moded:]) == {("disabled", 2)}  # the mode did not change
 
@@ -205,8 +207,8 @@ def test_a_point_in_base_link_after_the_base_turned_is_looked_at_within_a_degree
     moded = len(rig.modes())
     rig.set_mode("location", -2.0, -0.6, 1.2)
     wait_for("location/2 behind", lambda: rig.reached(("location", 2), moded), 30)
-    looked = len(rig.look_at_statuses())
-    time.sleep(0.5)
+    looked, ticked = len(rig.look_at_statuses()), len(rig.modes())
+    wait_for("10 more ticks", lambda: len(rig.modes()) >= ticked + 10)
     assert rig.look_at_statuses()[looked:] == [], "look_at status for a set_mode request"
     base = pose(rig.truth()[-1])
     assert abs(math.degrees(base.theta)) > 90.0, base  # the base has turned

@@ -167,6 +167,24 @@ def head_yaw(msg: Any) -> float:
     return float(msg.position[list(msg.name).index("HeadYaw")])
 
 
+def yaw_over(joints: Latest, seconds: float) -> tuple[float, float]:
+    """The head's yaw now, and the most it moves from there over the next ``seconds``
+    of the simulator's joint-state stamps (as many joint states as that takes to
+    arrive, however slowly: counted by their stamps, not by this process's clock)."""
+    first = joints.msg
+    here, since = head_yaw(first), first.header.stamp.to_sec()
+    moved = 0.0
+    last = first
+    deadline = time.monotonic() + WAIT_S
+    while last.header.stamp.to_sec() - since < seconds:
+        assert time.monotonic() < deadline, f"no joint states spanning {seconds} s"
+        time.sleep(0.01)
+        if joints.msg is not last:
+            last = joints.msg
+            moved = max(moved, abs(head_yaw(last) - here))
+    return here, moved
+
+
 def trajectory_goal(points: list[tuple[float, float, float]]) -> Any:
     """(time, pitch, yaw) points as a FollowJointTrajectoryGoal."""
     import rospy
@@ -252,8 +270,10 @@ def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> N
         assert second.get_state() == GoalStatus.SUCCEEDED
         assert poll(lambda: first.get_state() == GoalStatus.PREEMPTED, WAIT_S)
         assert poll(lambda: abs(head_yaw(joints.msg) - 0.3) < 1e-3, WAIT_S)
-        time.sleep(0.3)  # the preempted goal must not pull the head on
-        assert abs(head_yaw(joints.msg) - 0.3) < 1e-3
+        # the preempted goal (1 rad in 8 s) must not pull the head on: 0.3 s of it would
+        # move the head 0.04 rad
+        here, moved = yaw_over(joints, 0.3)
+        assert abs(here - 0.3) < 1e-3 and moved < 1e-3, (here, moved)
     finally:
         joints.close()
 
@@ -274,10 +294,9 @@ def test_a_cancelled_goal_stops_the_head_where_it_is(sim: Sim) -> None:
         client.cancel_goal()
         assert client.wait_for_result(rospy.Duration(WAIT_S))
         assert client.get_state() == GoalStatus.PREEMPTED
-        time.sleep(0.1)
-        here = head_yaw(joints.msg)
-        time.sleep(0.3)
-        assert head_yaw(joints.msg) == pytest.approx(here, abs=1e-6)
+        yaw_over(joints, 0.1)  # the cancel has reached the joints
+        here, moved = yaw_over(joints, 0.3)  # and they stay (the goal would move 0.04 rad)
+        assert moved < 1e-6, moved
         assert start - 1.0 < here < start
     finally:
         joints.close()

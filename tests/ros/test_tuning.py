@@ -64,6 +64,11 @@ class Watcher:
         with self.lock:
             return any(t >= t0 and s == state and v == value for t, s, v in self.statuses)
 
+    def ticks_since(self, t0: float, state: str) -> int:
+        """Statuses of ``state`` since ``t0``: the node publishes one a tick."""
+        with self.lock:
+            return sum(1 for t, s, _ in self.statuses if t >= t0 and s == state)
+
     def first_goal_since(self, t0: float) -> Any:
         with self.lock:
             return next((g for t, g in self.goals if t >= t0), None)
@@ -228,27 +233,34 @@ def test_a_stimulus_switched_off_at_run_time_is_ignored_and_heeded_again(rig: Ri
     assert rospy.ServiceProxy(f"{NODE}/set_mode", setMode)("social", 0, 0, 0).mode_set_success
     rig.dynparam("set", NODE, "voiceStimulus", "false")
     rig.wait_log("tuned: voiceStimulus true -> false")
-    time.sleep(1.0)  # social's first moves (none: nobody there) are over
+    # a second of social's ticks (20 statuses): its first moves (none: nobody there)
+    # are over, counted by the node's own ticks rather than slept
+    begun = time.monotonic()
+    wait_for("20 social ticks", lambda: rig.watcher.ticks_since(begun, "social") >= 20)
     joints = rospy.wait_for_message("/joint_states", JointState, timeout=WAIT_S)
     head = math.degrees(joints.position[joints.name.index("HeadYaw")])
     target = -40.0 if head > 0.0 else 40.0
 
-    def speak(seconds: float, t0: float) -> Any:
-        """Publish for ``seconds`` or until a head goal comes; the goal, or None."""
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
+    def speak(t0: float, ticks: int | None = None) -> Any:
+        """Publish at 10 Hz until a head goal comes (the goal), or, with ``ticks``,
+        until the node has ticked that often since ``t0`` in social mode (None)."""
+        deadline = time.monotonic() + WAIT_S
+        while time.monotonic() < deadline:
             voice.publish(Float32(data=target - head))
             goal = rig.watcher.first_goal_since(t0)
             if goal is not None:
                 return goal
+            if ticks is not None and rig.watcher.ticks_since(t0, "social") >= ticks:
+                return None
             time.sleep(0.1)
-        return None
+        raise AssertionError(f"neither a goal nor {ticks} ticks in {WAIT_S} s")
 
-    t0 = time.monotonic()
-    assert speak(2.0, t0) is None, "a voice switched off turned the head"
+    # 40 ticks (2 s of the node's) of the voice switched off: the readings arrive at
+    # 10 Hz, so it heard about 20 of them, ten times what turns the head when it is on
+    assert speak(time.monotonic(), ticks=40) is None, "a voice switched off turned the head"
     rig.dynparam("set", NODE, "voiceStimulus", "true")
     rig.wait_log("tuned: voiceStimulus false -> true")
-    goal = speak(WAIT_S, time.monotonic())  # until the head turns: however long that takes
+    goal = speak(time.monotonic())  # until the head turns: however long that takes
     assert goal is not None, "the voice switched on again was not turned to"
     # where it aims depends on the head pose the node dates the reading with (a move
     # left over from an earlier test shifts it: 110 deg seen once); that is tested in
