@@ -29,7 +29,7 @@ import numpy as np
 import numpy.typing as npt
 
 from attention_bt.model.geometry import CameraSpec
-from attention_bt.sim.world import ObjectView, PersonView
+from attention_bt.sim.views import ObjectView, PersonView
 
 Image = npt.NDArray[np.uint8]
 

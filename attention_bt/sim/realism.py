@@ -37,8 +37,8 @@ import numpy as np
 
 from attention_bt.model.geometry import CameraSpec
 
-if TYPE_CHECKING:  # world imports this module; the detector only reads the views
-    from attention_bt.sim.world import PersonView
+if TYPE_CHECKING:  # the detector only reads the views (scenario imports this module)
+    from attention_bt.sim.views import PersonView
 
 T = TypeVar("T")
 
