@@ -153,7 +153,11 @@ def test_events_arrive_and_a_controller_waits_on_them(node: Events) -> None:
     assert seek.status == Status.SUCCESS, seek.feedback_message
     assert seek.event is not None and seek.event.kind == "seek_found"
     assert seek.event.person == "1", node.summary()
-    assert abs(deg(seek.event.direction.yaw) + 40.0) < 5.0, seek.feedback_message
+    # "Meet the eyes" retargets the sweep at the speed it has and counts as there when
+    # the head passes within 2 deg of the target, so the face message that says "found"
+    # may be one taken while the head still turns: its 30 ms of dating jitter at up to
+    # 200 deg/s puts her up to 6 deg off (-34 deg seen once); the head, at rest, is on her
+    assert abs(deg(seek.event.direction.yaw) + 40.0) < 8.0, seek.feedback_message
     assert engaged.status == Status.SUCCESS, engaged.feedback_message
     assert engaged.event is not None and engaged.event.person == "1"
     assert root.status == Status.SUCCESS
