@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import py_trees
 
@@ -59,6 +59,8 @@ from attention_bt.model.geometry import (
     pixel_to_head,
 )
 from attention_bt.model.percepts import Face, FaceFrame, engaged_face
+from attention_bt.model.seek_state import SeekState
+from attention_bt.model.social_state import SocialState
 
 PERSON_TRACKED = "person_tracked"
 PERSON_LOST = "person_lost"
@@ -112,8 +114,8 @@ class TickValues:
     faces: FaceFrame | None = None
     status: AttentionStatus | None = None
     head_busy: bool = False
-    social_state: Any = None  # SocialState: ``.engaged`` None or (``.label``, ``.world``)
-    seek_state: Any = None  # SeekState: ``.outcome`` None, 2 or 3; ``.where``
+    social_state: SocialState | None = None  # who is engaged (semi or full engagement)
+    seek_state: SeekState | None = None  # the search's outcome and where it ended
     goal: GazeGoal | None = None
     joints: HeadAngles | None = None
     pose: Pose2D | None = None
@@ -177,8 +179,8 @@ class EventWatch:
             faces=self._read("faces"),
             status=self._read("status"),
             head_busy=bool(self._read("head_busy")),
-            social_state=self._read("social_state"),
-            seek_state=self._read("seek_state"),
+            social_state=_of(SocialState, self._read("social_state")),
+            seek_state=_of(SeekState, self._read("seek_state")),
             goal=self._read("goal"),
             joints=self._read("joints"),
             pose=self._read("pose"),
@@ -246,7 +248,7 @@ class EventWatch:
                 # one engagement lasts as long as social/2 does, whoever is nearest
                 now = self._engaged or self._nearest(v)
         else:
-            engaged = getattr(v.social_state, "engaged", None) if social else None
+            engaged = v.social_state.engaged if social and v.social_state else None
             if engaged is not None:
                 heading = v.pose.theta if v.pose is not None else None
                 now = _Engagement(str(engaged.label), engaged, from_world(engaged.world, heading))
@@ -306,6 +308,14 @@ class EventWatch:
             return [
                 AttentionEvent(SEEK_FOUND, v.now, face.label, self._face_direction(face, v.faces))
             ]
-        where = getattr(v.seek_state, "where", None)
-        direction = where if isinstance(where, HeadAngles) else NOWHERE
+        where = v.seek_state.where if v.seek_state is not None else None
+        direction = where if where is not None else NOWHERE
         return [AttentionEvent(SEEK_FOUND, v.now, "", direction)]
+
+
+T = TypeVar("T")
+
+
+def _of(kind: type[T], value: object) -> T | None:
+    """``value`` if it is a ``kind`` (a mode's state), else None (not begun, cleared)."""
+    return value if isinstance(value, kind) else None

@@ -13,9 +13,6 @@ seeking/1.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
 from py_trees.common import Status
 
 from attention_bt.behaviours.base import AttentionBehaviour
@@ -28,29 +25,10 @@ from attention_bt.blackboard import (
     GazeGoal,
 )
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import HeadAngles, Pose2D, pixel_to_head, rebase
+from attention_bt.model.geometry import Pose2D, pixel_to_head, rebase
 from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.percepts import FaceFrame, engaged_face
-
-
-@dataclass
-class SeekState:
-    """What seeking keeps (``seek_state``): the outcome of this request's search.
-
-    ``outcome`` is None while searching, then 2 (found) or 3 (not found); ``where`` the
-    head angles when it ended.
-    """
-
-    outcome: int | None = None
-    where: HeadAngles | None = None
-
-    def summary(self, now: float) -> str:
-        if self.outcome is None:
-            return "searching"
-        if self.outcome == SUCCESS:
-            at = f" at yaw {math.degrees(self.where.yaw):+.0f} deg" if self.where else ""
-            return f"mutual gaze found{at}"
-        return "whole circle without mutual gaze"
+from attention_bt.model.seek_state import SeekState
 
 
 def _seek_state(behaviour: AttentionBehaviour) -> SeekState | None:

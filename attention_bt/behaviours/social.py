@@ -22,8 +22,7 @@ from __future__ import annotations
 
 import math
 import random
-from collections import deque
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from py_trees.common import Status
 
@@ -41,7 +40,7 @@ from attention_bt.model.geometry import (
 )
 from attention_bt.model.kinematics import aim_at_seen
 from attention_bt.model.memory import AttentionMemory
-from attention_bt.model.motion_watch import MotionWatch, apart, grey_frame
+from attention_bt.model.motion_watch import apart, grey_frame
 from attention_bt.model.movement import MotionBlob
 from attention_bt.model.percepts import (
     CameraFrame,
@@ -52,7 +51,15 @@ from attention_bt.model.percepts import (
 )
 from attention_bt.model.pursuit import STILL_SPEED, Track
 from attention_bt.model.saliency import Candidate, select_candidate, social_candidates
-from attention_bt.model.voices import VoiceTrack
+from attention_bt.model.social_state import (
+    FACE_FRAMES_TO_CHOOSE,
+    Engaged,
+    Fixation,
+    Glance,
+    MotionGaze,
+    SocialState,
+    Target,
+)
 
 CASES = ("faces and voice", "faces only", "voice only")
 
@@ -92,115 +99,11 @@ plus two or three messages at 10 Hz. Without it one such message ended the fixat
 (the voice-only case, or another face, took over) and the head turned back halfway
 through a shift."""
 
-FACE_FRAMES_TO_CHOOSE = 2
-"""A face is chosen only once this many consecutive face messages have shown it (or
-it is the person already fixated). A detector's false positive, seen once, then no
-more, cannot turn the robot away (one did for a whole run at a 2 % false-positive
-rate); a real face waits one message, 0.1 s at 10 Hz."""
-
-
 MOTION_GAZE_S = 1.0
 """Seconds social mode keeps looking where something moved after it was last seen
 moving (nobody else to attend): frames give no motion while the head turns fast (a
 saccade), so the look outlasts the turn; a thing that keeps moving renews it with each
 frame, one that stops is looked at for this long, then the head stays where it is."""
-
-
-@dataclass(frozen=True)
-class Target:
-    """A candidate in absolute angles: what the head would look at, and why."""
-
-    kind: str  # "face" or "voice"
-    index: int
-    label: str
-    angles: HeadAngles
-    why: str
-    weight: float = 1.0
-    stamp: float = 0.0  # when its percept was captured
-    distance: float = math.inf  # metres to a face (unknown depth: the assumed one)
-    head_speed: float = 0.0  # rad/s the head turned when its image was taken
-
-
-@dataclass
-class Engaged:
-    """The person the robot is engaged with (semi or full engagement): their label,
-    where in the room they were last seen, and when."""
-
-    label: str
-    world: HeadAngles
-    last_seen: float
-
-
-@dataclass
-class Glance:
-    """Semi-engagement's look at something new, until ``until``, then back."""
-
-    target: Target
-    until: float
-
-
-@dataclass
-class Fixation:
-    """Whom the robot stays with, until when, and where they are in the world (odometry
-    frame: base turns made meanwhile, by any mode, do not move them)."""
-
-    target: Target
-    until: float
-    world: HeadAngles
-    calling: bool = False  # a voice from outside the view (policy orient) turned to
-
-
-@dataclass(frozen=True)
-class MotionGaze:
-    """A look at what moved (nobody to attend): where in the room (odometry frame),
-    until when, and why."""
-
-    world: HeadAngles
-    until: float
-    why: str
-
-
-class SocialState:
-    """What social mode keeps between ticks (``social_state``): fixation, memory, rng;
-    and, for when nobody is there, the frames watched for motion and the look at it.
-
-    Made fresh by :class:`BeginSocial` each time the mode starts.
-    """
-
-    def __init__(self, config: AttentionConfig, rng: random.Random | None = None) -> None:
-        self.memory = AttentionMemory.for_social(config)
-        self.selections = 0  # the social memory's frame counter: one per choice
-        self.fixation: Fixation | None = None
-        self.track = Track()  # where the person stayed with has been seen: pursuit
-        self.voices = VoiceTrack()  # what was heard lately, in the room's frame
-        self.engaged: Engaged | None = None  # semi/full engagement: with whom
-        self.glance: Glance | None = None  # semi: a look at something new, then back
-        self.glanced_at: deque[float] = deque(maxlen=16)  # onsets of the voices glanced at
-        self.rng = rng or random.Random(0)
-        self.voice_seen: float | None = None  # the stamp of the last voice reading judged
-        self.voices_away = 0  # consecutive readings away from the fixated person
-        self.frames: deque[tuple[float, list[HeadAngles]]] = deque(
-            maxlen=FACE_FRAMES_TO_CHOOSE
-        )  # the last face messages (capture stamp, faces in the room's frame)
-        self.watch = MotionWatch()  # nobody to attend: the frames compared for motion
-        self.watched: int | None = None  # the sequence number of the last frame compared
-        self.motion_gaze: MotionGaze | None = None  # looking where something moved
-        self.motion_tick: int | None = None  # the tick ChooseMotionTarget last ran
-
-    def summary(self, now: float) -> str:
-        """One line for the live tree: the fixation and what memory holds."""
-        n = len(self.memory)
-        remembered = f"{n} recent choice{'' if n == 1 else 's'} habituated"
-        fix = self.fixation
-        if self.engaged is not None:
-            remembered += f"; engaged with {self.engaged.label or 'a person'}"
-        gaze = self.motion_gaze
-        if fix is None and gaze is not None and now < gaze.until:
-            return f"nobody to attend: looking where something moved; {remembered}"
-        if fix is None or now >= fix.until:
-            return f"no fixation; {remembered}"
-        who = fix.target.label or f"{fix.target.kind} {fix.target.index}"
-        return f"fixating {who} for {fix.until - now:.1f} s more; {remembered}"
 
 
 class BeginSocial(BeginMode):

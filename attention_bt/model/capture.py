@@ -156,9 +156,7 @@ class SensorCache:
     # moves (inputs keep the pose whatever its age, for the same reason), and a capture
     # heading unknown while the present one is known would mix the base frame with the
     # world's (a motion gaze jumped by the base heading, 60 deg, that way).
-    _heading: PoseHistory = field(
-        default_factory=lambda: PoseHistory(angular=(True,), hold=True)
-    )
+    _heading: PoseHistory = field(default_factory=lambda: PoseHistory(angular=(True,), hold=True))
     _faces: FaceFrame | None = None
     _voice: VoiceReading | None = None
     _joints: Stamped | None = None

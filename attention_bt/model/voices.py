@@ -79,9 +79,7 @@ class VoiceTrack:
             if not self.readings or now - self.readings[-1][0] > SILENCE_S:
                 return None
             return self._onset
-        near = [
-            stamp for stamp, yaw in self.readings if abs(wrap_angle(yaw - world_yaw)) <= spread
-        ]
+        near = [stamp for stamp, yaw in self.readings if abs(wrap_angle(yaw - world_yaw)) <= spread]
         if not near or now - near[-1] > SILENCE_S:
             return None
         begun = near[-1]

@@ -104,3 +104,10 @@ def test_the_guard_condition_answers_the_same_however_often_it_is_asked() -> Non
 def test_every_mode_but_disabled_keeps_its_state_under_a_schema_key() -> None:
     assert set(MODE_STATE_KEYS) == set(MODES) - {"disabled"}
     assert set(MODE_STATE_KEYS.values()) <= set(KEY_NAMES)
+
+
+def test_the_model_s_seek_outcome_is_the_status_value_seeking_reports() -> None:
+    from attention_bt.blackboard import SUCCESS
+    from attention_bt.model.seek_state import FOUND
+
+    assert FOUND == SUCCESS == 2  # seeking/2: mutual gaze found (interfaces.md)

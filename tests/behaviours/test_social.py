@@ -258,9 +258,10 @@ def test_a_voice_heard_while_a_face_is_in_view_is_placed_with_its_own_head_pose(
     """The voice was heard with the head at yaw 0.5 rad (28.6 deg), the face's image
     taken at 0.3 rad: the voice at +10 deg from the head then is at 38.6 deg, and that
     is where the robot turns (not 10 deg from the face frame's head, 27.2 deg)."""
-    from attention_bt.behaviours.social import ChooseSocialTarget, SocialState
+    from attention_bt.behaviours.social import ChooseSocialTarget
     from attention_bt.model.geometry import Pose2D
     from attention_bt.model.percepts import Face, FaceFrame, VoiceReading
+    from attention_bt.model.social_state import SocialState
 
     rig = Rig(SALIENCY)
     choose = rig.single(ChooseSocialTarget(SALIENCY, "faces and voice"), inputs=False)

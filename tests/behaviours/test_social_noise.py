@@ -11,10 +11,11 @@ import math
 
 import pytest
 
-from attention_bt.behaviours.social import ChooseSocialTarget, SocialState
+from attention_bt.behaviours.social import ChooseSocialTarget
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, Pose2D
 from attention_bt.model.percepts import Face, FaceFrame, VoiceReading
+from attention_bt.model.social_state import SocialState
 
 from .rig import Rig, rad
 
