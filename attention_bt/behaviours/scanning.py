@@ -404,52 +404,75 @@ class SelectScanTarget(AttentionBehaviour):
                 "the head stays where it is",
             )
         scan = self.state.latest
+        waiting = self._waiting(scan)
+        if scan is None or waiting is not None:
+            return self.says(Status.FAILURE, waiting or "waiting for the first camera frame")
+        weighted, moving = self._weighted(scan)
+        mask = self._out_of_range(scan)
+        winner = winner_take_all(weighted, mask)
+        after_interrupt, self.state.interrupted = self.state.interrupted, False
+        if winner is None:
+            return self._fallback(scan, after_interrupt)
+        on_motion = moving is not None and bool(moving[int(winner.y), int(winner.x)])
+        px = scale_to_image(winner, scan.saliency.shape, (scan.camera.height, scan.camera.width))
+        target, leading = self._fixate(scan, (px.x, px.y), on_motion, after_interrupt)
+        self._show(scan, weighted, mask, (px.x, px.y))
+        why = self._why(winner.value, (px.x, px.y), on_motion, leading)
+        self.set("goal", GazeGoal(target, why))
+        return self.says(Status.SUCCESS, why)
+
+    def _waiting(self, scan: ScanMap | None) -> str | None:
+        """Why no map can be chosen from now (none yet, too old, mapped with saliency
+        switched the other way), or None."""
         if scan is None:
-            return self.says(Status.FAILURE, "waiting for the first camera frame")
+            return "waiting for the first camera frame"
         age = self.now() - scan.stamp
         if age > self.config.staleness_s:
-            return self.says(
-                Status.FAILURE, f"the newest saliency map is {age:.1f} s old: waiting for a frame"
-            )
-        if scan.salient != c.saliency_stimulus:
+            return f"the newest saliency map is {age:.1f} s old: waiting for a frame"
+        if scan.salient != self.config.saliency_stimulus:
             switched = "off" if scan.salient else "on"
-            return self.says(
-                Status.FAILURE,
+            return (
                 f"saliency switched {switched} since frame {scan.seq} was mapped: "
-                "waiting for the next frame",
+                "waiting for the next frame"
             )
-        habituated = self.state.memory.apply_to_map(
+        return None
+
+    def _weighted(
+        self, scan: ScanMap
+    ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.bool_] | None]:
+        """The map as memory weighs it (habituation, inhibition of return), with moving
+        places raised after it; and where those moving places are (None: none)."""
+        c = self.config
+        weighted = self.state.memory.apply_to_map(
             scan.saliency,
             scan.camera,
             scan.gaze,
             scan.frame,
-            yaw_offset=self.config.x_offset_to_head_yaw,
-            pitch_offset=self.config.y_offset_to_head_pitch,
+            yaw_offset=c.x_offset_to_head_yaw,
+            pitch_offset=c.y_offset_to_head_pitch,
         )
         if not c.saliency_stimulus:  # faces alone: their bumps' edges are no place
             core = np.float32(FACE_CORE * c.face_saliency_boost)
-            habituated = np.where(habituated >= core, habituated, np.float32(0.0))
-        moving: npt.NDArray[np.bool_] | None = None
+            weighted = np.where(weighted >= core, weighted, np.float32(0.0))
         blobs = scan.moving if c.motion_stimulus else ()
-        if blobs and self.config.motion_saliency_boost > 0.0:
+        if blobs and c.motion_saliency_boost > 0.0:
             full = (scan.camera.height, scan.camera.width)
-            habituated, moving = raise_motion(
-                habituated, blobs, full, self.config.motion_saliency_boost
-            )
-        mask = self._out_of_range(scan)
-        winner = winner_take_all(habituated, mask)
-        after_interrupt, self.state.interrupted = self.state.interrupted, False
-        if winner is None:
-            return self._fallback(scan, after_interrupt)
-        h, w = scan.saliency.shape
-        on_motion = moving is not None and bool(moving[int(winner.y), int(winner.x)])
-        px = scale_to_image(winner, (h, w), (scan.camera.height, scan.camera.width))
+            return raise_motion(weighted, blobs, full, c.motion_saliency_boost)
+        return weighted, None
+
+    def _fixate(
+        self, scan: ScanMap, px: tuple[float, float], on_motion: bool, after_interrupt: bool
+    ) -> tuple[HeadAngles, HeadAngles | None]:
+        """Fixate the winner at image pixel ``px``: remember it (in the room's frame),
+        start the fixation; the goal (base frame of now), and where a moving winner is
+        led to (None: not led)."""
+        c = self.config
         dyaw, dpitch = pixel_to_head_array(
-            np.array([px.x]),
-            np.array([px.y]),
+            np.array([px[0]]),
+            np.array([px[1]]),
             scan.camera,
-            self.config.x_offset_to_head_yaw,
-            self.config.y_offset_to_head_pitch,
+            c.x_offset_to_head_yaw,
+            c.y_offset_to_head_pitch,
         )
         then = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
         seen = to_world(then, scan.heading)
@@ -462,35 +485,43 @@ class SelectScanTarget(AttentionBehaviour):
             there, on_motion, after_interrupt, self.now(), seen if leading is not None else None
         )
         self.state.motion_fixations += int(on_motion)
-        target = rebase(then, scan.heading, self._heading())
-        self.state.last_winner = (px.x, px.y)
+        self.state.last_winner = px
+        return rebase(then, scan.heading, self._heading()), leading
+
+    def _show(
+        self,
+        scan: ScanMap,
+        weighted: npt.NDArray[np.float32],
+        out_of_range: npt.NDArray[np.bool_],
+        px: tuple[float, float],
+    ) -> None:
+        """The verbose images' data: the weighted map, and a mask that is 1 where memory
+        acts and 0.5 outside the scanning range."""
         remembered = self.state.memory.mask_for_map(
-            (h, w),
+            scan.saliency.shape,
             scan.camera,
             scan.gaze,
             scan.frame,
             yaw_offset=self.config.x_offset_to_head_yaw,
             pitch_offset=self.config.y_offset_to_head_pitch,
         )
-        # diagnostic mask: 1 where memory acts, 0.5 outside the scanning range
-        shown = np.where(remembered, 1.0, np.where(mask, 0.5, 0.0)).astype(np.float32)
-        self.set("diagnostics", Diagnostics(habituated, shown, (px.x, px.y)))
-        remembered_n = f"{len(self.state.memory)} places remembered"
+        shown = np.where(remembered, 1.0, np.where(out_of_range, 0.5, 0.0)).astype(np.float32)
+        self.set("diagnostics", Diagnostics(weighted, shown, px))
+
+    def _why(
+        self, salience: float, px: tuple[float, float], on_motion: bool, leading: object
+    ) -> str:
+        remembered = f"{len(self.state.memory)} places remembered"
+        at = f"pixel ({px[0]:.0f}, {px[1]:.0f})"
         if on_motion:
             lead = ", leading it" if leading is not None else ""
-            why = (
-                f"motion at pixel ({px.x:.0f}, {px.y:.0f}), salience {winner.value:.2f}"
-                f"{lead}; {remembered_n}"
-            )
-        elif c.saliency_stimulus:
-            why = f"salience {winner.value:.2f} at pixel ({px.x:.0f}, {px.y:.0f}); {remembered_n}"
-        else:
-            why = (
-                f"faces and motion only (saliency switched off): salience {winner.value:.2f} "
-                f"at pixel ({px.x:.0f}, {px.y:.0f}); {remembered_n}"
-            )
-        self.set("goal", GazeGoal(target, why))
-        return self.says(Status.SUCCESS, why)
+            return f"motion at {at}, salience {salience:.2f}{lead}; {remembered}"
+        if self.config.saliency_stimulus:
+            return f"salience {salience:.2f} at {at}; {remembered}"
+        return (
+            f"faces and motion only (saliency switched off): salience {salience:.2f} "
+            f"at {at}; {remembered}"
+        )
 
     def _lead(self, scan: ScanMap, then: HeadAngles) -> HeadAngles | None:
         """Where the moving thing at ``then`` (base frame of ``scan``) will be when the
