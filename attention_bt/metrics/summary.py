@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from attention_bt.metrics.engagement import engaged_share, glances
@@ -214,6 +214,30 @@ class Summary:
     details: dict[str, Any]
 
 
+@dataclass
+class _Runs:
+    """What every section of :func:`summarise` reads (the traces, their dense views,
+    the parameters) and what each adds to (the rows and the details)."""
+
+    traces: Sequence[Trace]
+    inhibition_window_s: float
+    half_hfov_deg: float
+    peak_velocity: float
+    rows: list[Row] = field(default_factory=list)
+    details: dict[str, Any] = field(default_factory=dict)
+    dense_cache: dict[int, Dense] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.dense_cache = {id(tr): dense_view(tr) for tr in self.traces}
+
+    def by_role(self, role: str) -> list[Trace]:
+        return [tr for tr in self.traces if role in tr.roles]
+
+    @property
+    def social(self) -> list[Trace]:
+        return self.by_role("social")
+
+
 def summarise(
     traces: Sequence[Trace],
     *,
@@ -225,15 +249,20 @@ def summarise(
 
     ``peak_velocity`` (rad/s) is the node's configured peak head velocity, which the
     single smooth move of ``peak_jerk_ratio`` is planned with."""
-    rows: list[Row] = []
-    details: dict[str, Any] = {}
-    dense_cache = {id(tr): dense_view(tr) for tr in traces}
+    runs = _Runs(traces, inhibition_window_s, half_hfov_deg, peak_velocity)
+    for section in SECTIONS:
+        section(runs)
+    return Summary(runs.rows, _json(runs.rows), runs.details)
 
-    def by_role(role: str) -> list[Trace]:
-        return [tr for tr in traces if role in tr.roles]
 
-    social = by_role("social")
-    # -- orienting to a voice, time on faces (D5.3's policy for voices from outside)
+def _orient_and_faces(runs: _Runs) -> None:
+    """The rows of orienting to a voice, time on faces (D5.3's policy for voices from outside)."""
+    rows = runs.rows
+    details = runs.details
+    dense_cache = runs.dense_cache
+    by_role = runs.by_role
+    social = runs.social
+    half_hfov_deg = runs.half_hfov_deg
     row, events = _orient_row(
         "orient_voice_s",
         "time to orient to a new voice (median)",
@@ -297,7 +326,12 @@ def summarise(
     )
     details["dwells"] = [d.__dict__ for d in all_dwells]
 
-    # -- seeking
+
+def _seeking(runs: _Runs) -> None:
+    """The rows of seeking."""
+    rows = runs.rows
+    details = runs.details
+    by_role = runs.by_role
     found = [seek_result(tr) for tr in by_role("seek_found")]
     good = [r for r in found if r.outcome == 2 and r.confirmed]
     rate = len(good) / len(found) if found else None
@@ -334,7 +368,12 @@ def summarise(
     )
     details["seek_none"] = [r.__dict__ for r in none]
 
-    # -- location
+
+def _location(runs: _Runs) -> None:
+    """The rows of location."""
+    rows = runs.rows
+    details = runs.details
+    by_role = runs.by_role
     aims = [a for tr in by_role("location") for a in location_aims(tr)]
     errs = [a.error_deg for a in aims if math.isfinite(a.error_deg)]
     worst_err = max(errs) if errs else None
@@ -351,7 +390,13 @@ def summarise(
     )
     details["location"] = [a.__dict__ for a in aims]
 
-    # -- scanning
+
+def _scanning(runs: _Runs) -> None:
+    """The rows of scanning."""
+    rows = runs.rows
+    dense_cache = runs.dense_cache
+    by_role = runs.by_role
+    inhibition_window_s = runs.inhibition_window_s
     rates: list[float] = []
     n_rev = 0
     n_fix = 0
@@ -418,7 +463,13 @@ def summarise(
         )
     )
 
-    # -- head motion, violations, base
+
+def _head_motion(runs: _Runs) -> None:
+    """The rows of head motion, violations, base."""
+    rows = runs.rows
+    details = runs.details
+    traces = runs.traces
+    peak_velocity = runs.peak_velocity
     motions = [head_motion(tr.joints) for tr in traces]
     peak_v = max((m.peak_velocity_deg_s for m in motions), default=None)
     peak_j = max((m.peak_jerk_deg_s3 for m in motions), default=None)
@@ -523,7 +574,15 @@ def summarise(
         )
     )
     details["velocity_steps"] = {name: [s.__dict__ for s in v] for name, v in steps.items() if v}
-    # -- gaze shifts onto faces and the aim once settled (social runs)
+
+
+def _gaze_shifts(runs: _Runs) -> None:
+    """The rows of gaze shifts onto faces and the aim once settled (social runs)."""
+    rows = runs.rows
+    details = runs.details
+    dense_cache = runs.dense_cache
+    by_role = runs.by_role
+    traces = runs.traces
     shifts = [
         (tr.name, g) for tr in by_role("shifts") for g in gaze_shifts(tr, dense_cache[id(tr)])
     ]
@@ -578,7 +637,13 @@ def summarise(
     )
     details["settled_aims"] = [{"run": name, **a.__dict__} for name, a in face_aims]
 
-    # -- pursuit of a walking person
+
+def _pursuit(runs: _Runs) -> None:
+    """The rows of pursuit of a walking person."""
+    rows = runs.rows
+    details = runs.details
+    by_role = runs.by_role
+    traces = runs.traces
     chase = [(tr.name, s) for tr in by_role("pursuit") for s in pursuit_samples(tr)]
     lags = [s.off_deg for _, s in chase]
     behind = [s.behind_deg for _, s in chase]
@@ -641,7 +706,12 @@ def summarise(
         )
     )
 
-    # -- engagement modes (engagementMode full, semi)
+
+def _engagement(runs: _Runs) -> None:
+    """The rows of engagement modes (engagementMode full, semi)."""
+    rows = runs.rows
+    details = runs.details
+    by_role = runs.by_role
     full = [(tr, engaged_share(tr)) for tr in by_role("engaged_full")]
     full_s = sum(e.present_s for _, e in full)
     on_engaged = sum(e.on_s for _, e in full)
@@ -682,7 +752,14 @@ def summarise(
     )
     details["glances"] = [{"run": name, **g.__dict__} for name, g in semi]
 
-    # -- voices from outside the view, policy voiceOutsideView orient
+
+def _orient_policy(runs: _Runs) -> None:
+    """The rows of voices from outside the view, policy voiceOutsideView orient."""
+    rows = runs.rows
+    details = runs.details
+    dense_cache = runs.dense_cache
+    by_role = runs.by_role
+    half_hfov_deg = runs.half_hfov_deg
     policy = by_role("orient_policy")
     row, events = _orient_row(
         "orient_voice_s_orient_policy",
@@ -713,7 +790,12 @@ def summarise(
         )
     )
 
-    # -- motion as a stimulus (scanning)
+
+def _motion_stimulus(runs: _Runs) -> None:
+    """The rows of motion as a stimulus (scanning)."""
+    rows = runs.rows
+    details = runs.details
+    by_role = runs.by_role
     moved = [(tr.name, motion_stimulus(tr, view_deg=MOTION_VIEW_DEG)) for tr in by_role("motion")]
     reached = [x for _, m in moved for x in m.latencies]
     rows.append(
@@ -743,7 +825,12 @@ def summarise(
     )
     details["motion"] = [{"run": name, **m.__dict__} for name, m in moved]
 
-    # -- look at a point in any frame (/overtAttention/look_at)
+
+def _look_at(runs: _Runs) -> None:
+    """The rows of look at a point in any frame (/overtAttention/look_at)."""
+    rows = runs.rows
+    details = runs.details
+    by_role = runs.by_role
     looks = [a for tr in by_role("look_at") for a in location_aims(tr, mode="look_at")]
     look_errs = [a.error_deg for a in looks if math.isfinite(a.error_deg)]
     rows.append(
@@ -759,6 +846,25 @@ def summarise(
     )
     details["look_at"] = [a.__dict__ for a in looks]
 
+
+SECTIONS = (
+    _orient_and_faces,
+    _seeking,
+    _location,
+    _scanning,
+    _head_motion,
+    _gaze_shifts,
+    _pursuit,
+    _engagement,
+    _orient_policy,
+    _motion_stimulus,
+    _look_at,
+)
+"""The report's sections, in the order of its rows."""
+
+
+def _json(rows: Sequence[Row]) -> dict[str, float | int | None]:
+    """The JSON object of a summary: each figure rounded, counts as integers."""
     json_keys = (
         "orient_voice_s",
         "social_on_face_share",
@@ -810,7 +916,7 @@ def summarise(
             out[k] = round(float(v))
         else:
             out[k] = round(float(v), 4)
-    return Summary(rows, out, details)
+    return out
 
 
 def _start_of(traces: Sequence[Trace], name: str) -> float:
