@@ -16,7 +16,10 @@ measured joint state (position and velocity, :meth:`GazePlan.measured`) when
   a server that restarted (the port says FAILED), or cancelled (the head stopped where
   it was, not where the plan says);
 - the measured head is more than :data:`TRACKING_TOLERANCE` from where the plan had it
-  at the joint state's time (a head that ignores goals, or lags far behind them).
+  at the joint state's time and turns at less than half the plan's speed (a head that
+  ignores its goal). A head that follows, late, keeps its plan: its controller's
+  desired state is the plan, and a move planned from the joints would step it back by
+  the lag (11 rad/s in one 20 ms step, seen in the simulator with a 40 ms lag).
 
 Owned by :class:`~attention_bt.ports.Ports` (``ports.command``), created with it.
 """
@@ -26,7 +29,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from attention_bt.model.geometry import HeadAngles, wrap_angle
+import numpy as np
+
+from attention_bt.model.geometry import FloatArray, HeadAngles, wrap_angle
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.superposition import GazePlan
 from attention_bt.ports import HeadPort, MoveStatus
@@ -65,18 +70,21 @@ class CommandedHead:
         carries it out, else the head as measured (and :attr:`why` says which)."""
         plan, state = self._plan, self.port.status()
         if plan is None or not plan.moving_at(now):
+            # the last move is over (a lagging head may still be settling on its end):
+            # a new one starts at rest where the joints are
             self._drop("the head at rest where it is")
-            return GazePlan.measured(now, head.angles, head.velocity)
+            return GazePlan.at(head.angles)
         if state is not MoveStatus.ACTIVE:
             self._drop(f"the last move is {state.value}: planned from the joint states")
             self.rebuilt += 1
             return GazePlan.measured(now, head.angles, head.velocity)
-        expected = plan.state(min(head.stamp, now)).angles
+        commanded = plan.state(min(head.stamp, now))
+        expected = commanded.angles
         off = max(
             abs(wrap_angle(expected.yaw - head.angles.yaw)),
             abs(expected.pitch - head.angles.pitch),
         )
-        if off > TRACKING_TOLERANCE:
+        if off > TRACKING_TOLERANCE and not _following(head, commanded.velocities):
             self._drop(
                 f"the head is {math.degrees(off):.0f} deg from its plan: planned from the "
                 "joint states"
@@ -114,3 +122,13 @@ class CommandedHead:
     def _drop(self, why: str) -> None:
         self._plan = None
         self.why = why
+
+
+def _following(head: Measured, planned: FloatArray) -> bool:
+    """The head turns at half the plan's speed or more: it carries the plan out, late
+    (a controller that lags, whose own desired state is the plan: a move from where the
+    joints are would step that desired state back by the lag). Unknown: not following."""
+    if head.velocity is None:
+        return False
+    measured = max(abs(head.velocity.yaw), abs(head.velocity.pitch))
+    return measured >= 0.5 * float(np.max(np.abs(planned)))

@@ -175,21 +175,25 @@ class GazePlan:
         velocity: HeadAngles | None,
         *,
         max_acceleration: float = HUMAN_HEAD_PEAK_ACCELERATION,
+        max_jerk: float = HUMAN_HEAD_PEAK_JERK,
     ) -> GazePlan:
         """The head as its joint states show it at ``now``, for a plan to start from
         when the commanded one no longer describes it (a goal that did not succeed, a
         head that lags): at rest at ``angles``, or, turning at ``velocity`` (rad/s),
         coming smoothly to rest from that speed (one minimum-jerk segment from
-        ``(0, v, 0)`` to rest, half as far as it would coast in that time, over the
-        time the acceleration ceiling needs), so a move added to it starts at the speed
-        the head has instead of stepping it to zero."""
+        ``(0, v, 0)`` to rest, half as far as it would coast in that time), so a move
+        added to it starts at the speed the head has instead of stepping it to zero.
+        That stop peaks at ``1.5 v / T`` of acceleration and ``6 v / T^2`` of jerk
+        (``T`` its duration), so ``T`` is the shortest for which both are within their
+        ceilings: 0.27 s from 170 deg/s."""
         plan = cls.at(angles)
         if velocity is None:
             return plan
         v0 = np.array([velocity.pitch, velocity.yaw], dtype=np.float64)
         if not np.all(np.isfinite(v0)) or float(np.max(np.abs(v0))) < MEASURED_REST:
             return plan
-        duration = _cycles(1.875 * float(np.max(np.abs(v0))) / max_acceleration)
+        speed = float(np.max(np.abs(v0)))
+        duration = _cycles(max(1.5 * speed / max_acceleration, math.sqrt(6.0 * speed / max_jerk)))
         coeffs = quintic_coefficients(np.zeros(2), v0, np.zeros(2), v0 * duration / 2.0, duration)
         return cls(plan.rest, (Segment(now, duration, coeffs),))
 

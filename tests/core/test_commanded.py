@@ -94,3 +94,20 @@ def test_after_a_failed_move_the_plan_is_the_head_as_measured_moving_as_it_moves
     assert abs(math.degrees(state.angles.yaw) - 20.0) < 1e-6
     assert abs(math.degrees(state.velocities[1]) - 150.0) < 1e-6  # at the speed it has
     assert command.rebuilt == 1 and "failed" in command.why
+
+
+def test_a_head_that_follows_far_behind_keeps_its_plan() -> None:
+    """A 100 ms lag trails 20 deg at 200 deg/s, beyond the tolerance; but the head turns
+    as fast as its plan (its controller's desired state is the plan): replanning from
+    the joints would step that desired state back by 20 deg."""
+    port = ModelPort(time_constant_s=0.1)
+    command, plan = sent(port, 100.0)
+    worst = 0.0
+    for k in range(1, math.ceil(plan.end / STEP)):
+        port.step()
+        t = k * STEP
+        worst = max(worst, abs(plan.state(t).angles.yaw - port.model.yaw))
+        moving = HeadAngles(port.model.yaw_velocity, port.model.pitch_velocity)
+        head = Measured(HeadAngles(port.model.yaw, port.model.pitch), t, moving)
+        assert command.plan(t, head) is plan, command.why
+    assert worst > TRACKING_TOLERANCE

@@ -12,6 +12,7 @@ import numpy as np
 
 from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.motion import (
+    HUMAN_HEAD_PEAK_ACCELERATION,
     HUMAN_HEAD_PEAK_JERK,
     MotionState,
     retarget,
@@ -115,3 +116,21 @@ def test_the_trajectory_sent_starts_where_the_plan_is_now_and_moving_as_it_is() 
     assert math.isclose(0.2 + sent.duration, gaze.end, abs_tol=1e-9)
     first = gaze.evaluate(np.array([0.2 + DT]))[0][0]
     assert np.allclose(sent.positions[0], first)
+
+
+def test_a_plan_from_a_measured_speed_stops_within_the_acceleration_and_jerk_ceilings() -> None:
+    """Rebuilt from the joint states of a head turning at 170 deg/s (after a goal that
+    did not succeed): the plan goes on at that speed and comes to rest within the
+    ceilings, by finite differences of its positions, and a move added to it does too."""
+    now = 5.0
+    turning = HeadAngles(yaw=math.radians(170.0), pitch=0.0)
+    plan = GazePlan.measured(now, HeadAngles(0.4, -0.2), turning)
+    assert math.degrees(plan.state(now).velocities[1]) == 170.0
+    for q in (
+        plan.evaluate(now + np.arange(0, 60) * DT)[0],
+        plan.retarget(now, HeadAngles(-0.3, -0.2), PEAK).evaluate(now + np.arange(0, 90) * DT)[0],
+    ):
+        v = np.diff(q, axis=0) / DT
+        a = np.diff(v, axis=0) / DT
+        assert np.all(np.abs(a) <= HUMAN_HEAD_PEAK_ACCELERATION * 1.1)
+        assert peak_jerk(q) <= HUMAN_HEAD_PEAK_JERK * 1.1, peak_jerk(q)
