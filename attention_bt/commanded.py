@@ -61,23 +61,21 @@ class CommandedHead:
     def __init__(self, port: HeadPort) -> None:
         self.port = port
         self._plan: GazePlan | None = None
-        self._move: int | None = None  # the port's number of the move the plan is of
-        self.rebuilt = 0  # plans rebuilt from the measured state, for the tree's display
+        self.rebuilt = False  # the last plan() was rebuilt from the joint states (a fault)
         self.why = "nothing sent yet"
 
     def plan(self, now: float, head: Measured) -> GazePlan:
         """The motion to retarget from at ``now``: the plan under way while the head
         carries it out, else the head as measured (and :attr:`why` says which)."""
         plan, state = self._plan, self.port.status()
+        self.rebuilt = False
         if plan is None or not plan.moving_at(now):
             # the last move is over (a lagging head may still be settling on its end):
             # a new one starts at rest where the joints are
             self._drop("the head at rest where it is")
             return GazePlan.at(head.angles)
         if state is not MoveStatus.ACTIVE:
-            self._drop(f"the last move is {state.value}: planned from the joint states")
-            self.rebuilt += 1
-            return GazePlan.measured(now, head.angles, head.velocity)
+            return self._rebuilt(now, head, f"the last move is {state.value}")
         commanded = plan.state(min(head.stamp, now))
         expected = commanded.angles
         off = max(
@@ -85,28 +83,23 @@ class CommandedHead:
             abs(expected.pitch - head.angles.pitch),
         )
         if off > TRACKING_TOLERANCE and not _following(head, commanded.velocities):
-            self._drop(
-                f"the head is {math.degrees(off):.0f} deg from its plan: planned from the "
-                "joint states"
+            return self._rebuilt(
+                now, head, f"the head is {math.degrees(off):.0f} deg from its plan"
             )
-            self.rebuilt += 1
-            return GazePlan.measured(now, head.angles, head.velocity)
         self.why = "retargeting the move under way"
         return plan
 
     def send(self, plan: GazePlan, trajectory: HeadTrajectory) -> int:
         """Send ``trajectory`` (sampled from ``plan``); the plan is the commanded one from
         now on. Returns the port's number of the move."""
-        self._move = self.port.send(trajectory)
         self._plan = plan
-        return self._move
+        return self.port.send(trajectory)
 
     def send_unplanned(self, trajectory: HeadTrajectory) -> int:
         """Send a trajectory that no plan describes (a realignment's counter-rotation):
         the next move starts from the measured state."""
         self._plan = None
-        self._move = self.port.send(trajectory)
-        return self._move
+        return self.port.send(trajectory)
 
     def cancel(self, move: int | None = None) -> bool:
         """Cancel ``move`` (or whatever is under way) unless a newer one was sent; the
@@ -118,6 +111,12 @@ class CommandedHead:
 
     def status(self) -> MoveStatus:
         return self.port.status()
+
+    def _rebuilt(self, now: float, head: Measured, fault: str) -> GazePlan:
+        """The plan dropped for ``fault``; the head as measured, moving as it moves."""
+        self._drop(f"{fault}: planned from the joint states")
+        self.rebuilt = True
+        return GazePlan.measured(now, head.angles, head.velocity)
 
     def _drop(self, why: str) -> None:
         self._plan = None

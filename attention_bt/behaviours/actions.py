@@ -160,9 +160,11 @@ class LookAt(AttentionBehaviour):
             self._sent_at = self.now()
             self._deadline = self._sent_at + trajectory.duration + self.config.head_move_timeout_s
             self.set("head_busy", True)
+            fault = f" ({head.why})" if head.rebuilt else ""
             return self.says(
                 Status.RUNNING,
-                f"moving to {describe(target)} in {trajectory.duration:.2f} s: {goal.reason}",
+                f"moving to {describe(target)} in {trajectory.duration:.2f} s{fault}: "
+                f"{goal.reason}",
             )
         state = head.status()
         if state is MoveStatus.FAILED:

@@ -107,7 +107,8 @@ def test_a_head_that_ignores_its_goal_gets_the_next_move_from_where_it_is() -> N
     rig.tick()
     assert len(rig.commands("send")) == 2
     assert abs(first_point_yaw_deg(rig)) < 2.0, "planned from the plan, not the head"
-    assert "from its plan" in rig.robot.ports.command.why
+    # and the live tree says why
+    assert "from its plan: planned from the joint states" in look.feedback_message
 
 
 def test_after_a_rejected_goal_the_next_move_starts_from_the_joint_states() -> None:

@@ -93,7 +93,7 @@ def test_after_a_failed_move_the_plan_is_the_head_as_measured_moving_as_it_moves
     state = rebuilt.state(0.1)
     assert abs(math.degrees(state.angles.yaw) - 20.0) < 1e-6
     assert abs(math.degrees(state.velocities[1]) - 150.0) < 1e-6  # at the speed it has
-    assert command.rebuilt == 1 and "failed" in command.why
+    assert command.rebuilt and "failed" in command.why
 
 
 def test_a_head_that_follows_far_behind_keeps_its_plan() -> None:
