@@ -26,7 +26,6 @@ class VoiceTrack:
     """The sound directions heard lately."""
 
     readings: deque[tuple[float, float]] = field(default_factory=lambda: deque(maxlen=64))
-    _onset: float | None = None
 
     def add(self, stamp: float, world_yaw: float) -> None:
         """A reading heard at ``stamp``; one older than the newest (or equal) is ignored."""
@@ -34,8 +33,6 @@ class VoiceTrack:
             return
         if self.readings and stamp <= self.readings[-1][0]:
             return
-        if not self.readings or stamp - self.readings[-1][0] >= SILENCE_S:
-            self._onset = stamp
         self.readings.append((stamp, wrap_angle(world_yaw)))
 
     def persisting(self, now: float, count: int, window_s: float, spread: float) -> float | None:
@@ -64,21 +61,12 @@ class VoiceTrack:
             return wrap_angle(world_yaw)
         return math.atan2(sum(math.sin(y) for y in near), sum(math.cos(y) for y in near))
 
-    def onset(
-        self, now: float, world_yaw: float | None = None, spread: float = math.pi
-    ) -> float | None:
-        """When the voice being heard now began: its first reading after
-        :data:`SILENCE_S` of silence; None if nothing was heard in the last
-        :data:`SILENCE_S` (the voice has ended).
-
-        With ``world_yaw``, the voice from there: only the readings within ``spread``
-        of it count, so a second voice that starts elsewhere while the first still
-        talks has an onset of its own (one onset for the whole room would make it the
-        first voice's continuation)."""
-        if world_yaw is None:
-            if not self.readings or now - self.readings[-1][0] > SILENCE_S:
-                return None
-            return self._onset
+    def onset(self, now: float, world_yaw: float, spread: float) -> float | None:
+        """When the voice from ``world_yaw`` began: the first of the readings within
+        ``spread`` of it that no :data:`SILENCE_S` of silence separates from the newest;
+        None if none of them came in the last :data:`SILENCE_S` (that voice has ended).
+        Only readings from about there count, so a second voice that starts elsewhere
+        while the first still talks has an onset of its own."""
         near = [stamp for stamp, yaw in self.readings if abs(wrap_angle(yaw - world_yaw)) <= spread]
         if not near or now - near[-1] > SILENCE_S:
             return None
