@@ -213,16 +213,14 @@ class NodeHealth:
         """Note this tick; publish if the updater's period is over."""
         import rospy
 
-        now = self._clock()
-        if self._ticks and now < self._ticks[-1]:  # the clock jumped back
-            self.restart()
-        self._ticks.append(now)
+        self._ticks.append(self._clock())
         with contextlib.suppress(rospy.ROSException):  # shutting down: publisher closed
             self._updater.update()
 
     def restart(self) -> None:
-        """The clock jumped back: forget the old timeline's ticks, and publish again at
-        once (the updater would wait until time caught up with its last publication)."""
+        """The clock jumped back (the node's one reset point calls this): forget the old
+        timeline's ticks, and publish again at once (the updater would wait until time
+        caught up with its last publication)."""
         import rospy
 
         self._ticks.clear()

@@ -296,18 +296,17 @@ class AttentionNode:
         self.health.restart()
         mode = self._blackboard("mode")
         state = getattr(mode, "state", None)
-        restarted = None
-        if isinstance(state, str):
-            restarted = self.inbox.restart(state, getattr(mode, "location", None))
+        if not isinstance(state, str):
+            then = "no mode to restart"
+        elif self.inbox.restart(state, getattr(mode, "location", None)) is None:
+            then = "the request waiting runs next"
+        else:
+            then = f"{state} restarted"
         rospy.logwarn(
             "%s: the clock jumped back %.2f s (simulator reset?): readings forgotten, %s",
             NODE_NAME,
             back,
-            f"{state} restarted"
-            if restarted is not None
-            else "the waiting request runs next"
-            if isinstance(state, str)
-            else "no mode to restart",
+            then,
         )
 
     def _want_camera(self) -> None:
