@@ -97,18 +97,12 @@ def test_the_lock_is_closed_under_its_packages_own_requirements() -> None:
 def test_the_venv_holds_exactly_the_locked_versions() -> None:
     if Path(sys.prefix).resolve() != (REPO / ".venv").resolve():
         pytest.skip(f"not the project's venv ({sys.prefix}): scripts/setup.sh makes that one")
-    installed = {name: Version(metadata.version(name)) for name in locked() if _is_installed(name)}
-    wrong = {
-        name: (str(version), str(installed.get(name)))
-        for name, (version, _) in locked().items()
-        if installed.get(name) != version
-    }
+    wrong = {}
+    for name, (version, _) in locked().items():
+        try:
+            have = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            have = "not installed"
+        if have != str(version):
+            wrong[name] = (str(version), have)
     assert not wrong, f"locked vs installed: {wrong}: run scripts/setup.sh"
-
-
-def _is_installed(name: str) -> bool:
-    try:
-        metadata.version(name)
-    except metadata.PackageNotFoundError:
-        return False
-    return True

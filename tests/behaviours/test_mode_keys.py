@@ -42,7 +42,8 @@ def test_no_key_a_mode_writes_survives_into_the_next(first: str, then: str) -> N
         assert MODE_STATE_KEYS[first] in written, f"{first} kept no state: nothing to test"
     ask(rig, then)
     rig.tick()
-    assert rig.status_pair() is not None and rig.status_pair()[0] == then  # type: ignore[index]
+    pair = rig.status_pair()
+    assert pair is not None and pair[0] == then
     others = {key for mode, key in MODE_STATE_KEYS.items() if mode != then}
     left = {name for name in others if rig.read(name, None) is not None}
     assert not left, f"{first} -> {then}: {sorted(left)} survived"
