@@ -175,6 +175,7 @@ class Demo:
             log=f"sim-{phase.mode}",
         )
         self._wait_truth(phase.scenario)
+        self._wait_node_hears_it()
         self.say(f"--- {phase.mode}: {phase.story}")
         if not self.set_mode(phase):
             self.say(f"the node refused {phase.mode}")
@@ -197,6 +198,27 @@ class Demo:
         self.summary.append(stats.summary())
         self.say(f"{phase.mode}: {stats.summary()}")
         procs.stop(sim)
+
+    def _wait_node_hears_it(self, timeout: float = 20.0) -> None:
+        """Until the node's own snapshot shows fresh joint states and pose: those of this
+        phase's simulator. Each phase starts a new one, where the robot stands at the
+        scenario's start; a request the node planned with the last simulator's pose (the
+        base turned 180 deg by seeking) sent the location phase's head the wrong way."""
+        fresh_s = 0.3  # the previous simulator stopped seconds ago; this one's are new
+        with self.obs.lock:
+            self.obs.snapshot = None
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.obs.lock:
+                snap = self.obs.snapshot
+            ages: dict[str, Any] = (snap.get("input_ages") if snap else None) or {}
+            if all(
+                isinstance(ages.get(k), float | int) and ages[k] <= fresh_s
+                for k in ("joints", "pose")
+            ):
+                return
+            time.sleep(0.05)
+        raise RuntimeError("the node did not hear the new simulator (see the logs)")
 
     def _wait_truth(self, scenario: str, timeout: float = 20.0) -> None:
         with self.obs.lock:

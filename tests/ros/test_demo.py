@@ -4,6 +4,7 @@ and leaves nothing running."""
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import tempfile
 from pathlib import Path
@@ -51,6 +52,10 @@ def test_headless_demo_runs_every_mode_and_cleans_up() -> None:
         assert f"status {mode}/" in out, f"no {mode} status seen:\n{out}"
     assert "social: camera on a person" in out
     assert "disabled: 0 head goals after centring" in out
+    # location ends with the camera on the point (the simulator's truth): a phase that
+    # planned with the previous simulator's pose once ended 168 deg off
+    ray = re.search(r"location: camera ray ([\d.]+) deg from the point", out)
+    assert ray is not None and float(ray.group(1)) <= 2.0, out
     assert "summary:" in out
     assert not master_answers(uri), "the demo's master is still running"
     assert processes_using(uri) == [], "the demo left processes behind"
