@@ -150,6 +150,7 @@ KEYS: tuple[Key, ...] = (
             "RotateBase",
             "SelectScanTarget",
             "TurnBaseForAim",
+            "UpdateSaliency",
         ),
         "the newest robot pose in the world (kept whatever its age)",
     ),

@@ -74,7 +74,7 @@ import cv2
 import numpy as np
 
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.geometry import WorldAngles
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.saliency import (
     SpectralResidual,
@@ -295,9 +295,9 @@ def time_memory(samples: int) -> float:
     memory = AttentionMemory.for_scanning(config)
     rng = np.random.default_rng(1)
     for i in range(10):
-        memory.remember(HeadAngles(rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)), 9 * i)
+        memory.remember(WorldAngles(rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)), 9 * i)
     sal = rng.random((48, 64), dtype=np.float32)
-    head = HeadAngles(0.05, -0.1)
+    head = WorldAngles(0.05, -0.1)
     for _ in range(50):
         memory.apply_to_map(sal, camera, head, 95)
     times = []

@@ -21,6 +21,7 @@ import py_trees
 from py_trees.common import Access, Status
 
 from attention_bt.blackboard import DEFAULT_NAMESPACE, key
+from attention_bt.model.geometry import Heading, Pose2D
 from attention_bt.ports import Ports
 
 
@@ -78,6 +79,12 @@ class AttentionBehaviour(py_trees.behaviour.Behaviour):
 
     def now(self) -> float:
         return self.ports.clock.now()
+
+    def heading(self) -> Heading:
+        """The base's world heading now, from the ``pose`` key (which the subclass
+        reads); None before the first pose."""
+        pose = self.get("pose")
+        return pose.theta if isinstance(pose, Pose2D) else None
 
     def says(self, status: Status, message: str) -> Status:
         """Return ``status``, having said why in ``feedback_message``."""

@@ -42,9 +42,7 @@ for the next frame (a tick or two).
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -57,9 +55,11 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import (
     CameraSpec,
     HeadAngles,
-    Pose2D,
+    WorldAngles,
+    captured_in_world,
     from_world,
     head_to_base,
+    known_heading,
     pixel_to_head_array,
     rebase,
     to_world,
@@ -68,8 +68,8 @@ from attention_bt.model.geometry import (
 from attention_bt.model.limits import PEPPER_HEAD
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.motion import move_duration
-from attention_bt.model.motion_watch import MOTION_TRACK_GATE, MotionWatch, apart, grey_frame
-from attention_bt.model.movement import Blob, Motion, MotionBlob, raise_motion
+from attention_bt.model.motion_watch import MOTION_TRACK_GATE, apart, grey_frame
+from attention_bt.model.movement import MotionBlob, raise_motion
 from attention_bt.model.percepts import CameraFrame, FaceFrame, engaged_face
 from attention_bt.model.pursuit import LEAD_S
 from attention_bt.model.saliency import (
@@ -79,6 +79,7 @@ from attention_bt.model.saliency import (
     to_small_grey,
     winner_take_all,
 )
+from attention_bt.model.scan_state import ScanFixation, ScanMap, ScanState
 
 EDGE_CELLS = 2  # small-map cells at each border that never win (DFT wrap-around)
 DISCOVERY_HOLD_S = 1.0  # scanning/2 stays up this long after the person is last seen
@@ -97,72 +98,6 @@ would otherwise win with nothing under it and send the head a few degrees beside
 The same quarter makes a winner "motion" (:func:`~attention_bt.model.movement.raise_motion`)."""
 
 
-@dataclasses.dataclass
-class ScanMap:
-    """The newest saliency map and the frame it came from."""
-
-    saliency: npt.NDArray[np.float32]  # with faces raised; without saliency: faces alone
-    camera: CameraSpec  # the configured camera at this frame's image size
-    head: HeadAngles  # joint angles when the image was taken
-    heading: float | None  # the base's world heading then (None: no localisation)
-    frame: int  # frames processed so far (the memory's clock)
-    seq: int  # the camera frame's sequence number
-    stamp: float  # when the image was taken
-    motion: Motion | None = None  # since the frame paired with it (None: no fresh pair)
-    moving: tuple[Blob, ...] = ()  # moving places in this image (the last MOTION_HOLD_S)
-    salient: bool = True  # the spectral residual is in the map (saliencyStimulus then)
-
-    @property
-    def gaze(self) -> HeadAngles:
-        """The camera's world (odometry-frame) direction when the image was taken: the
-        frame in which scanning remembers places."""
-        return to_world(self.head, self.heading)
-
-
-@dataclass(frozen=True)
-class ScanFixation:
-    """The fixation scanning chose last: its world direction, whether the winner was
-    motion, whether it was chosen because motion interrupted the one before, when."""
-
-    target: HeadAngles  # world (odometry-frame) direction
-    on_motion: bool
-    after_interrupt: bool
-    at: float  # clock time of the choice
-    seen: HeadAngles | None = None  # a moving winner led: where it was seen (world)
-
-    def off(self, direction: HeadAngles) -> float:
-        """How far (rad) a world direction is from this fixation: from its target, or
-        from the way between where a led moving winner was seen and the target."""
-        if self.seen is None:
-            return apart(direction, self.target)
-        return _off_segment(direction, self.seen, self.target)
-
-
-class ScanState:
-    """What scanning keeps between ticks (``scan_state``): memory, the newest map, the
-    last frames, moving places and the moving thing's track (``watch``, for motion), the
-    fixation under way, when someone was last seen. Made fresh by :class:`BeginScanning`
-    each time the mode starts."""
-
-    def __init__(self, config: AttentionConfig) -> None:
-        self.memory = AttentionMemory.for_scanning(config)
-        self.latest: ScanMap | None = None
-        self.watch = MotionWatch()  # the last frames, moving places, the track
-        self.frames = 0
-        self.last_winner: tuple[float, float] | None = None  # image pixels, diagnostics
-        self.seen_at: float | None = None  # clock time of the last mutual gaze
-        self.fixation: ScanFixation | None = None
-        self.interrupted = False  # motion just interrupted a fixation: the next is chosen
-        self.motion_fixations = 0  # fixations whose winner was motion
-
-    def summary(self, now: float) -> str:
-        """One line for the live tree: frames mapped and places remembered."""
-        mapped = "no frame mapped yet" if self.latest is None else f"{self.frames} frames mapped"
-        n = self.motion_fixations
-        moved = f"; {n} fixations on motion" if n else ""
-        return f"{mapped}; {len(self.memory)} places habituated or inhibited{moved}"
-
-
 class BeginScanning(BeginMode):
     """Starts scanning from a clean state: no map, no memory, no goal, no motion (and
     nothing another mode wrote: :class:`BeginMode`). Always SUCCESS."""
@@ -179,15 +114,6 @@ class BeginScanning(BeginMode):
     def begin(self) -> str:
         self.set("scan_state", ScanState(self.config))
         return "scanning: no map, nothing remembered"
-
-
-def _off_segment(p: HeadAngles, a: HeadAngles, b: HeadAngles) -> float:
-    """Angular distance (rad) of ``p`` from the segment ``a``-``b`` (yaw, pitch plane)."""
-    bx, by = wrap_angle(b.yaw - a.yaw), b.pitch - a.pitch
-    px, py = wrap_angle(p.yaw - a.yaw), p.pitch - a.pitch
-    length2 = bx * bx + by * by
-    f = 0.0 if length2 <= 0.0 else min(1.0, max(0.0, (px * bx + py * by) / length2))
-    return math.hypot(px - f * bx, py - f * by)
 
 
 def _scan_state(behaviour: AttentionBehaviour) -> ScanState | None:
@@ -212,7 +138,7 @@ class UpdateSaliency(AttentionBehaviour):
     the first image in :class:`SelectScanTarget`.
     """
 
-    READS = ("image", "faces", "scan_state", "tick")
+    READS = ("image", "faces", "pose", "scan_state", "tick")
     WRITES = ("scan_state", "motion", "handover")
 
     def __init__(
@@ -322,7 +248,7 @@ class UpdateSaliency(AttentionBehaviour):
         d = found.direction
         if abs(d.yaw) > c.scan_yaw_limit or not c.scan_pitch_min <= d.pitch <= c.scan_pitch_max:
             return None  # outside the scanning range: scanning will not look there
-        away = fixation.off(to_world(d, found.heading))
+        away = fixation.off(captured_in_world(d, found.heading, self.heading()))
         return away if away > MOTION_REFIXATE else None
 
 
@@ -475,18 +401,19 @@ class SelectScanTarget(AttentionBehaviour):
             c.y_offset_to_head_pitch,
         )
         then = self._in_range(head_to_base(float(dyaw[0]), float(dpitch[0]), scan.head))
-        seen = to_world(then, scan.heading)
+        now_heading = self.heading()
+        seen = captured_in_world(then, scan.heading, now_heading)
         leading = self._lead(scan, then) if on_motion else None
         if leading is not None:
             then = self._in_range(leading)
-        there = to_world(then, scan.heading)
+        there = captured_in_world(then, scan.heading, now_heading)
         self.state.memory.remember(there, scan.frame)
         self.state.fixation = ScanFixation(
             there, on_motion, after_interrupt, self.now(), seen if leading is not None else None
         )
         self.state.motion_fixations += int(on_motion)
         self.state.last_winner = px
-        return rebase(then, scan.heading, self._heading()), leading
+        return rebase(then, scan.heading, now_heading), leading
 
     def _show(
         self,
@@ -534,8 +461,9 @@ class SelectScanTarget(AttentionBehaviour):
         stamp, yaw, pitch = track.sightings[-1]
         if stamp < scan.stamp:
             return None  # not seen moving in the newest frame: it may have stopped
-        there = to_world(then, scan.heading)
-        if apart(there, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
+        now_heading = self.heading()
+        there = captured_in_world(then, scan.heading, now_heading)
+        if apart(there, WorldAngles(yaw, pitch)) > MOTION_TRACK_GATE:
             return None
         if track.velocity() is None:
             return None
@@ -543,20 +471,17 @@ class SelectScanTarget(AttentionBehaviour):
         c = self.config
         lead = move_duration(amplitude, c.peak_head_velocity, PEPPER_HEAD.yaw_velocity) + LEAD_S
         ahead = track.predict(self.now(), lead)
-        if ahead is None or ahead == HeadAngles(yaw, pitch):
+        if ahead is None or ahead == WorldAngles(yaw, pitch):
             return None  # standing still
         step = apart(ahead, there)
         if step > MOTION_LEAD_MAX:  # a noisy velocity, or a thing about to stop
             f = MOTION_LEAD_MAX / step
-            ahead = HeadAngles(
+            ahead = WorldAngles(
                 wrap_angle(there.yaw + f * wrap_angle(ahead.yaw - there.yaw)),
                 there.pitch + f * (ahead.pitch - there.pitch),
             )
-        return from_world(ahead, scan.heading)
+        return from_world(ahead, known_heading(scan.heading, now_heading))
 
-    def _heading(self) -> float | None:
-        pose: Pose2D | None = self.get("pose")
-        return pose.theta if pose is not None else None
 
     def _in_range(self, angles: HeadAngles) -> HeadAngles:
         c = self.config
@@ -571,7 +496,7 @@ class SelectScanTarget(AttentionBehaviour):
             HeadAngles(y, (c.scan_pitch_min + c.scan_pitch_max) / 2)
             for y in (-c.scan_yaw_limit, 0.0, c.scan_yaw_limit)
         ]
-        heading = self._heading()
+        heading = self.heading()
         scores = [self.state.memory.factor_at(to_world(o, heading), scan.frame) for o in options]
         best = max(
             range(len(options)), key=lambda i: (scores[i], abs(options[i].yaw - scan.head.yaw))

@@ -110,9 +110,29 @@ class CameraSpec:
 class HeadAngles:
     """A head pose or gaze direction: yaw (positive LEFT) and pitch (positive DOWN), rad.
 
-    Used for joint angles and for base-frame ("absolute") gaze directions. It does not
+    Used for joint angles and for base-frame ("absolute") gaze directions; a direction
+    in the room's frame is a :class:`WorldAngles`. It does not
     refuse non-finite values, so that a reading can be carried to the check that
     rejects it (:func:`attention_bt.model.limits.clamp_head`).
+    """
+
+    yaw: float
+    pitch: float
+
+    @property
+    def is_finite(self) -> bool:
+        return math.isfinite(self.yaw) and math.isfinite(self.pitch)
+
+
+@dataclass(frozen=True)
+class WorldAngles:
+    """A gaze direction in the room (odometry frame): yaw (rad, CCW from the world's x
+    axis, positive LEFT) and pitch (rad, positive DOWN).
+
+    A type of its own, not a :class:`HeadAngles`, so a world direction cannot be sent
+    where a base-frame one is expected (or the reverse) without the base heading:
+    :func:`to_world`, :func:`from_world` and :func:`rebase` are the only ways between
+    the two frames.
     """
 
     yaw: float
@@ -284,36 +304,62 @@ def base_to_head(abs: HeadAngles, head: HeadAngles) -> tuple[float, float]:
     return wrap_angle(abs.yaw - head.yaw), abs.pitch - head.pitch
 
 
-def rebase(
-    direction: HeadAngles, heading_then: float | None, heading_now: float | None
-) -> HeadAngles:
+Direction = TypeVar("Direction", HeadAngles, WorldAngles)
+"""Directions compared or combined are of one frame: both base-frame, or both world."""
+
+Heading = float | None
+"""The base's world yaw (rad, odometry frame) at some moment; None: unknown (no pose
+has arrived yet)."""
+
+
+def known_heading(heading_then: Heading, heading_now: Heading) -> Heading:
+    """The one rule for a capture whose heading is unknown: it is taken as made at the
+    heading of now (no base turn since). Every direction whose capture heading is
+    unknown goes into the world frame by this rule, so none is off by the heading (a
+    look at motion turned away from the moving thing by the base's 60 deg once).
+
+    Once a pose has arrived the heading of a capture is always known (the pose history
+    holds the last pose while none arrives), so this matters for the captures made
+    before the first pose only; with no pose at all both are None, and the world frame
+    is the base frame."""
+    return heading_now if heading_then is None else heading_then
+
+
+def to_world(direction: HeadAngles, heading: Heading) -> WorldAngles:
+    """A base-frame direction as a world (odometry-frame) direction, the base facing
+    ``heading``; unknown heading (no pose yet): the base frame is taken as the world."""
+    if heading is None:
+        return WorldAngles(direction.yaw, direction.pitch)
+    return WorldAngles(wrap_angle(direction.yaw + heading), direction.pitch)
+
+
+def from_world(direction: WorldAngles, heading: Heading) -> HeadAngles:
+    """A world (odometry-frame) direction in the base frame of a base facing
+    ``heading``: the inverse of :func:`to_world`."""
+    if heading is None:
+        return HeadAngles(direction.yaw, direction.pitch)
+    return HeadAngles(wrap_angle(direction.yaw - heading), direction.pitch)
+
+
+def captured_in_world(
+    direction: HeadAngles, heading_then: Heading, heading_now: Heading
+) -> WorldAngles:
+    """A base-frame direction captured when the base faced ``heading_then``, in the
+    world frame, by the rule of :func:`known_heading` for an unknown capture heading."""
+    return to_world(direction, known_heading(heading_then, heading_now))
+
+
+def rebase(direction: HeadAngles, heading_then: Heading, heading_now: Heading) -> HeadAngles:
     """A base-frame direction found when the base faced ``heading_then`` (world yaw,
     rad), in the base frame of now (the base faces ``heading_now``).
 
     The world stays put while the base turns, so the direction turns the other way.
-    Either heading unknown (no localisation): unchanged.
+    An unknown capture heading follows :func:`known_heading` (no turn since); an
+    unknown heading of now leaves the direction as it is (the base frame is the world).
     """
-    if heading_then is None or heading_now is None:
+    if heading_now is None:
         return direction
-    return HeadAngles(wrap_angle(direction.yaw + heading_then - heading_now), direction.pitch)
-
-
-def to_world(direction: HeadAngles, heading: float | None) -> HeadAngles:
-    """A base-frame direction as a world (odometry-frame) direction, the base facing
-    ``heading``; unknown heading (no localisation): the base frame is taken as the world."""
-    return (
-        direction
-        if heading is None
-        else HeadAngles(wrap_angle(direction.yaw + heading), direction.pitch)
-    )
-
-
-def from_world(direction: HeadAngles, heading: float | None) -> HeadAngles:
-    """A world (odometry-frame) direction in the base frame of a base facing
-    ``heading``: the inverse of :func:`to_world`."""
-    if heading is None:
-        return direction
-    return HeadAngles(wrap_angle(direction.yaw - heading), direction.pitch)
+    return from_world(captured_in_world(direction, heading_then, heading_now), heading_now)
 
 
 def base_to_world_yaw(yaw: float, pose: Pose2D) -> float:

@@ -1,8 +1,9 @@
 """Attention memory: habituation and inhibition of return (D5.3 section 4.3).
 
 One concept: past winners make their location less attractive for a while. They are
-stored in base-frame ("absolute") angles, head-relative angle plus the joint angles at
-image time, so a remembered location stays put in the world while the head moves,
+stored as world (odometry-frame) directions, head-relative angle plus the joint angles
+and the base heading at image time, so a remembered location stays put in the room
+while the head and the base move,
 and each frame they are brought back into the current image (D5.3 section 4.3): a
 map cell is covered by an entry when the direction of the cell's centre, through
 :meth:`attention_bt.model.geometry.CameraSpec.cell_directions` and the joint angles of the current
@@ -41,7 +42,7 @@ import numpy as np
 import numpy.typing as npt
 
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import CameraSpec, HeadAngles, wrap_angle
+from attention_bt.model.geometry import CameraSpec, WorldAngles, wrap_angle
 
 FloatMap = npt.NDArray[np.float32]
 BoolMap = npt.NDArray[np.bool_]
@@ -50,9 +51,10 @@ _F64 = npt.NDArray[np.float64]
 
 @dataclass(frozen=True)
 class MemoryEntry:
-    """A remembered winner: base-frame direction (radians) and the frame it won."""
+    """A remembered winner: its world (odometry-frame) direction (radians) and the
+    frame it won."""
 
-    angles: HeadAngles
+    angles: WorldAngles
     frame: int
 
 
@@ -76,7 +78,7 @@ class _Active:
 
 
 class AttentionMemory:
-    """Habituation then inhibition of return around past winners, in base-frame angles.
+    """Habituation then inhibition of return around past winners, in world angles.
 
     ``rate``: salience subtracted per frame of age (scanning: 0.1). ``habituation_frames``
     and ``ior_frames``: lengths of the two windows. ``radius``: angular radius (rad) of
@@ -166,23 +168,23 @@ class AttentionMemory:
     def entries(self) -> tuple[MemoryEntry, ...]:
         """The remembered winners, oldest first (a copy, for diagnostics and drawing)."""
         return tuple(
-            MemoryEntry(HeadAngles(float(y), float(p)), int(f))
+            MemoryEntry(WorldAngles(float(y), float(p)), int(f))
             for y, p, f in zip(self._yaw, self._pitch, self._frame, strict=True)
         )
 
     def __len__(self) -> int:
         return int(self._frame.size)
 
-    def remember(self, abs_angles: HeadAngles, frame: int) -> None:
-        """Record a winner at base-frame direction ``abs_angles`` chosen at ``frame``.
+    def remember(self, world: WorldAngles, frame: int) -> None:
+        """Record a winner at world direction ``world`` chosen at ``frame``.
 
         Non-finite angles raise ValueError: nothing non-finite enters the memory.
         """
-        if not abs_angles.is_finite:
-            raise ValueError(f"AttentionMemory.remember: non-finite direction {abs_angles}")
+        if not world.is_finite:
+            raise ValueError(f"AttentionMemory.remember: non-finite direction {world}")
         self.prune(frame)
-        self._yaw = np.append(self._yaw, wrap_angle(abs_angles.yaw))
-        self._pitch = np.append(self._pitch, float(abs_angles.pitch))
+        self._yaw = np.append(self._yaw, wrap_angle(world.yaw))
+        self._pitch = np.append(self._pitch, float(world.pitch))
         self._frame = np.append(self._frame, float(frame))
 
     def forget_all(self) -> None:
@@ -222,20 +224,20 @@ class AttentionMemory:
 
     # --- discrete directions (social candidates) -------------------------------------
 
-    def factor_at(self, abs_angles: HeadAngles, frame: int) -> float:
-        """How much of its salience a base-frame direction keeps at ``frame``.
+    def factor_at(self, world: WorldAngles, frame: int) -> float:
+        """How much of its salience a world direction keeps at ``frame``.
 
         1.0 untouched, 0.0 blocked; the social variant gives ``factor`` while
         habituated. For the subtractive (scanning) variant it is what a salience of 1
         keeps: ``max(0, 1 - rate * (age + 1))``. A non-finite direction gives 0.0.
         """
-        if not abs_angles.is_finite:
+        if not world.is_finite:
             return 0.0
         act = self._active(frame)
         if act.yaw.size == 0:
             return 1.0
-        dyaw = np.remainder(act.yaw - abs_angles.yaw + math.pi, 2.0 * math.pi) - math.pi
-        dpitch = act.pitch - abs_angles.pitch
+        dyaw = np.remainder(act.yaw - world.yaw + math.pi, 2.0 * math.pi) - math.pi
+        dpitch = act.pitch - world.pitch
         near = dyaw * dyaw + dpitch * dpitch <= self.radius * self.radius
         if not near.any():
             return 1.0
@@ -247,7 +249,7 @@ class AttentionMemory:
         self,
         small_shape: tuple[int, int],
         camera: CameraSpec,
-        head_at_image: HeadAngles,
+        gaze_at_image: WorldAngles,
         frame: int,
         full_shape: tuple[int, int] | None,
         yaw_offset: float,
@@ -256,7 +258,7 @@ class AttentionMemory:
         """The cut at every cell of a map of ``small_shape``; None if nothing acts.
 
         A cell is covered by an entry when the direction at the cell's centre, seen
-        from ``head_at_image``, is within ``radius`` of the entry. The directions of
+        from ``gaze_at_image``, is within ``radius`` of the entry. The directions of
         the cell centres come once from
         :meth:`~attention_bt.model.geometry.CameraSpec.cell_directions` (cached, see
         :meth:`_basis`); per frame only the entries move, and the squared angular
@@ -267,8 +269,8 @@ class AttentionMemory:
                 f"AttentionMemory: image shape {tuple(full_shape)} does not match camera "
                 f"{camera.name} ({camera.height}, {camera.width}): fix the CameraSpec"
             )
-        if not head_at_image.is_finite:
-            raise ValueError(f"AttentionMemory: non-finite head angles {head_at_image}")
+        if not gaze_at_image.is_finite:
+            raise ValueError(f"AttentionMemory: non-finite gaze {gaze_at_image}")
         act = self._active(frame)
         n = act.yaw.size
         if n == 0:
@@ -282,8 +284,8 @@ class AttentionMemory:
         d2, coeffs = self._d2[:n], self._coeffs[:n]
         # entries relative to the head at image time, in radii: u (yaw), v (pitch)
         inv_r = 1.0 / self.radius
-        u = (np.remainder(act.yaw - (head_at_image.yaw - math.pi), _TWO_PI) - math.pi) * inv_r
-        v = (act.pitch - head_at_image.pitch) * inv_r
+        u = (np.remainder(act.yaw - (gaze_at_image.yaw - math.pi), _TWO_PI) - math.pi) * inv_r
+        v = (act.pitch - gaze_at_image.pitch) * inv_r
         coeffs[:, 1] = -2.0 * u  # |cell - entry|^2 = |cell|^2 - 2 cell.entry + |entry|^2
         coeffs[:, 2] = -2.0 * v
         coeffs[:, 3] = u * u + v * v
@@ -312,7 +314,7 @@ class AttentionMemory:
         self,
         saliency_map: FloatMap,
         camera: CameraSpec,
-        head_at_image: HeadAngles,
+        gaze_at_image: WorldAngles,
         frame: int,
         full_shape: tuple[int, int] | None = None,
         *,
@@ -321,9 +323,10 @@ class AttentionMemory:
     ) -> FloatMap:
         """A new map with habituation applied and blocked places set to 0.
 
-        ``saliency_map`` is the small map of the image taken at joint angles
-        ``head_at_image``; ``full_shape`` (rows, columns) that image's size, which must
-        be the camera's (the default). The offsets are the calibration constants used
+        ``saliency_map`` is the small map of the image taken with the camera's centre
+        at world direction ``gaze_at_image`` (joint angles and base heading then);
+        ``full_shape`` (rows, columns) that image's size, which must be the camera's
+        (the default). The offsets are the calibration constants used
         when the winners were turned into angles. About 35-55 us for 10 entries on a
         64x48 map (the first call for a new map size or camera builds a cache).
         """
@@ -331,7 +334,7 @@ class AttentionMemory:
         if sal.ndim != 2:
             raise ValueError(f"apply_to_map: expected an HxW map, got shape {sal.shape}")
         h, w = sal.shape
-        cut = self._cuts((h, w), camera, head_at_image, frame, full_shape, yaw_offset, pitch_offset)
+        cut = self._cuts((h, w), camera, gaze_at_image, frame, full_shape, yaw_offset, pitch_offset)
         if cut is None:
             return sal
         if self.factor is None:
@@ -345,7 +348,7 @@ class AttentionMemory:
         self,
         small_shape: tuple[int, int],
         camera: CameraSpec,
-        head_at_image: HeadAngles,
+        gaze_at_image: WorldAngles,
         frame: int,
         full_shape: tuple[int, int] | None = None,
         *,
@@ -359,7 +362,7 @@ class AttentionMemory:
         usable as the ``mask`` of :func:`attention_bt.model.saliency.winner_take_all`.
         """
         h, w = small_shape
-        cut = self._cuts((h, w), camera, head_at_image, frame, full_shape, yaw_offset, pitch_offset)
+        cut = self._cuts((h, w), camera, gaze_at_image, frame, full_shape, yaw_offset, pitch_offset)
         if cut is None:
             return np.zeros((h, w), dtype=bool)
         full_cut = _BLOCKED if self.factor is None else 1.0

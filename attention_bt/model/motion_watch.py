@@ -38,7 +38,13 @@ import math
 from dataclasses import dataclass
 
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import CameraSpec, HeadAngles, to_world, wrap_angle
+from attention_bt.model.geometry import (
+    CameraSpec,
+    Direction,
+    WorldAngles,
+    to_world,
+    wrap_angle,
+)
 from attention_bt.model.movement import (
     MAX_PAIR_GAP_S,
     Blob,
@@ -65,8 +71,8 @@ MOTION_TRACK_GATE = math.radians(10.0)
 track, whose velocity leads the head to where it will be when the head gets there)."""
 
 
-def apart(a: HeadAngles, b: HeadAngles) -> float:
-    """Angular distance (rad) between two directions, yaw and pitch."""
+def apart(a: Direction, b: Direction) -> float:
+    """Angular distance (rad) between two directions of one frame, yaw and pitch."""
     return math.hypot(wrap_angle(a.yaw - b.yaw), a.pitch - b.pitch)
 
 
@@ -139,7 +145,7 @@ class MotionWatch:
         if self.track.sightings:
             stamp, yaw, pitch = self.track.sightings[-1]
             lost = found.stamp - stamp > MOTION_HOLD_S
-            if lost or apart(world, HeadAngles(yaw, pitch)) > MOTION_TRACK_GATE:
+            if lost or apart(world, WorldAngles(yaw, pitch)) > MOTION_TRACK_GATE:
                 self.track = Track()
         self.track.add(found.stamp, world)
 

@@ -20,7 +20,7 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 
-from attention_bt.model.geometry import HeadAngles, wrap_angle
+from attention_bt.model.geometry import HeadAngles, WorldAngles, wrap_angle
 
 WINDOW_S = 0.5
 """Sightings this recent fit the velocity: long enough to average the detector's
@@ -53,7 +53,7 @@ class Track:
 
     sightings: deque[tuple[float, float, float]] = field(default_factory=lambda: deque(maxlen=32))
 
-    def add(self, stamp: float, world: HeadAngles) -> None:
+    def add(self, stamp: float, world: WorldAngles) -> None:
         """A sighting at capture time ``stamp``; an older or equal one is ignored."""
         if not (math.isfinite(stamp) and world.is_finite):
             return
@@ -68,7 +68,7 @@ class Track:
         fitted = self._fit()
         return None if fitted is None else fitted[0]
 
-    def _fit(self) -> tuple[HeadAngles, HeadAngles] | None:
+    def _fit(self) -> tuple[HeadAngles, WorldAngles] | None:
         """The velocity (as :meth:`velocity`) and the fitted line's direction at the
         newest sighting's time (less scattered than that sighting alone)."""
         if not self.sightings:
@@ -86,10 +86,10 @@ class Track:
         if math.hypot(yaw.slope, pitch.slope) > MAX_SPEED:
             return None
         rate = HeadAngles(yaw.significant_slope, pitch.significant_slope)
-        at = HeadAngles(wrap_angle(y0 + yaw.value_at(ts[-1])), pitch.value_at(ts[-1]))
+        at = WorldAngles(wrap_angle(y0 + yaw.value_at(ts[-1])), pitch.value_at(ts[-1]))
         return rate, at
 
-    def predict(self, now: float, lead_s: float = LEAD_S) -> HeadAngles | None:
+    def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
         """Where the person is at ``now + lead_s`` if they keep their velocity (from
         the fitted line); their newest sighting if they stand still; None before any
         sighting."""
@@ -98,10 +98,10 @@ class Track:
         stamp, yaw, pitch = self.sightings[-1]
         fitted = self._fit()
         if fitted is None or math.hypot(fitted[0].yaw, fitted[0].pitch) < STILL_SPEED:
-            return HeadAngles(yaw, pitch)
+            return WorldAngles(yaw, pitch)
         rate, at = fitted
         ahead = max(0.0, now - stamp) + lead_s
-        return HeadAngles(wrap_angle(at.yaw + rate.yaw * ahead), at.pitch + rate.pitch * ahead)
+        return WorldAngles(wrap_angle(at.yaw + rate.yaw * ahead), at.pitch + rate.pitch * ahead)
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,10 @@ the pursuit track and the frames watched for motion. ``BeginSocial`` makes one f
 each time social mode starts; the leaves in ``attention_bt.behaviours.social`` read
 and update it; ``attention_bt.events`` reads who is engaged from it.
 
-Angles in radians: ``angles`` in the base frame of when they were chosen, ``world`` in
-the room's (odometry) frame; times in seconds of the injected clock.
+Angles in radians: ``angles`` (:class:`~attention_bt.model.geometry.HeadAngles`) in the
+base frame of when they were chosen, ``world``
+(:class:`~attention_bt.model.geometry.WorldAngles`) in the room's (odometry) frame; times
+in seconds of the injected clock.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.geometry import HeadAngles, WorldAngles
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.motion_watch import MotionWatch
 from attention_bt.model.pursuit import Track
@@ -51,7 +53,7 @@ class Engaged:
     where in the room they were last seen, and when."""
 
     label: str
-    world: HeadAngles
+    world: WorldAngles
     last_seen: float
 
 
@@ -70,7 +72,7 @@ class Fixation:
 
     target: Target
     until: float
-    world: HeadAngles
+    world: WorldAngles
     calling: bool = False  # a voice from outside the view (policy orient) turned to
 
 
@@ -79,7 +81,7 @@ class MotionGaze:
     """A look at what moved (nobody to attend): where in the room (odometry frame),
     until when, and why."""
 
-    world: HeadAngles
+    world: WorldAngles
     until: float
     why: str
 
@@ -103,7 +105,7 @@ class SocialState:
         self.rng = rng or random.Random(0)
         self.voice_seen: float | None = None  # the stamp of the last voice reading judged
         self.voices_away = 0  # consecutive readings away from the fixated person
-        self.frames: deque[tuple[float, list[HeadAngles]]] = deque(
+        self.frames: deque[tuple[float, list[WorldAngles]]] = deque(
             maxlen=FACE_FRAMES_TO_CHOOSE
         )  # the last face messages (capture stamp, faces in the room's frame)
         self.watch = MotionWatch()  # nobody to attend: the frames compared for motion

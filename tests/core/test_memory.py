@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.geometry import HeadAngles, head_to_pixel, pixel_to_head
+from attention_bt.model.geometry import WorldAngles, head_to_pixel, pixel_to_head
 from attention_bt.model.memory import AttentionMemory, MemoryEntry
 from attention_bt.model.saliency import (
     Candidate,
@@ -25,21 +25,21 @@ CAMERA = CONFIG.camera_spec("FrontCamera")  # 640 x 480, 55.2 x 44.3 deg
 SMALL = (48, 64)
 FULL = (CAMERA.height, CAMERA.width)
 RADIUS = CONFIG.habituation_radius
-AHEAD = HeadAngles(0.0, 0.0)
+AHEAD = WorldAngles(0.0, 0.0)
 
 
 def scanning() -> AttentionMemory:
     return AttentionMemory.for_scanning(CONFIG)
 
 
-def absolute_of_cell(row: int, col: int, head: HeadAngles) -> HeadAngles:
+def absolute_of_cell(row: int, col: int, head: WorldAngles) -> WorldAngles:
     """Base-frame direction of the centre of a small-map cell seen from ``head``."""
     x, y = (col + 0.5) * FULL[1] / SMALL[1], (row + 0.5) * FULL[0] / SMALL[0]
     dyaw, dpitch = pixel_to_head(x, y, CAMERA)
-    return HeadAngles(head.yaw + dyaw, head.pitch + dpitch)
+    return WorldAngles(head.yaw + dyaw, head.pitch + dpitch)
 
 
-def angular_distance(a: HeadAngles, b: HeadAngles) -> float:
+def angular_distance(a: WorldAngles, b: WorldAngles) -> float:
     dyaw = math.remainder(a.yaw - b.yaw, 2.0 * math.pi)
     return math.hypot(dyaw, a.pitch - b.pitch)
 
@@ -91,7 +91,7 @@ def test_bad_arguments_are_refused_by_name(kwargs: dict[str, float]) -> None:
 
 def test_a_winner_loses_0_1_per_frame_then_is_blocked_then_forgotten() -> None:
     memory = scanning()
-    here = HeadAngles(0.2, -0.1)
+    here = WorldAngles(0.2, -0.1)
     memory.remember(here, frame=10)
     assert memory.factor_at(here, 10) == pytest.approx(0.9)  # age 0: already 0.1 less
     assert memory.factor_at(here, 14) == pytest.approx(0.5)
@@ -151,7 +151,7 @@ def test_habituation_moves_attention_on_after_a_few_frames() -> None:
 
 def test_remembering_one_place_every_frame_does_not_compound() -> None:
     memory = scanning()
-    here = HeadAngles(0.0, 0.1)
+    here = WorldAngles(0.0, 0.1)
     for frame in range(5):
         memory.remember(here, frame)
     assert memory.factor_at(here, 5) == pytest.approx(0.4)  # the oldest: 1 - 0.1 * 6
@@ -162,10 +162,10 @@ def test_remembering_one_place_every_frame_does_not_compound() -> None:
 
 def test_entries_stay_put_in_absolute_angles_when_the_head_turns() -> None:
     memory = scanning()
-    target = HeadAngles(0.15, 0.05)  # left of and a little below straight ahead
+    target = WorldAngles(0.15, 0.05)  # left of and a little below straight ahead
     memory.remember(target, frame=0)
     before = memory.mask_for_map(SMALL, CAMERA, AHEAD, 1)
-    turned = HeadAngles(0.15, 0.05)  # now looking straight at it
+    turned = WorldAngles(0.15, 0.05)  # now looking straight at it
     after = memory.mask_for_map(SMALL, CAMERA, turned, 1)
     assert memory.entries == (MemoryEntry(target, 0),)  # the record itself is unchanged
     x0, y0 = disc_centre(before)
@@ -179,7 +179,7 @@ def test_entries_stay_put_in_absolute_angles_when_the_head_turns() -> None:
 
 def test_an_entry_behind_the_head_touches_nothing() -> None:
     memory = scanning()
-    memory.remember(HeadAngles(1.5, 0.0), frame=0)
+    memory.remember(WorldAngles(1.5, 0.0), frame=0)
     assert not memory.mask_for_map(SMALL, CAMERA, AHEAD, 1).any()
     flat = np.ones(SMALL, np.float32)
     assert np.array_equal(memory.apply_to_map(flat, CAMERA, AHEAD, 1), flat)
@@ -187,9 +187,9 @@ def test_an_entry_behind_the_head_touches_nothing() -> None:
 
 def test_yaw_wraps_around_behind_the_robot() -> None:
     memory = scanning()
-    memory.remember(HeadAngles(math.pi - 0.01, 0.0), frame=0)
-    assert memory.factor_at(HeadAngles(-math.pi + 0.01, 0.0), 0) < 1.0
-    looking_back = HeadAngles(-math.pi + 0.01, 0.0)
+    memory.remember(WorldAngles(math.pi - 0.01, 0.0), frame=0)
+    assert memory.factor_at(WorldAngles(-math.pi + 0.01, 0.0), 0) < 1.0
+    looking_back = WorldAngles(-math.pi + 0.01, 0.0)
     assert memory.mask_for_map(SMALL, CAMERA, looking_back, 0).any()
 
 
@@ -197,7 +197,7 @@ def test_calibration_offsets_move_the_disc_like_they_move_the_winner() -> None:
     memory = scanning()
     x, y = 400.0, 300.0
     dyaw, dpitch = pixel_to_head(x, y, CAMERA, 0.05, -0.02)
-    memory.remember(HeadAngles(dyaw, dpitch), frame=0)
+    memory.remember(WorldAngles(dyaw, dpitch), frame=0)
     mask = memory.mask_for_map(SMALL, CAMERA, AHEAD, 0, yaw_offset=0.05, pitch_offset=-0.02)
     cx, cy = disc_centre(mask)
     assert (cx, cy) == pytest.approx((x / 10.0, y / 10.0), abs=0.5)
@@ -205,7 +205,7 @@ def test_calibration_offsets_move_the_disc_like_they_move_the_winner() -> None:
 
 # --- the property: memory keeps the winner away ------------------------------------
 
-heads = st.builds(HeadAngles, st.floats(-0.4, 0.4), st.floats(-0.3, 0.3))
+heads = st.builds(WorldAngles, st.floats(-0.4, 0.4), st.floats(-0.3, 0.3))
 
 
 @given(
@@ -220,7 +220,7 @@ heads = st.builds(HeadAngles, st.floats(-0.4, 0.4), st.floats(-0.3, 0.3))
 @settings(max_examples=150, deadline=None)
 def test_a_blocked_or_spent_location_is_not_selected_again(
     seed: int,
-    head: HeadAngles,
+    head: WorldAngles,
     others: list[tuple[float, float, int]],
     age_of_winner: int,
 ) -> None:
@@ -233,7 +233,7 @@ def test_a_blocked_or_spent_location_is_not_selected_again(
     sal = np.random.default_rng(seed).random(SMALL, dtype=np.float32)
     memory = scanning()
     for yaw, pitch, age in others:
-        memory.remember(HeadAngles(yaw, pitch), now - age)
+        memory.remember(WorldAngles(yaw, pitch), now - age)
     first = winner_take_all(sal)
     assert first is not None
     memory.remember(absolute_of_cell(int(first.y), int(first.x), head), now - age_of_winner)
@@ -242,7 +242,7 @@ def test_a_blocked_or_spent_location_is_not_selected_again(
     assert winner is not None  # a random map has salience outside a few discs
     full = scale_to_image(winner, SMALL, FULL)
     dyaw, dpitch = pixel_to_head(full.x, full.y, CAMERA)
-    chosen = HeadAngles(head.yaw + dyaw, head.pitch + dpitch)
+    chosen = WorldAngles(head.yaw + dyaw, head.pitch + dpitch)
     for entry in spent:
         assert angular_distance(chosen, entry.angles) > RADIUS * (1.0 - 1e-6)
 
@@ -252,13 +252,13 @@ def test_a_blocked_or_spent_location_is_not_selected_again(
 
 def test_social_habituation_halves_a_winner_for_3_frames_and_never_blocks() -> None:
     memory = AttentionMemory.for_social(CONFIG)
-    face = HeadAngles(0.1, 0.0)
+    face = WorldAngles(0.1, 0.0)
     memory.remember(face, frame=10)
     assert [memory.factor_at(face, f) for f in (10, 11, 12)] == [0.5, 0.5, 0.5]
     assert memory.factor_at(face, 13) == 1.0 and len(memory) == 0
-    assert memory.factor_at(HeadAngles(-0.3, 0.0), 11) == 1.0  # elsewhere: untouched
+    assert memory.factor_at(WorldAngles(-0.3, 0.0), 11) == 1.0  # elsewhere: untouched
     flat = np.ones(SMALL, np.float32)
-    memory.remember(HeadAngles(0.0, 0.0), frame=20)
+    memory.remember(WorldAngles(0.0, 0.0), frame=20)
     halved = memory.apply_to_map(flat, CAMERA, AHEAD, 21)
     assert halved[24, 32] == pytest.approx(0.5) and halved.min() == pytest.approx(0.5)
     assert not memory.mask_for_map(SMALL, CAMERA, AHEAD, 21, blocked_only=True).any()
@@ -266,14 +266,14 @@ def test_social_habituation_halves_a_winner_for_3_frames_and_never_blocks() -> N
 
 def test_a_face_that_just_won_yields_to_an_equally_salient_one() -> None:
     memory = AttentionMemory.for_social(CONFIG)
-    head = HeadAngles(0.0, -0.2)
+    head = WorldAngles(0.0, -0.2)
     faces = [
         Candidate("face", 0, 0.2, 0.0, 0.5, "face 0"),
         Candidate("face", 1, -0.2, 0.0, 0.5, "face 1"),
     ]
     chosen = []
     for frame in range(12):
-        directions = [HeadAngles(head.yaw + c.yaw, head.pitch + c.pitch) for c in faces]
+        directions = [WorldAngles(head.yaw + c.yaw, head.pitch + c.pitch) for c in faces]
         factors = [memory.factor_at(d, frame) for d in directions]
         winner = select_candidate(faces, factors)
         assert winner is not None
@@ -289,16 +289,16 @@ def test_a_face_that_just_won_yields_to_an_equally_salient_one() -> None:
 def test_non_finite_directions_are_refused_or_score_zero() -> None:
     memory = scanning()
     with pytest.raises(ValueError):
-        memory.remember(HeadAngles(math.nan, 0.0), frame=0)
-    assert memory.factor_at(HeadAngles(0.0, math.inf), 0) == 0.0
-    memory.remember(HeadAngles(0.0, 0.0), frame=0)
+        memory.remember(WorldAngles(math.nan, 0.0), frame=0)
+    assert memory.factor_at(WorldAngles(0.0, math.inf), 0) == 0.0
+    memory.remember(WorldAngles(0.0, 0.0), frame=0)
     with pytest.raises(ValueError):
-        memory.apply_to_map(np.ones(SMALL, np.float32), CAMERA, HeadAngles(math.nan, 0.0), 0)
+        memory.apply_to_map(np.ones(SMALL, np.float32), CAMERA, WorldAngles(math.nan, 0.0), 0)
 
 
 def test_an_image_of_another_size_than_the_camera_is_a_wiring_error() -> None:
     memory = scanning()
-    memory.remember(HeadAngles(0.0, 0.0), frame=0)
+    memory.remember(WorldAngles(0.0, 0.0), frame=0)
     flat = np.ones(SMALL, np.float32)
     assert memory.apply_to_map(flat, CAMERA, AHEAD, 0, FULL).shape == SMALL
     with pytest.raises(ValueError, match="does not match camera"):
@@ -309,7 +309,7 @@ def test_an_image_of_another_size_than_the_camera_is_a_wiring_error() -> None:
 
 def test_forget_all_empties_the_memory() -> None:
     memory = scanning()
-    memory.remember(HeadAngles(0.0, 0.0), frame=0)
+    memory.remember(WorldAngles(0.0, 0.0), frame=0)
     memory.forget_all()
     assert len(memory) == 0
-    assert memory.factor_at(HeadAngles(0.0, 0.0), 1) == 1.0
+    assert memory.factor_at(WorldAngles(0.0, 0.0), 1) == 1.0

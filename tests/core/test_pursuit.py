@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from attention_bt.model.geometry import HeadAngles
+from attention_bt.model.geometry import WorldAngles
 from attention_bt.model.pursuit import LEAD_S, Track
 
 
@@ -20,7 +20,7 @@ def sightings(speed_dps: float, scatter_deg: float, seed: int) -> Track:
     for k in range(6):
         t = 0.1 * k
         yaw = 10.0 + speed_dps * t + rng.uniform(-scatter_deg, scatter_deg)
-        track.add(t, HeadAngles(math.radians(yaw), 0.0))
+        track.add(t, WorldAngles(math.radians(yaw), 0.0))
     return track
 
 
