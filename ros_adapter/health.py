@@ -12,6 +12,10 @@ per concern, each named ``overtAttention: <name>`` by the updater:
   OK, "not needed in <mode>", while it is not subscribed to;
 - ``tick``: the tick loop's rate and jitter over the same window;
 - ``head``: whether the head's action server is connected;
+- ``face latency``: the face detector's latency measured from the head's own turns
+  (:mod:`attention_bt.model.latency`) against ``faceDetectionLatency``; WARN when the
+  two differ by more than :data:`LATENCY_WARN_S` (the node dates faces with the
+  measured one, but the configuration is wrong);
 - ``mode``: the requested and running mode and the published status.
 
 Levels and thresholds are in ``docs/diagnostics.md``. The verdicts are pure functions
@@ -41,6 +45,8 @@ TICK_RATE_WARN = 0.9
 TICK_RATE_ERROR = 0.5
 TICK_JITTER_WARN = 0.25
 """The tick is WARN when the p95 of |period - 1/tickRate| exceeds this fraction of a period."""
+LATENCY_WARN_S = 0.1
+"""The face latency is WARN when measured this far from the configured one."""
 FUTURE_S = 0.05
 """A newest message this far ahead of the clock is from before a jump back."""
 
@@ -152,6 +158,28 @@ def head_verdict(action: str, connected: bool) -> Verdict:
     return Verdict(ERROR, "action server not connected: the head cannot move", values)
 
 
+def latency_verdict(estimate: Any, configured: float) -> Verdict:
+    """The face latency faces are dated with: measured (``estimate.trusted``) or, until
+    enough head turns agree, the configured one."""
+    spread = estimate.spread
+    values = (
+        ("configured_s", f"{configured:.2f}"),
+        ("dated_with_s", f"{estimate.value:.2f}"),
+        ("measurements", str(estimate.measurements)),
+        ("last_spread_deg", "none" if spread is None else f"{math.degrees(spread):.1f}"),
+    )
+    if not estimate.trusted:
+        return Verdict(
+            OK, f"not measured yet: faces dated with the configured {configured:.2f} s", values
+        )
+    text = f"measured {estimate.value:.2f} s from the head's turns"
+    if abs(estimate.value - configured) > LATENCY_WARN_S:
+        return Verdict(
+            WARN, f"{text}; faceDetectionLatency says {configured:.2f} s: set it", values
+        )
+    return Verdict(OK, text, values)
+
+
 def mode_verdict(mode: Any, running: Any, status: Any) -> Verdict:
     """The newest request, the request whose subtree runs, and the published status."""
     requested = getattr(mode, "state", None)
@@ -204,6 +232,10 @@ class NodeHealth:
         self._add("camera", self._input_status(sensors.camera_topic, "staleness_s", True))
         self._add("tick", self._tick_status)
         self._add("head", lambda: head_verdict(head.action, head.server_available))
+        self._add(
+            "face latency",
+            lambda: latency_verdict(sensors.face_latency(), self._config.face_detection_latency_s),
+        )
         self._add(
             "mode",
             lambda: mode_verdict(blackboard("mode"), blackboard("running"), blackboard("status")),

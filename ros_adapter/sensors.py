@@ -49,6 +49,7 @@ from attention_bt.model.arrivals import ArrivalRecords
 from attention_bt.model.capture import SensorCache
 from attention_bt.model.config import AttentionConfig, TopicMap
 from attention_bt.model.geometry import CameraSpec
+from attention_bt.model.latency import LatencyEstimate
 from attention_bt.model.percepts import SensorSnapshot
 
 from . import conversions
@@ -148,7 +149,10 @@ class RosSensorSource:
         self._clock = clock
         self._lock = threading.Lock()  # guards the camera's wish
         self._cache = SensorCache(
-            config.face_detection_latency_s, config.sound_localization_latency_s
+            config.face_detection_latency_s,
+            config.sound_localization_latency_s,
+            self._camera,
+            config.x_offset_to_head_yaw,
         )
         self._arrivals = ArrivalRecords(self.topic_of.values())
         self._subscribers: list[Any] = []
@@ -242,6 +246,10 @@ class RosSensorSource:
                 sub.unregister()
 
     # --- SensorSource ----------------------------------------------------------------
+
+    def face_latency(self) -> LatencyEstimate:
+        """The face latency faces are dated with (measured, or the configured one)."""
+        return self._cache.face_latency()
 
     def snapshot(self) -> SensorSnapshot:
         return self._cache.snapshot()

@@ -26,7 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.geometry import CameraSpec, HeadAngles, Pose2D, wrap_angle
+from attention_bt.model.latency import LatencyEstimate, LatencyEstimator
 from attention_bt.model.percepts import (
     CameraFrame,
     Face,
@@ -150,6 +151,8 @@ class SensorCache:
 
     face_latency_s: float = 0.0
     sound_latency_s: float = 0.0
+    camera: CameraSpec | None = None  # given: the face latency is measured (latency.py)
+    yaw_offset: float = 0.0  # xOffsetToHeadYaw, for the measurement
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     _head: PoseHistory = field(default_factory=lambda: PoseHistory(angular=(True, False)))
     # The heading is held between reports: a localiser may publish only while the base
@@ -163,6 +166,24 @@ class SensorCache:
     _pose: Stamped | None = None
     _image: CameraFrame | None = None
     _image_seq: int = 0
+    _latency: LatencyEstimator | None = None
+
+    def __post_init__(self) -> None:
+        if self.camera is not None:
+            self._latency = LatencyEstimator(self.face_latency_s, self.camera, self.yaw_offset)
+
+    def face_latency(self) -> LatencyEstimate:
+        """The face latency faces are dated with: measured from the head's own turns
+        once :data:`~attention_bt.model.latency.MEASUREMENTS_TO_TRUST` agree, else the
+        configured one."""
+        with self._lock:
+            if self._latency is None:
+                return LatencyEstimate(self.face_latency_s, 0)
+            return self._latency.estimate
+
+    def _head_yaw_at(self, t: float) -> float | None:
+        value = self._head.at(t)
+        return None if value is None else value[0]
 
     # --- the pose of the robot ---------------------------------------------------------
 
@@ -200,9 +221,14 @@ class SensorCache:
     # --- stimuli -----------------------------------------------------------------------
 
     def put_faces(self, faces: tuple[Face, ...], now: float) -> FaceFrame:
-        """A face message that arrived at ``now``: taken ``face_latency_s`` earlier."""
+        """A face message that arrived at ``now``: taken a face latency earlier
+        (:meth:`face_latency`: measured, or ``face_latency_s`` until it is)."""
         with self._lock:
-            c = self._capture(now - self.face_latency_s)
+            latency = self.face_latency_s
+            if self._latency is not None:
+                self._latency.observe(now, [(f.label, f.x) for f in faces], self._head_yaw_at)
+                latency = self._latency.estimate.value
+            c = self._capture(now - latency)
             frame = FaceFrame(faces, c.stamp, c.head, c.heading, now, c.head_speed)
             self._faces = frame
         return frame
@@ -235,6 +261,8 @@ class SensorCache:
             self._joints = self._pose = None
             self._head.clear()
             self._heading.clear()
+            if self._latency is not None:
+                self._latency.forget()
 
     def snapshot(self) -> SensorSnapshot:
         with self._lock:

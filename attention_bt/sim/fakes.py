@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from attention_bt.model.capture import SensorCache
-from attention_bt.model.geometry import HeadAngles, Pose2D
+from attention_bt.model.geometry import CameraSpec, HeadAngles, Pose2D
 from attention_bt.model.modes import ModeInbox, ModeRequest
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.percepts import (
@@ -258,11 +258,12 @@ class FakeRobot:
     start: HeadAngles = CENTRE
     face_latency_s: float = 0.0  # what the controller is configured to assume
     sound_latency_s: float = 0.0
+    camera: CameraSpec | None = None  # given: the face latency is measured, as the node does
 
     def __post_init__(self) -> None:
         self.head = FakeHead(self.clock, self.log, self.start)
         self.base = FakeBase(self.clock, self.log)
-        cache = SensorCache(self.face_latency_s, self.sound_latency_s)
+        cache = SensorCache(self.face_latency_s, self.sound_latency_s, self.camera)
         self.sensors = FakeSensors(self.head, self.base, self.clock, cache)
         self.ports = Ports(self.head, self.base, self.sensors, self.clock, self.inbox)
 

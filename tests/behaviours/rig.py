@@ -349,6 +349,7 @@ class Rig:
             start=start,
             face_latency_s=self.config.face_detection_latency_s,
             sound_latency_s=self.config.sound_localization_latency_s,
+            camera=self.config.camera_spec(),
         )
         if not with_modes:
             self.robot.ports.modes = None

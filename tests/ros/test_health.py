@@ -31,6 +31,7 @@ import pytest
 
 from attention_bt.blackboard import AttentionStatus
 from attention_bt.model.config import load_config, load_topics
+from attention_bt.model.latency import LatencyEstimate
 from attention_bt.model.modes import ModeRequest
 from ros_adapter.health import (
     ERROR,
@@ -39,6 +40,7 @@ from ros_adapter.health import (
     WARN,
     head_verdict,
     input_verdict,
+    latency_verdict,
     mode_verdict,
     tick_verdict,
 )
@@ -95,6 +97,16 @@ def test_head_and_mode_verdicts() -> None:
     assert (verdict.level, verdict.message) == (OK, "seeking/1")
     assert ("running", "seeking") in verdict.values
     assert mode_verdict(None, None, None).message == "no mode requested yet"
+
+
+def test_the_face_latency_warns_when_measured_far_from_the_configured_one() -> None:
+    unmeasured = latency_verdict(LatencyEstimate(0.15, 1), 0.15)
+    assert unmeasured.level == OK and unmeasured.message.startswith("not measured yet")
+    near = latency_verdict(LatencyEstimate(0.12, 5, 0.01), 0.15)
+    assert (near.level, near.message) == (OK, "measured 0.12 s from the head's turns")
+    far = latency_verdict(LatencyEstimate(0.0, 5, 0.01), 0.15)
+    assert far.level == WARN and "faceDetectionLatency says 0.15 s" in far.message
+    assert ("dated_with_s", "0.00") in far.values
 
 
 def test_the_camera_is_needed_in_scanning_in_social_while_motion_is_on_and_when_verbose() -> None:
@@ -303,6 +315,8 @@ def test_diagnostics_report_every_input_the_tick_the_head_and_the_mode(
     assert ok["mode"]["values"]["requested"] == "disabled"
     camera = rig.wait_level("camera", OK, t0)
     assert camera["message"] == "not needed in disabled"
+    latency = rig.wait_level("face latency", OK, t0)  # the head has not turned: unmeasured
+    assert latency["values"]["configured_s"] == f"{CONFIG.face_detection_latency_s:.2f}"
 
 
 def test_faces_that_stop_read_warn_within_2_s_and_ok_once_back(

@@ -1,0 +1,151 @@
+"""A perception latency estimated from the robot's own motion.
+
+One concept: a face detector's latency (image to message) depends on the machine, the
+image and the number of faces, and the configured ``faceDetectionLatency`` is a guess.
+Every face message is dated by its arrival less the latency and posed with the head of
+that moment, so a latency 0.15 s off places a face 15° off while the head turns at
+100°/s, and the gaze re-aims from that into a limit cycle.
+
+The robot's own head turns measure the latency: a person standing still stays put in
+the room while the head turns, so the image shift of their face mirrors the head's
+turn, delayed by the detector. For a candidate latency ``L``, each sighting's room
+direction is the head's yaw at ``arrival - L`` plus the face's offset in the image;
+the true ``L`` makes the sightings of one face agree (their spread is least). Each head
+turn of at least :data:`MIN_TURN` seen in :data:`MIN_SIGHTINGS` messages of one face
+gives one measurement; the estimate is the median of the last
+:data:`MEASUREMENTS_KEPT`, and the configured value until :data:`MEASUREMENTS_TO_TRUST`
+agree. A person walking during the turn biases one measurement; the median keeps such
+outliers out.
+
+Times in seconds of the injected clock, angles in radians.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from attention_bt.model.geometry import CameraSpec, wrap_angle
+
+CANDIDATES_S: tuple[float, ...] = tuple(round(0.01 * k, 2) for k in range(0, 51))
+"""The latencies tried: 0 to 0.5 s in 10 ms steps."""
+
+WINDOW_S = 0.6
+"""The sightings of one face compared: those that arrived within this much of the
+newest one (a head turn and the detector's latency)."""
+
+MIN_TURN = math.radians(8.0)
+"""The head must turn at least this much across the window's candidate moments for the
+sightings to tell latencies apart (a still head gives the same place for every one)."""
+
+MIN_SIGHTINGS = 4
+"""Messages showing the face in the window."""
+
+MAX_SPREAD = math.radians(2.0)
+"""A measurement counts only if its best latency makes the sightings agree to within
+this (rms): a face that moved on its own, or one mislabelled, agrees with no latency."""
+
+DISTINCT = math.radians(0.5)
+"""The worst candidate must spread the sightings at least twice as much as the best,
+and this much more: otherwise the turn does not tell the latencies apart."""
+
+MEASUREMENTS_KEPT = 9
+MEASUREMENTS_TO_TRUST = 3
+
+HeadYawAt = Callable[[float], float | None]
+"""The head's yaw (rad) at a clock time; None where the joint history does not reach."""
+
+
+@dataclass(frozen=True)
+class Sighting:
+    arrival: float
+    label: str
+    offset: float  # yaw of the face in the image, relative to the camera axis (rad)
+
+
+@dataclass
+class LatencyEstimate:
+    """The estimate and what it rests on."""
+
+    value: float
+    measurements: int
+    spread: float | None = None  # rms agreement of the last measurement (rad)
+
+    @property
+    def trusted(self) -> bool:
+        """Measured (enough head turns agree), not the configured guess."""
+        return self.measurements >= MEASUREMENTS_TO_TRUST
+
+
+@dataclass
+class LatencyEstimator:
+    """Measures a detector's latency from face messages and the head's yaw history."""
+
+    configured: float
+    camera: CameraSpec
+    yaw_offset: float = 0.0  # the calibration constant added to pixel-derived yaw
+    sightings: deque[Sighting] = field(default_factory=lambda: deque(maxlen=64))
+    measured: deque[float] = field(default_factory=lambda: deque(maxlen=MEASUREMENTS_KEPT))
+    last_spread: float | None = None
+    _last_measured_at: float = -math.inf
+
+    @property
+    def estimate(self) -> LatencyEstimate:
+        if len(self.measured) < MEASUREMENTS_TO_TRUST:
+            return LatencyEstimate(self.configured, len(self.measured), self.last_spread)
+        return LatencyEstimate(
+            statistics.median(self.measured), len(self.measured), self.last_spread
+        )
+
+    def forget(self) -> None:
+        """The clock jumped: the sightings are not of now (the measurements stay)."""
+        self.sightings.clear()
+        self._last_measured_at = -math.inf
+
+    def observe(
+        self, arrival: float, faces: list[tuple[str, float]], head_yaw_at: HeadYawAt
+    ) -> None:
+        """A face message that arrived at ``arrival``: its labelled faces as (label,
+        pixel x). Measures once the window holds a head turn with one face in it."""
+        for label, x in faces:
+            if label and math.isfinite(x):
+                offset = self.camera.yaw_of(float(x)) + self.yaw_offset
+                self.sightings.append(Sighting(arrival, label, offset))
+        while self.sightings and self.sightings[0].arrival < arrival - WINDOW_S:
+            self.sightings.popleft()
+        if arrival - self._last_measured_at < WINDOW_S:
+            return  # one measurement per window: the same turn is not counted twice
+        best = self._measure(head_yaw_at)
+        if best is not None:
+            self.measured.append(best)
+            self._last_measured_at = arrival
+
+    def _measure(self, head_yaw_at: HeadYawAt) -> float | None:
+        by_label: dict[str, list[Sighting]] = {}
+        for s in self.sightings:
+            by_label.setdefault(s.label, []).append(s)
+        group = max(by_label.values(), key=len, default=[])
+        if len(group) < MIN_SIGHTINGS:
+            return None
+        costs: list[tuple[float, float]] = []
+        for latency in CANDIDATES_S:
+            yaws = [head_yaw_at(s.arrival - latency) for s in group]
+            if any(y is None for y in yaws):
+                continue
+            heads = [y for y in yaws if y is not None]
+            if max(heads) - min(heads) < MIN_TURN:
+                continue
+            places = [h + s.offset for h, s in zip(heads, group, strict=True)]
+            mean = math.atan2(sum(math.sin(p) for p in places), sum(math.cos(p) for p in places))
+            rms = math.sqrt(sum(wrap_angle(p - mean) ** 2 for p in places) / len(places))
+            costs.append((rms, latency))
+        if len(costs) < 3:
+            return None
+        rms, latency = min(costs)
+        self.last_spread = rms
+        if rms > MAX_SPREAD or max(costs)[0] < 2.0 * rms + DISTINCT:
+            return None  # the sightings agree with no latency, or with all alike
+        return latency
