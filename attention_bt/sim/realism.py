@@ -22,6 +22,14 @@ The head's lag itself lives in :class:`attention_bt.sim.head.HeadModel`
 
 Times in seconds, rates as fractions (0 to 1), pixels in the image of the simulated
 camera, depths in metres.
+
+The world can also differ from what the node assumes about the robot (issue 20): the
+camera's true field of view (``fov_scale``) and lens distortion (``distortion_k1``, see
+:mod:`attention_bt.sim.lens`), an error in the frames' stamps (``frame_stamp_error_s``)
+and a head controller that misbehaves for a while (``head_fault``, see
+:mod:`attention_bt.sim.head_faults`). These are the world's numbers, set in the
+scenario (or on ``attention-sim``'s command line), never from the node's configuration:
+the node keeps believing its own.
 """
 
 from __future__ import annotations
@@ -30,7 +38,7 @@ import math
 import zlib
 from collections import deque
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import TYPE_CHECKING, Generic, TypeVar
 
 import numpy as np
@@ -77,6 +85,26 @@ class RealismError(ValueError):
 
 _RATES = ("face_miss_rate", "false_positive_rate")
 _BOOLS = ("joint_state_pauses",)
+_WORDS = ("head_fault",)
+
+HEAD_FAULTS = ("none", "abort", "reject", "ignore", "vanish")
+"""The head controller's fault modes (:attr:`Realism.head_fault`)."""
+
+FOV_SCALE_RANGE = (0.5, 2.0)
+"""Allowed :attr:`Realism.fov_scale` (the true field of view over the configured one)."""
+
+DISTORTION_K1_RANGE = (-0.3, 0.3)
+"""Allowed :attr:`Realism.distortion_k1` (negative: barrel, positive: pincushion)."""
+
+FRAME_STAMP_ERROR_RANGE_S = (0.0, 0.2)
+"""Allowed :attr:`Realism.frame_stamp_error_s` (s)."""
+
+_RANGES: dict[str, tuple[float, float]] = {
+    "fov_scale": FOV_SCALE_RANGE,
+    "distortion_k1": DISTORTION_K1_RANGE,
+    "frame_stamp_error_s": FRAME_STAMP_ERROR_RANGE_S,
+}
+_SIGNED = ("distortion_k1",)
 
 
 @dataclass(frozen=True)
@@ -113,6 +141,26 @@ class Realism:
     joint_state_pauses: bool = False
     """occasional pauses of ``/joint_states`` (:data:`JOINT_STATE_PAUSE_S` about every
     :data:`JOINT_STATE_PAUSE_EVERY_S`, deterministic from the seed); off by default."""
+    fov_scale: float = 1.0
+    """the world camera's true horizontal and vertical field of view over the node's
+    configured ones (:data:`FOV_SCALE_RANGE`); 1 = as configured. The world projects
+    faces and renders frames with the true one."""
+    distortion_k1: float = 0.0
+    """radial distortion of the world camera (:data:`DISTORTION_K1_RANGE`): a ray at
+    normalised coordinates (x, y) = (X/Z, Y/Z) is seen at (x, y)(1 + k1 r²), r² = x² + y²
+    (:mod:`attention_bt.sim.lens`); 0 = none."""
+    frame_stamp_error_s: float = 0.0
+    """s, a constant error of camera frames' ``header.stamp``: the true capture time
+    plus this (positive: stamped later than captured) (:data:`FRAME_STAMP_ERROR_RANGE_S`)."""
+    head_fault: str = "none"
+    """how the head controller misbehaves during the fault window, one of
+    :data:`HEAD_FAULTS`: ``abort`` every goal (the head stops), ``reject`` every goal,
+    ``ignore`` goals (accepted, reported as succeeded, the head does not move),
+    ``vanish`` (the action server is gone, then comes back); ``none`` = never."""
+    head_fault_start_s: float = 0.0
+    """s of simulator time (since it started) when the fault window opens."""
+    head_fault_duration_s: float = 0.0
+    """s, the fault window's length; 0 = no window (no fault, whatever the mode)."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -122,9 +170,24 @@ class Realism:
                 if not isinstance(value, bool):
                     raise RealismError(where, f"expected true or false, got {value!r}")
                 continue
+            if f.name in _WORDS:
+                if not isinstance(value, str) or value.strip().lower() not in HEAD_FAULTS:
+                    raise RealismError(
+                        where, f"expected one of {', '.join(HEAD_FAULTS)}, got {value!r}"
+                    )
+                object.__setattr__(self, f.name, value.strip().lower())
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise RealismError(where, f"expected a number, got {value!r}")
-            if not math.isfinite(value) or value < 0.0:
+            if not math.isfinite(value):
+                raise RealismError(where, f"expected a finite number, got {value!r}")
+            if f.name in _RANGES:
+                low, high = _RANGES[f.name]
+                if not low <= value <= high:
+                    raise RealismError(
+                        where, f"expected a number from {low:g} to {high:g}, got {value!r}"
+                    )
+            elif value < 0.0 and f.name not in _SIGNED:
                 raise RealismError(where, f"expected a finite number >= 0, got {value!r}")
             if f.name == "face_miss_rate" and value >= 1.0:
                 raise RealismError(where, f"expected a fraction 0 <= rate < 1, got {value!r}")
@@ -145,6 +208,12 @@ class Realism:
             head_time_constant_s=0.0,
             frame_latency_s=0.0,
             joint_state_pauses=False,
+            fov_scale=1.0,
+            distortion_k1=0.0,
+            frame_stamp_error_s=0.0,
+            head_fault="none",
+            head_fault_start_s=0.0,
+            head_fault_duration_s=0.0,
         )
 
     @classmethod
@@ -157,7 +226,14 @@ class Realism:
         """True if any effect is on."""
         return self != Realism.ideal()
 
-    def as_dict(self) -> dict[str, float | bool]:
+    @property
+    def head_fault_window(self) -> tuple[float, float] | None:
+        """``(start, end)`` s of the head's fault window, or None when there is none."""
+        if self.head_fault == "none" or self.head_fault_duration_s <= 0.0:
+            return None
+        return self.head_fault_start_s, self.head_fault_start_s + self.head_fault_duration_s
+
+    def as_dict(self) -> dict[str, float | bool | str]:
         """The settings, JSON-ready (the ground truth's ``realism.settings``)."""
         return dict(asdict(self))
 
@@ -169,7 +245,7 @@ class Realism:
             return "robot defaults"
         default = Realism()
         changed = [
-            f"{f.name}={str(value).lower() if isinstance(value, bool) else f'{value:g}'}"
+            f"{f.name}={_word(value)}"
             for f in fields(self)
             if (value := getattr(self, f.name)) != getattr(default, f.name)
         ]
@@ -183,6 +259,15 @@ class Realism:
         if self.face_jitter_s <= 0.0:
             return self.face_latency_s
         return max(0.0, self.face_latency_s + float(rng.normal(0.0, self.face_jitter_s)))
+
+
+def _word(value: object) -> str:
+    """A setting as the scenario file writes it (``true``, ``0.15``, ``abort``)."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
 
 
 def realism_from_value(value: object) -> Realism:
@@ -212,6 +297,31 @@ def realism_from_value(value: object) -> Realism:
         if key not in known:
             raise RealismError(f"realism.{key}", f"unknown field (known: {', '.join(known)})")
     return Realism(**{str(k): v for k, v in value.items()})
+
+
+def with_overrides(realism: Realism, overrides: Iterable[str]) -> Realism:
+    """``realism`` with ``key=value`` settings applied in order (``attention-sim
+    --realism``); a value is read as YAML reads it (``true``, ``0.2``, ``abort``).
+
+    Raises :class:`RealismError` naming the field for a malformed item, an unknown key
+    or a bad value.
+    """
+    import yaml  # the scenario loader's reader, so a value means what it means in a file
+
+    changes: dict[str, object] = {}
+    known = Realism.keys()
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise RealismError("realism", f"expected key=value, got {item!r}")
+        if key not in known:
+            raise RealismError(f"realism.{key}", f"unknown field (known: {', '.join(known)})")
+        try:
+            changes[key] = yaml.safe_load(text)
+        except yaml.YAMLError as err:
+            raise RealismError(f"realism.{key}", f"unreadable value {text!r}: {err}") from err
+    return replace(realism, **changes) if changes else realism
 
 
 def generator(seed: int, stream: str) -> np.random.Generator:

@@ -63,6 +63,17 @@ Scenario file (YAML), every key with its unit and default::
       frame_latency_s: 0.03     # s, capture (= header.stamp) -> frame published; 0.03
       joint_state_pauses: false # 0.3 s pauses of /joint_states about every 15 s, from
                                 # the seed; default false
+      fov_scale: 1.0            # the camera's true fields of view over the node's
+                                # configured ones, 0.5 to 2; default 1 (as configured)
+      distortion_k1: 0.0        # radial lens distortion, -0.3 to 0.3: a ray at
+                                # (x, y) = (X/Z, Y/Z) is seen at (x, y)(1 + k1 r^2);
+                                # default 0 (none)
+      frame_stamp_error_s: 0.0  # s, 0 to 0.2, added to each frame's header.stamp
+                                # (stamped later than captured); default 0
+      head_fault: none          # none, abort, reject, ignore or vanish: what the head's
+                                # action server does during the fault window; default none
+      head_fault_start_s: 0.0   # s since the simulator started: the window opens; 0
+      head_fault_duration_s: 0.0  # s, the window's length; 0 = no window; default 0
 
 An object *moves* while it is present and between two waypoints of different
 directions; the ground truth lists each present object (``objects``: world and

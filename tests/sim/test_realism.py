@@ -81,8 +81,9 @@ def test_the_defaults_are_the_robot_and_ideal_switches_every_effect_off() -> Non
     assert r.active and r.describe() == "robot defaults"
     ideal = Realism.ideal()
     assert not ideal.active and ideal.describe().startswith("ideal")
+    matched = {"fov_scale": 1.0, "head_fault": "none"}  # the world as the node models it
     for f in dataclasses.fields(Realism):  # a new effect must be switched off too
-        assert not getattr(ideal, f.name), f.name
+        assert getattr(ideal, f.name) == matched.get(f.name, 0), f.name
     assert "face_latency_s=0.3" in Realism(face_latency_s=0.3).describe()
     assert Realism(joint_state_pauses=True).as_dict()["joint_state_pauses"] is True
 
