@@ -16,6 +16,13 @@ the right with its own first columns so that every window is one slice.
 
 Cost: one slice, one ``cv2.resize`` and a few ``cv2.ellipse`` calls: about 1–2 ms a
 640×480 frame.
+
+A camera with lens distortion (:class:`attention_bt.sim.lens.Lens` with ``k1 != 0``)
+samples the panorama through a ``cv2.remap`` map instead of the resize: the map (where
+each pixel looks in the undistorted window) is computed once per lens and window size
+(:func:`attention_bt.sim.lens.source_map`), and each frame only shifts it to the
+window's place: about 3–5 ms a 640×480 frame. Faces and objects are drawn after it at
+the lens's pixels, the same as the face detections carry.
 """
 
 from __future__ import annotations
@@ -29,6 +36,7 @@ import numpy as np
 import numpy.typing as npt
 
 from attention_bt.model.geometry import CameraSpec
+from attention_bt.sim.lens import Lens, source_map
 from attention_bt.sim.views import ObjectView, PersonView
 
 Image = npt.NDArray[np.uint8]
@@ -126,7 +134,7 @@ class Panorama:
         pitch_extent_deg: float = 65.0,
         *,
         image: Image | None = None,
-        pad_degrees: float = 120.0,
+        pad_degrees: float = 240.0,
     ) -> None:
         if not (px_per_degree > 0.0 and 0.0 < pitch_extent_deg <= 90.0):
             raise ValueError("Panorama: px_per_degree > 0 and 0 < pitch_extent_deg <= 90")
@@ -167,12 +175,51 @@ class Panorama:
         The vertical window is clamped to the panorama: looking beyond its pitch
         extent shows its top or bottom edge.
         """
+        left, top, w, h = self.window_box(world_yaw, pitch, hfov, vfov)
+        return self.padded[top : top + h, left : left + w]
+
+    def window_box(
+        self, world_yaw: float, pitch: float, hfov: float, vfov: float
+    ) -> tuple[int, int, int, int]:
+        """``(left, top, width, height)`` in panorama pixels of :meth:`window`'s view."""
         w = min(self.pad, max(1, round(math.degrees(hfov) * self.px_per_degree)))
         h = min(self.height, max(1, round(math.degrees(vfov) * self.px_per_degree)))
         left = round(self.column(world_yaw) - w / 2.0) % self.width
         top = round(self.row(pitch) - h / 2.0)
         top = min(max(top, 0), self.height - h)
-        return self.padded[top : top + h, left : left + w]
+        return left, top, w, h
+
+    def remap(
+        self,
+        world_yaw: float,
+        pitch: float,
+        lens: Lens,
+    ) -> Image:
+        """The view of a distorting ``lens`` aimed at ``world_yaw``, ``pitch`` (radians):
+        each pixel samples the panorama where :func:`source_map` says, in the window
+        :meth:`window` would cut (so k1 -> 0 gives the resized window). Pixels that see
+        no ray are black; rows beyond the panorama repeat its edge, as the window does."""
+        spec = lens.spec
+        left, top, w, h = self.window_box(world_yaw, pitch, spec.hfov, spec.vfov)
+        where = source_map(lens, w, h)
+        shift = left if left + where.col_min >= 0.0 else left + self.width
+        if shift + where.col_max < self.padded.shape[1] - 1:  # one slice of the padding
+            x = where.cols + np.float32(shift)
+        else:  # wider than the padding: wrap each column
+            x = np.mod(where.cols + np.float32(left), np.float32(self.width))
+        y = where.rows + np.float32(top)
+        frame = _u8(
+            cv2.remap(
+                self.padded,
+                x,
+                y,
+                interpolation=cv2.INTER_LINEAR,
+                borderMode=cv2.BORDER_REPLICATE,
+            )
+        )
+        if where.blind.size:
+            frame.reshape(-1, 3)[where.blind] = 0
+        return frame
 
 
 def build_panorama(width: int, height: int) -> Image:
@@ -259,10 +306,18 @@ def draw_object(frame: Image, view: ObjectView) -> None:
 
 
 class SimCamera:
-    """Renders frames of one camera from a :class:`Panorama` and the people in view."""
+    """Renders frames of one camera from a :class:`Panorama` and the people in view.
 
-    def __init__(self, spec: CameraSpec, panorama: Panorama | None = None) -> None:
-        self.spec = spec
+    ``lens``: the camera as it really is (true fields of view, distortion); by default
+    ``spec`` itself, undistorted. The views given to :meth:`render` must have been
+    projected with the same lens (:class:`attention_bt.sim.world.World` does so).
+    """
+
+    def __init__(
+        self, spec: CameraSpec, panorama: Panorama | None = None, lens: Lens | None = None
+    ) -> None:
+        self.lens = lens if lens is not None else Lens(spec)
+        self.spec = self.lens.spec
         self.panorama = panorama if panorama is not None else Panorama()
 
     def render(
@@ -278,8 +333,13 @@ class SimCamera:
         faces cover farther ones; only those that touch the image are drawn.
         """
         spec = self.spec
-        window = self.panorama.window(world_yaw, pitch, spec.hfov, spec.vfov)
-        frame = _u8(cv2.resize(window, (spec.width, spec.height), interpolation=cv2.INTER_LINEAR))
+        if self.lens.distorts:
+            frame = self.panorama.remap(world_yaw, pitch, self.lens)
+        else:
+            window = self.panorama.window(world_yaw, pitch, spec.hfov, spec.vfov)
+            frame = _u8(
+                cv2.resize(window, (spec.width, spec.height), interpolation=cv2.INTER_LINEAR)
+            )
         for obj in objects:
             if abs(obj.dyaw) >= math.pi / 2.0:
                 continue

@@ -39,7 +39,7 @@ import zlib
 from collections import deque
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields, replace
-from typing import TYPE_CHECKING, Generic, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
 import numpy as np
 
@@ -308,7 +308,7 @@ def with_overrides(realism: Realism, overrides: Iterable[str]) -> Realism:
     """
     import yaml  # the scenario loader's reader, so a value means what it means in a file
 
-    changes: dict[str, object] = {}
+    changes: dict[str, Any] = {}  # checked by Realism itself
     known = Realism.keys()
     for item in overrides:
         key, sep, text = item.partition("=")

@@ -1,7 +1,9 @@
 """What the simulated sensors see: people and objects seen from the camera through
 Pepper's head kinematics (a face's pixel, size, visibility, mutual gaze), and the sound
 localiser's noisy direction of the speaker. Pure: every function takes the time, the
-head angles and the base pose it needs. Angles in radians, yaw positive LEFT, pitch
+head angles and the base pose it needs. Pixels are the world camera's: ``camera`` (the
+true one), or ``lens`` when given (its true fields of view and distortion,
+:mod:`attention_bt.sim.lens`). Angles in radians, yaw positive LEFT, pitch
 positive DOWN (:mod:`attention_bt.model.geometry`)."""
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from attention_bt.model.geometry import (
     wrap_angle,
 )
 from attention_bt.model.kinematics import PEPPER_TOP_CAMERA, HeadKinematics, camera_transform
+from attention_bt.sim.lens import Lens
 from attention_bt.sim.scenario import MovingObject, Person
 
 FACE_SIZE_M = 0.16
@@ -108,23 +111,32 @@ def observe(
     camera: CameraSpec,
     *,
     kinematics: HeadKinematics = PEPPER_TOP_CAMERA,
+    lens: Lens | None = None,
 ) -> list[PersonView]:
-    """Every person present at scenario time ``t``, seen with the head and base as given."""
+    """Every person present at scenario time ``t``, seen with the head and base as given
+    (through ``lens`` when given: then ``camera`` is ignored for its ``spec``)."""
     present = [p for p in people if p.present(t)]
     if not present:
         return []
+    if lens is not None:
+        camera = lens.spec
     xy = [p.position(t) for p in present]
     pts = np.array([(x, y, p.face_height) for p, (x, y) in zip(present, xy, strict=True)])
     dyaw, dpitch, dist = camera_relative(pts, head, pose, kinematics=kinematics)
-    xs, ys = head_to_pixel_array(dyaw, dpitch, camera)
+    halves = np.arctan2(FACE_SIZE_M / 2.0, np.maximum(dist, 1e-3))
+    if lens is not None and lens.distorts:
+        xs, ys, widths, heights = lens.box(dyaw, dpitch, halves, halves)
+    else:
+        xs, ys = head_to_pixel_array(dyaw, dpitch, camera)
+        widths = 2.0 * halves / camera.hfov * camera.width
+        heights = 2.0 * halves / camera.vfov * camera.height
     inside = in_image_array(xs, ys, camera)
     px, py = _pivot_xy(pose, kinematics)
     views: list[PersonView] = []
     for i, person in enumerate(present):
         d = float(dist[i])
-        half = math.atan2(FACE_SIZE_M / 2.0, max(d, 1e-3))
-        width = 2.0 * half / camera.hfov * camera.width
-        height = 2.0 * half / camera.vfov * camera.height
+        width = float(widths[i])
+        height = float(heights[i])
         front = abs(float(dyaw[i])) < math.pi / 2.0
         visible = bool(inside[i]) and front and d <= MAX_FACE_DISTANCE_M
         looking = person.looking_at_robot(t)
@@ -188,8 +200,12 @@ def observe_objects(
     head: HeadAngles,
     pose: Pose2D,
     camera: CameraSpec,
+    lens: Lens | None = None,
 ) -> list[ObjectView]:
-    """Every object present at scenario time ``t``, seen with the head and base as given."""
+    """Every object present at scenario time ``t``, seen with the head and base as given
+    (through ``lens`` when given: then ``camera`` is ignored for its ``spec``)."""
+    if lens is not None:
+        camera = lens.spec
     views: list[ObjectView] = []
     aim = wrap_angle(pose.theta + head.yaw)
     for obj in objects:
@@ -198,7 +214,13 @@ def observe_objects(
         d = obj.direction(t)
         dyaw = wrap_angle(d.yaw - aim)
         dpitch = d.pitch - head.pitch
-        x, y = float(camera.column_of(dyaw)), float(camera.row_of(dpitch))
+        rx = obj.radius / camera.hfov * camera.width
+        ry = obj.radius / camera.vfov * camera.height
+        if lens is not None and lens.distorts:
+            bx, by, bw, bh = lens.box(dyaw, dpitch, obj.radius, obj.radius)
+            x, y, rx, ry = float(bx), float(by), float(bw) / 2.0, float(bh) / 2.0
+        else:
+            x, y = float(camera.column_of(dyaw)), float(camera.row_of(dpitch))
         front = abs(dyaw) < math.pi / 2.0
         visible = front and 0.0 <= x < camera.width and 0.0 <= y < camera.height
         views.append(
@@ -210,8 +232,8 @@ def observe_objects(
                 dpitch=dpitch,
                 x_px=x,
                 y_px=y,
-                rx_px=obj.radius / camera.hfov * camera.width,
-                ry_px=obj.radius / camera.vfov * camera.height,
+                rx_px=rx,
+                ry_px=ry,
                 visible=visible,
                 moving=obj.moving(t),
             )

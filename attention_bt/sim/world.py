@@ -20,6 +20,7 @@ from attention_bt.model.geometry import (
     Pose2D,
 )
 from attention_bt.model.kinematics import PEPPER_TOP_CAMERA, HeadKinematics
+from attention_bt.sim.lens import Lens
 from attention_bt.sim.scenario import (
     DEFAULT_FACE_HEIGHT_M,
     DEFAULT_HEAD_PITCH,
@@ -79,7 +80,11 @@ __all__ = [
 
 
 class World:
-    """A scenario plus the seeded noise source: what the node asks each tick."""
+    """A scenario plus the seeded noise source: what the node asks each tick.
+
+    ``lens``: the world camera as it really is (true fields of view, distortion); by
+    default ``camera`` itself, undistorted (the node's own model).
+    """
 
     def __init__(
         self,
@@ -89,11 +94,13 @@ class World:
         seed: int | None = None,
         sound_noise_deg: float = 10.0,
         kinematics: HeadKinematics = PEPPER_TOP_CAMERA,
+        lens: Lens | None = None,
     ) -> None:
         if not (math.isfinite(sound_noise_deg) and sound_noise_deg >= 0.0):
             raise ValueError(f"World: sound_noise_deg {sound_noise_deg!r} must be >= 0")
         self.scenario = scenario
-        self.camera = camera
+        self.lens = lens if lens is not None else Lens(camera)
+        self.camera = self.lens.spec
         self.sound_noise_deg = sound_noise_deg
         self.kinematics = kinematics
         self.rng = np.random.default_rng(scenario.seed if seed is None else seed)
@@ -102,13 +109,19 @@ class World:
         """Everyone present at ``t`` seconds since the start (folded by ``repeat``)."""
         st = self.scenario.scenario_time(t)
         return observe(
-            self.scenario.people, st, head, pose, self.camera, kinematics=self.kinematics
+            self.scenario.people,
+            st,
+            head,
+            pose,
+            self.camera,
+            kinematics=self.kinematics,
+            lens=self.lens,
         )
 
     def observe_objects(self, t: float, head: HeadAngles, pose: Pose2D) -> list[ObjectView]:
         """Every object present at ``t`` seconds since the start (folded by ``repeat``)."""
         st = self.scenario.scenario_time(t)
-        return observe_objects(self.scenario.objects, st, head, pose, self.camera)
+        return observe_objects(self.scenario.objects, st, head, pose, self.camera, self.lens)
 
     def sound(self, views: Sequence[PersonView], head: HeadAngles) -> float | None:
         """Noisy direction of the speaker (degrees relative to the head), None in silence."""

@@ -14,7 +14,10 @@ all off with ``SimOptions.ideal``): face detections, frames and sound directions
 from delay lines: a face message ``face_latency_s`` (+ jitter) after its capture, or
 never when the detector model misses it (with false positives and label changes as
 that model says); a camera frame is rendered at capture, stamped with the capture time
-(``header.stamp``) and published ``frame_latency_s`` later; a sound direction
+plus ``frame_stamp_error_s`` (``header.stamp``) and published ``frame_latency_s`` later
+(face messages carry no stamp); faces and frames are projected with the world camera's
+true fields of view and distortion (``fov_scale``, ``distortion_k1``:
+:class:`attention_bt.sim.lens.Lens`), while the node keeps its configured model; a sound direction
 ``sound_latency_s`` later. The loop wakes for each message's due time, so delays are
 not rounded to its period. The head model lags its trajectory by
 ``head_time_constant_s``; ``/joint_states`` pauses now and then if
@@ -67,6 +70,7 @@ from attention_bt.model.config import AttentionConfig, TopicMap
 from attention_bt.sim.base import BaseModel
 from attention_bt.sim.camera import Panorama, SimCamera
 from attention_bt.sim.head import JOINTS, HeadModel, TrajectoryGoal, TrajectoryPoint
+from attention_bt.sim.lens import Lens
 from attention_bt.sim.realism import (
     DelayLine,
     Detection,
@@ -192,15 +196,21 @@ class SimNode:
         self.topics = topics
         self.options = options
         self._clock = clock
-        self.camera_spec = AttentionConfig().camera_spec(options.camera)
-        self.world = World(
-            scenario, self.camera_spec, seed=options.seed, sound_noise_deg=options.sound_noise_deg
-        )
+        self.camera_spec = AttentionConfig().camera_spec(options.camera)  # the node's model
         self.realism = Realism.ideal() if options.ideal else scenario.realism
+        r = self.realism
+        self.lens = Lens.of(self.camera_spec, r.fov_scale, r.distortion_k1)  # the true one
+        self.world = World(
+            scenario,
+            self.camera_spec,
+            seed=options.seed,
+            sound_noise_deg=options.sound_noise_deg,
+            lens=self.lens,
+        )
         seed = scenario.seed if options.seed is None else options.seed
         self.detector = FaceDetector(
             self.realism,
-            self.camera_spec,
+            self.lens.spec,
             generator(seed, "faces"),
             reserved=[p.id for p in scenario.people],
         )
@@ -222,7 +232,8 @@ class SimNode:
             time_constant_s=self.realism.head_time_constant_s,
         )
         self.base = BaseModel.at(scenario.initial_pose, options.base_semantics)
-        self.camera = SimCamera(self.camera_spec, Panorama())
+        self.camera = SimCamera(self.camera_spec, Panorama(), self.lens)
+        self._frame_stamp_error = rospy.Duration.from_sec(r.frame_stamp_error_s)
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._goal_generation = 0
@@ -406,7 +417,10 @@ class SimNode:
             if self.pub_image.get_num_connections() > 0:
                 world_yaw = pose.theta + head.yaw
                 frame = self.camera.render(world_yaw, head.pitch, views, objects)
-                self._frames_line.push(image_msg(frame, stamp, "camera"), now + r.frame_latency_s)
+                stamped = stamp + self._frame_stamp_error  # the world's stamp error
+                self._frames_line.push(
+                    image_msg(frame, stamped, "camera"), now + r.frame_latency_s
+                )
         if sound_due:
             direction = self.world.sound(views, head)
             if direction is not None:
@@ -505,6 +519,12 @@ class SimNode:
                 "faces": len(self._faces_line),
                 "frames": len(self._frames_line),
                 "sound": len(self._sound_line),
+            },
+            "true_camera": {
+                "hfov_deg": round(math.degrees(self.lens.spec.hfov), 3),
+                "vfov_deg": round(math.degrees(self.lens.spec.vfov), 3),
+                "distortion_k1": self.lens.k1,
+                "frame_stamp_error_s": self.realism.frame_stamp_error_s,
             },
             "joint_state_pauses": 0 if self._pauses is None else self._pauses.started,
             "joint_states_skipped": self._joint_states_skipped,
