@@ -2,12 +2,25 @@
 
 What a FollowJointTrajectory action server does with a goal, without the middleware:
 validate it (joint names, finite values, increasing times, position limits), then
-follow it over its ``time_from_start`` — linear interpolation between points, starting
-from where the head is commanded to be when the goal starts (the running goal's
-desired position when one preempts another, as ros_control's trajectory controller
-splices from its desired state; the joints when idle) — with each joint rate-limited to its
-velocity limit (:data:`attention_bt.model.limits.PEPPER_HEAD`: HeadYaw 7.34, HeadPitch 9.23
-rad/s). The model never leaves the joint ranges.
+replace the running trajectory with it by ros_control's joint_trajectory_controller's
+rules (``init_joint_trajectory.h``, ``initJointTrajectory``; the ROS wiki's
+"UnderstandingTrajectoryReplacement"):
+
+- the goal's trajectory starts at its ``header.stamp`` (0: now);
+- its points whose time (start + ``time_from_start``) is at or before now are dropped;
+  if all are, the goal is refused (JTC rejects it) and the running trajectory goes on;
+- the running (desired) trajectory is kept up to the new one's start (now, or a stamp
+  in the future) and replaced there;
+- a bridge segment goes from the desired state then (position AND velocity, sampled
+  from the running trajectory; the joints at rest when idle) to the first kept point;
+- a segment is a cubic (Hermite) spline when both its ends give velocities, linear
+  otherwise (JTC's quintic segments with accelerations are not modelled); the bridge's
+  start always has the desired velocity, so it is cubic when the point gives one;
+- a joint the goal does not name keeps its running trajectory.
+
+Each joint is rate-limited to its velocity limit
+(:data:`attention_bt.model.limits.PEPPER_HEAD`: HeadYaw 7.34, HeadPitch 9.23 rad/s) and
+may lag (``time_constant_s``). The model never leaves the joint ranges.
 
 Ground truth the model keeps, for the simulator's log:
 
@@ -16,7 +29,14 @@ Ground truth the model keeps, for the simulator's log:
   limit (a segment's ``|dq|/dt``, the jump from the commanded start to the first
   point included, or a declared point velocity). Such a goal still runs, rate-limited.
 - ``rate_limited_steps``: steps in which the rate limit held a joint back.
-- ``invalid_goals``: every refused goal (limits, joint names, shapes, times, NaN).
+- ``invalid_goals``: every refused goal (limits, joint names, shapes, times, NaN, all
+  points in the past).
+- ``past_goals``: goals refused because every point was at or before now;
+  ``dropped_points``: points of accepted goals dropped for being in the past.
+- ``stale_start_goals``: goals whose first kept point, when the goal takes effect, is
+  more than :data:`STALE_START_RAD` from the head's MEASURED position on some joint and
+  would need more than that joint's velocity limit to reach in the time the goal gives
+  (a goal planned from where the head is not; the node's ``fault_plan_from_stale``).
 
 Angles in radians, time in seconds; HeadYaw positive LEFT, HeadPitch positive DOWN.
 """
@@ -45,6 +65,10 @@ FINISH_TOLERANCE = 5e-4
 
 MAX_SUBSTEP_S = 0.005
 """Longest sub-step (s) of the lag's integration inside one :meth:`HeadModel.step`."""
+
+STALE_START_RAD = 0.05
+"""Radians between a goal's first kept point and the measured joint beyond which the
+goal may count as planned from a stale position (``stale_start_goals``)."""
 
 
 @dataclass(frozen=True)
@@ -78,16 +102,123 @@ class GoalCheck:
     reason: str = ""
     limit_violation: bool = False
     velocity_violation: bool = False
+    past: bool = False
+    """Every point lies at or before now: JTC rejects such a goal and keeps the running
+    trajectory (the model does too)."""
+
+
+@dataclass(frozen=True)
+class _Segment:
+    """One joint's motion from ``t0`` to ``t1`` (s, plan time): linear from ``q0`` to
+    ``q1``, or a cubic Hermite spline with end velocities ``v0``, ``v1`` when both are
+    given (JTC's segment order rule)."""
+
+    t0: float
+    t1: float
+    q0: float
+    q1: float
+    v0: float | None = None
+    v1: float | None = None
+
+    @property
+    def cubic(self) -> bool:
+        return self.v0 is not None and self.v1 is not None
+
+    def sample(self, t: float) -> tuple[float, float]:
+        """Position and velocity at ``t`` (clamped to the segment)."""
+        d = self.t1 - self.t0
+        if d <= 0.0 or t >= self.t1:
+            return self.q1, (self.v1 if self.cubic and self.v1 is not None else 0.0)
+        if t <= self.t0:
+            return self.q0, (self.v0 if self.cubic and self.v0 is not None else self._slope)
+        if self.v0 is None or self.v1 is None:
+            return self.q0 + (t - self.t0) * self._slope, self._slope
+        s = (t - self.t0) / d
+        s2, s3 = s * s, s * s * s
+        q = (
+            (2 * s3 - 3 * s2 + 1) * self.q0
+            + (s3 - 2 * s2 + s) * d * self.v0
+            + (-2 * s3 + 3 * s2) * self.q1
+            + (s3 - s2) * d * self.v1
+        )
+        v = (
+            (6 * s2 - 6 * s) * (self.q0 - self.q1) / d
+            + (3 * s2 - 4 * s + 1) * self.v0
+            + (3 * s2 - 2 * s) * self.v1
+        )
+        return q, v
+
+    @property
+    def _slope(self) -> float:
+        d = self.t1 - self.t0
+        return (self.q1 - self.q0) / d if d > 0.0 else 0.0
+
+    def cut(self, a: float, b: float, shift: float) -> _Segment:
+        """The same motion restricted to ``[a, b]``, its times moved by ``-shift``."""
+        qa, va = self.sample(a)
+        qb, vb = self.sample(b)
+        if not self.cubic:
+            return _Segment(a - shift, b - shift, qa, qb)
+        return _Segment(a - shift, b - shift, qa, qb, va, vb)
+
+
+@dataclass
+class _JointPlan:
+    """One joint's trajectory: segments in time order, held at the last end after."""
+
+    segments: list[_Segment]
+    hold: float
+
+    @property
+    def end_time(self) -> float:
+        return self.segments[-1].t1 if self.segments else 0.0
+
+    @property
+    def end(self) -> float:
+        return self.segments[-1].q1 if self.segments else self.hold
+
+    def sample(self, t: float) -> tuple[float, float]:
+        for seg in self.segments:
+            if t <= seg.t1:
+                return seg.sample(t)
+        return self.end, 0.0
+
+    def kept_until(self, now: float, until: float) -> list[_Segment]:
+        """The segments between plan times ``now`` and ``until``, cut there and moved
+        to start at 0 (JTC keeps the running trajectory up to the new one's start)."""
+        kept = [
+            seg.cut(max(seg.t0, now), min(seg.t1, until), now)
+            for seg in self.segments
+            if seg.t1 > now and seg.t0 < until
+        ]
+        covered = kept[-1].t1 if kept else 0.0
+        if covered < until - now:  # the old trajectory ended: it holds its last point
+            q = self.sample(until)[0]
+            kept.append(_Segment(covered, until - now, q, q))
+        return kept
+
+
+@dataclass(frozen=True)
+class _StaleCheck:
+    """A goal's first kept point, to compare with the measured joints at ``at``."""
+
+    at: float
+    targets: tuple[tuple[str, float], ...]
+    arrive: float
 
 
 @dataclass
 class _Plan:
-    """An accepted goal in model form: knots per joint, times from its start."""
+    """The trajectory the head follows: one :class:`_JointPlan` per joint, plan times
+    from when it was built (``elapsed`` since)."""
 
-    times: list[float]
-    yaw: list[float]
-    pitch: list[float]
+    joints: dict[str, _JointPlan]
     elapsed: float = 0.0
+    stale_check: _StaleCheck | None = None
+
+    @property
+    def end_time(self) -> float:
+        return max(j.end_time for j in self.joints.values())
 
 
 @dataclass
@@ -101,6 +232,9 @@ class HeadCounters:
     limit_violations: int = 0
     velocity_violations: int = 0
     rate_limited_steps: int = 0
+    past_goals: int = 0
+    dropped_points: int = 0
+    stale_start_goals: int = 0
     last_violation: str = ""
 
     def as_dict(self) -> dict[str, object]:
@@ -203,14 +337,15 @@ class HeadModel:
         return GoalCheck(True)
 
     def start(self, goal: TrajectoryGoal, offset_s: float = 0.0) -> GoalCheck:
-        """Check ``goal`` and, if valid, replace any running goal with it (preemption).
+        """Check ``goal`` and, if valid, replace the running trajectory with it by
+        joint_trajectory_controller's rules (see the module docstring).
 
         ``offset_s``: seconds from the model's present (its last step) to the goal's
-        t = 0, from its stamp; negative when the goal began before it arrived. As
-        ros_control's trajectory controller does, the points already past are skipped
-        and the head goes from where it is commanded to be to the first one still
-        ahead, so a goal delivered late is not run late. Counts the goal, and any
-        limit or velocity violation, in :attr:`counters`.
+        t = 0, from its stamp: negative when the goal began before it arrived (its
+        points already past are dropped, so a goal delivered late is not run late),
+        positive for a stamp in the future (the running trajectory goes on until then).
+        A goal with every point at or before now is refused (``past``) and the running
+        trajectory goes on. Counts the goal, and any violation, in :attr:`counters`.
         """
         if not math.isfinite(offset_s):
             offset_s = 0.0
@@ -223,26 +358,110 @@ class HeadModel:
                 c.limit_violations += 1
                 c.last_violation = check.reason
             return check
+        kept = tuple(p for p in goal.points if offset_s + p.time_from_start > 0.0)
+        if goal.points and not kept:
+            c.invalid_goals += 1
+            c.past_goals += 1
+            ago = -(offset_s + goal.points[-1].time_from_start)
+            reason = (
+                f"dropping all {len(goal.points)} trajectory point(s), as they occur "
+                f"before the current time (the last {ago:.3f} s ago)"
+            )
+            return GoalCheck(False, reason, past=True)
         if self._plan is not None:
             c.preempted += 1
         if check.velocity_violation:
             c.velocity_violations += 1
             c.last_violation = check.reason
-        start = self.desired()
-        times = [0.0]
-        yaw = [start.yaw]
-        pitch = [start.pitch]
-        names = goal.joint_names
-        for point in goal.points:
-            pos = dict(zip(names, point.positions, strict=True))
-            at = offset_s + point.time_from_start
-            if at <= 0.0 and point is not goal.points[-1]:
-                continue  # already past
-            times.append(max(at, times[-1] + 1e-3))
-            yaw.append(pos.get("HeadYaw", yaw[-1]))
-            pitch.append(pos.get("HeadPitch", pitch[-1]))
-        self._plan = _Plan(times, yaw, pitch)
+        c.dropped_points += len(goal.points) - len(kept)
+        self._plan = self._replaced(goal.joint_names, kept, offset_s)
+        self._check_stale(0.0)
         return check
+
+    def ignore(self, goal: TrajectoryGoal, offset_s: float = 0.0) -> None:
+        """A controller that takes ``goal`` and does nothing with it: the joints hold
+        where they are until the goal's end time, when :meth:`step` reports it finished
+        (the controller's "succeeded"). Not counted in :attr:`counters`."""
+        if not math.isfinite(offset_s):
+            offset_s = 0.0
+        last = goal.points[-1].time_from_start if goal.points else 0.0
+        end = max(0.0, offset_s + last) if math.isfinite(last) else 0.0
+        here = {"HeadYaw": self.yaw, "HeadPitch": self.pitch}
+        self._plan = _Plan({n: _JointPlan([_Segment(0.0, end, q, q)], q) for n, q in here.items()})
+        self.yaw_velocity = self.pitch_velocity = 0.0
+
+    def _running(self) -> tuple[dict[str, _JointPlan], float]:
+        """The running trajectory per joint and the plan time now (a hold at the joints
+        when idle, as JTC holds its position)."""
+        if self._plan is not None:
+            return self._plan.joints, self._plan.elapsed
+        here = {"HeadYaw": self.yaw, "HeadPitch": self.pitch}
+        return {n: _JointPlan([], q) for n, q in here.items()}, 0.0
+
+    def _replaced(
+        self, names: Sequence[str], kept: Sequence[TrajectoryPoint], offset_s: float
+    ) -> _Plan:
+        """The running trajectory kept up to the new one's start, a bridge from its
+        desired state then to the first kept point, then the kept points."""
+        running, now = self._running()
+        begin = max(offset_s, 0.0)  # plan time (from now) at which the new one takes over
+        joints: dict[str, _JointPlan] = {}
+        targets: list[tuple[str, float]] = []
+        for name in JOINTS:
+            old = running[name]
+            if name not in names:  # not in the goal: its running trajectory goes on
+                rest = [seg.cut(max(seg.t0, now), seg.t1, now) for seg in old.segments]
+                joints[name] = _JointPlan([seg for seg in rest if seg.t1 > 0.0], old.end)
+                continue
+            k = list(names).index(name)
+            segments = old.kept_until(now, now + begin) if begin > 0.0 else []
+            q_start, v_start = old.sample(now + begin)
+            first = kept[0]
+            v_first = first.velocities[k] if first.velocities else None
+            segments.append(
+                _Segment(
+                    begin,
+                    offset_s + first.time_from_start,
+                    q_start,
+                    first.positions[k],
+                    v_start if v_first is not None else None,
+                    v_first,
+                )
+            )
+            for a, b in zip(kept, kept[1:], strict=False):
+                va = a.velocities[k] if a.velocities else None
+                vb = b.velocities[k] if b.velocities else None
+                both = va is not None and vb is not None
+                segments.append(
+                    _Segment(
+                        offset_s + a.time_from_start,
+                        offset_s + b.time_from_start,
+                        a.positions[k],
+                        b.positions[k],
+                        va if both else None,
+                        vb if both else None,
+                    )
+                )
+            joints[name] = _JointPlan(segments, kept[-1].positions[k])
+            targets.append((name, first.positions[k]))
+        arrive = offset_s + kept[0].time_from_start
+        return _Plan(joints, 0.0, _StaleCheck(begin, tuple(targets), arrive))
+
+    def _check_stale(self, dt: float) -> None:
+        """Count the plan's goal in ``stale_start_goals`` if it takes effect within the
+        next ``dt`` s and its first point is out of reach of the measured joints."""
+        plan = self._plan
+        if plan is None or plan.stale_check is None or plan.elapsed + dt < plan.stale_check.at:
+            return
+        check, plan.stale_check = plan.stale_check, None
+        given = check.arrive - check.at
+        here = {"HeadYaw": self.yaw, "HeadPitch": self.pitch}
+        vmax = {"HeadYaw": self.limits.yaw_velocity, "HeadPitch": self.limits.pitch_velocity}
+        for name, target in check.targets:
+            gap = abs(target - here[name])
+            if gap > STALE_START_RAD and gap > vmax[name] * max(given, 0.0):
+                self.counters.stale_start_goals += 1
+                return
 
     def stop(self) -> None:
         """Abandon the running goal (cancel or preemption): the head holds where it is."""
@@ -259,8 +478,18 @@ class HeadModel:
         if plan is None:
             return self.angles
         return HeadAngles(
-            _interp(plan.elapsed, plan.times, plan.yaw),
-            _interp(plan.elapsed, plan.times, plan.pitch),
+            plan.joints["HeadYaw"].sample(plan.elapsed)[0],
+            plan.joints["HeadPitch"].sample(plan.elapsed)[0],
+        )
+
+    def desired_velocity(self) -> HeadAngles:
+        """The running goal's desired joint velocities now (rad/s; 0 if idle)."""
+        plan = self._plan
+        if plan is None:
+            return HeadAngles(0.0, 0.0)
+        return HeadAngles(
+            plan.joints["HeadYaw"].sample(plan.elapsed)[1],
+            plan.joints["HeadPitch"].sample(plan.elapsed)[1],
         )
 
     def step(self, dt: float) -> bool:
@@ -275,6 +504,7 @@ class HeadModel:
         if plan is None:
             self.yaw_velocity = self.pitch_velocity = 0.0
             return False
+        self._check_stale(dt)
         if self.time_constant_s > 0.0:
             return self._step_lagged(plan, dt)
         plan.elapsed += dt
@@ -290,9 +520,9 @@ class HeadModel:
             self.yaw_velocity = (new_yaw - self.yaw) / dt
             self.pitch_velocity = (new_pitch - self.pitch) / dt
         self.yaw, self.pitch = new_yaw, new_pitch
-        end_yaw, end_pitch = plan.yaw[-1], plan.pitch[-1]
+        end_yaw, end_pitch = plan.joints["HeadYaw"].end, plan.joints["HeadPitch"].end
         if (
-            plan.elapsed >= plan.times[-1]
+            plan.elapsed >= plan.end_time
             and abs(self.yaw - end_yaw) <= POSITION_TOLERANCE
             and abs(self.pitch - end_pitch) <= POSITION_TOLERANCE
         ):
@@ -331,9 +561,9 @@ class HeadModel:
                 before = after
             if held:
                 self.counters.rate_limited_steps += 1
-        end_yaw, end_pitch = plan.yaw[-1], plan.pitch[-1]
+        end_yaw, end_pitch = plan.joints["HeadYaw"].end, plan.joints["HeadPitch"].end
         if (
-            plan.elapsed >= plan.times[-1]
+            plan.elapsed >= plan.end_time
             and abs(self.yaw - end_yaw) <= FINISH_TOLERANCE
             and abs(self.pitch - end_pitch) <= FINISH_TOLERANCE
             # the last nudge onto the point must keep within the velocity limits
@@ -346,19 +576,6 @@ class HeadModel:
             self.yaw_velocity = (self.yaw - yaw0) / dt
             self.pitch_velocity = (self.pitch - pitch0) / dt
         return False
-
-
-def _interp(t: float, times: Sequence[float], values: Sequence[float]) -> float:
-    if t <= times[0]:
-        return values[0]
-    for k in range(1, len(times)):
-        if t <= times[k]:
-            t0, t1 = times[k - 1], times[k]
-            if t1 <= t0:
-                return values[k]
-            f = (t - t0) / (t1 - t0)
-            return values[k - 1] + f * (values[k] - values[k - 1])
-    return values[-1]
 
 
 def _approach(current: float, target: float, max_step: float) -> tuple[float, bool]:

@@ -267,8 +267,10 @@ def test_a_goal_that_arrives_late_skips_what_is_past_instead_of_running_late() -
     assert naive.angles.yaw < now - 0.01
 
 
-def test_a_goal_wholly_past_goes_to_its_last_point() -> None:
+def test_a_goal_wholly_past_is_refused_as_joint_trajectory_controller_rejects_it() -> None:
     head = HeadModel(yaw=0.0, pitch=0.0)
-    head.start(goal((0.1, 0.0, 0.3)), offset_s=-0.5)
+    check = head.start(goal((0.1, 0.0, 0.3)), offset_s=-0.5)
+    assert not check.ok and check.past and "before the current time" in check.reason
     run(head, 0.2)
-    assert head.angles.yaw == pytest.approx(0.3)
+    assert head.angles.yaw == 0.0
+    assert head.counters.past_goals == 1 and head.counters.invalid_goals == 1
