@@ -3,11 +3,15 @@
     attention-sim --scenario scenarios/one_person.yaml [--camera RealSenseCamera]
         [--topics config/simulatorTopics.dat] [--base-semantics moveto|velocity]
         [--camera-rate 10] [--sound-noise 10] [--log FILE] [--seed N]
-        [--truth-topic /attention_sim/ground_truth] [--ideal]
+        [--truth-topic /attention_sim/ground_truth] [--ideal] [--realism KEY=VALUE ...]
 
 The sensors and the head are the robot's (latency, missed and false detections, label
 changes, a lagging head: the scenario's ``realism:``, defaults if it has none);
-``--ideal`` switches every such effect off, whatever the scenario says.
+``--ideal`` switches every such effect off, whatever the scenario says. ``--realism
+KEY=VALUE`` (repeatable) sets one ``realism:`` key over those, e.g. ``--realism
+fov_scale=1.2 --realism head_fault=abort --realism head_fault_start_s=5
+--realism head_fault_duration_s=3`` (the world's numbers: the node's configuration
+does not change). A bad key or value exits 2 naming it.
 
 Runs until Ctrl-C (SIGINT) or SIGTERM and then exits 0. A missing or malformed
 scenario or topics file exits 2 with a message naming the file and the field. Relative
@@ -24,6 +28,7 @@ from pathlib import Path
 
 from attention_bt.model.config import CAMERA_NAMES, ConfigError, TopicMap, load_topics
 from attention_bt.sim.base import SEMANTICS
+from attention_bt.sim.realism import Realism, RealismError, with_overrides
 from attention_bt.sim.world import Scenario, ScenarioError, load_scenario
 from ros_adapter.sim import GROUND_TRUTH_TOPIC
 
@@ -103,6 +108,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="no realism: instant, exact sensors and a head that follows its trajectory "
         "exactly, whatever the scenario's realism says",
     )
+    parser.add_argument(
+        "--realism",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="one realism setting (a key of the scenario's realism:), over the scenario's "
+        "or --ideal's; repeatable, applied in order",
+    )
     return parser
 
 
@@ -131,6 +144,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             topics.get(key)
         if not args.truth_topic.startswith("/"):
             raise ConfigError("--truth-topic", "truth-topic", args.truth_topic, "not absolute")
+        base = Realism.ideal() if args.ideal else scenario.realism
+        with_overrides(base, args.realism)  # refused here, before ROS, naming the key
+    except RealismError as err:
+        print(f"attention-sim: error: --realism: {err}", file=sys.stderr)
+        return 2
     except (ScenarioError, ConfigError) as err:
         print(f"attention-sim: error: {err}", file=sys.stderr)
         return 2
@@ -149,6 +167,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         log_path=args.log,
         truth_topic=args.truth_topic,
         ideal=args.ideal,
+        realism_overrides=tuple(args.realism),
     )
     rospy.init_node("attention_sim", disable_signals=True)
     node = SimNode(scenario, topics, options)

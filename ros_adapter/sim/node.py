@@ -25,7 +25,14 @@ not rounded to its period. The head model lags its trajectory by
 entry: the settings and counters of what was captured, dropped, faked and relabelled.
 With every effect off the node behaves as it did before these effects existed.
 
-Threading contract: ``self._lock`` guards the head and base models. The action
+A head controller that misbehaves (``head_fault``: :mod:`attention_bt.sim.head_faults`)
+aborts, rejects or ignores goals during its window, or its action server vanishes
+(shut down, then a new one started); the ground truth's ``head_fault`` says when the
+window opened and closed and how many goals it spoiled. A goal with every point in the
+past is rejected, as joint_trajectory_controller does, and the running goal goes on
+(:meth:`attention_bt.sim.head.HeadModel.start`).
+
+Threading contract: ``self._lock`` guards the head and base models and the fault. The action
 server's callbacks run holding actionlib's own locks and then take ``self._lock``;
 the loop takes actionlib's locks before ``self._lock`` when it finishes a goal, so the
 order is always actionlib first.
@@ -70,6 +77,7 @@ from attention_bt.model.config import AttentionConfig, TopicMap
 from attention_bt.sim.base import BaseModel
 from attention_bt.sim.camera import Panorama, SimCamera
 from attention_bt.sim.head import JOINTS, HeadModel, TrajectoryGoal, TrajectoryPoint
+from attention_bt.sim.head_faults import CLOSED, OPENED, RUN, HeadFault
 from attention_bt.sim.lens import Lens
 from attention_bt.sim.realism import (
     DelayLine,
@@ -78,6 +86,7 @@ from attention_bt.sim.realism import (
     JointStatePauses,
     Realism,
     generator,
+    with_overrides,
 )
 from attention_bt.sim.world import ObjectView, PersonView, Scenario, World, ground_truth
 from ros_adapter.sim import GROUND_TRUTH_TOPIC
@@ -105,6 +114,9 @@ class SimOptions:
     """The TF frames of the pose (``odom``) and of the base (``base_link``)."""
     ideal: bool = False
     """Every realism effect off, whatever the scenario says (``--ideal``)."""
+    realism_overrides: tuple[str, ...] = ()
+    """``key=value`` realism settings over the scenario's (or over ``--ideal``'s all
+    off), in order (``--realism``)."""
 
 
 def image_msg(frame: npt.NDArray[np.uint8], stamp: Any, frame_id: str) -> Any:
@@ -197,7 +209,8 @@ class SimNode:
         self.options = options
         self._clock = clock
         self.camera_spec = AttentionConfig().camera_spec(options.camera)  # the node's model
-        self.realism = Realism.ideal() if options.ideal else scenario.realism
+        base = Realism.ideal() if options.ideal else scenario.realism
+        self.realism = with_overrides(base, options.realism_overrides)
         r = self.realism
         self.lens = Lens.of(self.camera_spec, r.fov_scale, r.distortion_k1)  # the true one
         self.world = World(
@@ -234,6 +247,8 @@ class SimNode:
         self.base = BaseModel.at(scenario.initial_pose, options.base_semantics)
         self.camera = SimCamera(self.camera_spec, Panorama(), self.lens)
         self._frame_stamp_error = rospy.Duration.from_sec(r.frame_stamp_error_s)
+        self.fault = HeadFault.from_realism(self.realism)
+        self._t0 = clock()  # the loop's start (run() sets it again): t = 0 of the fault window
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._goal_generation = 0
@@ -259,16 +274,21 @@ class SimNode:
         self.pub_image = rospy.Publisher(t.get(self.options.camera), Image, queue_size=1)
         self.pub_truth = rospy.Publisher(self.options.truth_topic, String, queue_size=10)
         self.sub_wheels = rospy.Subscriber(t.get("Wheels"), Twist, self._on_twist, queue_size=10)
-        self.server = actionlib.SimpleActionServer(
-            t.get("Head"), FollowJointTrajectoryAction, auto_start=False
-        )
-        self.server.register_goal_callback(self._on_goal)
-        self.server.register_preempt_callback(self._on_preempt)
-        self.server.start()
+        self.server = self._new_server()
         if self.options.log_path:
             path = Path(self.options.log_path)
             path.parent.mkdir(parents=True, exist_ok=True)
             self._log = path.open("a", encoding="utf-8")
+
+    def _new_server(self) -> Any:
+        """The head's action server, started (again after a ``vanish`` fault)."""
+        server = actionlib.SimpleActionServer(
+            self.topics.get("Head"), FollowJointTrajectoryAction, auto_start=False
+        )
+        server.register_goal_callback(self._on_goal)
+        server.register_preempt_callback(self._on_preempt)
+        server.start()
+        return server
 
     def stop(self) -> None:
         self._stop.set()
@@ -282,22 +302,40 @@ class SimNode:
             rospy.logwarn_throttle(5.0, f"attention-sim: ignored Twist angular.z={msg.angular.z}")
 
     def _on_goal(self) -> None:
-        """A new goal (actionlib's locks held): accept it, preempting the running one."""
-        goal_msg = self.server.accept_new_goal()
-        if goal_msg is None:
+        """A new goal (actionlib's locks held): accept it, preempting the running one,
+        unless the fault window says otherwise or joint_trajectory_controller would
+        reject it (every point in the past: the running goal goes on)."""
+        peeked = self.server.next_goal.get_goal()
+        if peeked is None:
             return
-        goal = goal_from_msg(goal_msg)
+        goal = goal_from_msg(peeked)
         ros_now, now = rospy.get_time(), self._clock()
         with self._lock:
+            verdict = self.fault.on_goal(now - self._t0)
             offset = _goal_offset(goal.stamp, ros_now, now - self._stepped_at)
+        if verdict == "reject":
+            self._reject_next("head controller fault: goal rejected")
+            return
+        if verdict == "vanish":  # a goal that slipped in as the server went: unanswered
+            return
+        if verdict != RUN:
+            self._on_faulty_goal(verdict, goal, offset)
+            return
+        with self._lock:
             check = self.head.start(goal, offset)
-            if not check.ok:
-                self.head.stop()
-                self._goal_active = False
-            else:
+            if check.ok:
                 self._goal_generation += 1
                 self._goal_active = True
+        if check.past:  # joint_trajectory_controller rejects it; the running goal goes on
+            rospy.logwarn(f"attention-sim: head goal rejected: {check.reason}")
+            self._reject_next(check.reason)
+            return
+        if self.server.accept_new_goal() is None:
+            return
         if not check.ok:
+            with self._lock:
+                self.head.stop()
+                self._goal_active = False
             rospy.logwarn(f"attention-sim: head goal refused: {check.reason}")
             result = FollowJointTrajectoryResult(
                 error_code=FollowJointTrajectoryResult.INVALID_GOAL, error_string=check.reason
@@ -308,6 +346,40 @@ class SimNode:
             rospy.logwarn(f"attention-sim: head goal too fast, rate-limited: {check.reason}")
         if self.server.is_preempt_requested():  # cancelled before we got to it
             self._on_preempt()
+
+    def _on_faulty_goal(self, verdict: str, goal: TrajectoryGoal, offset: float) -> None:
+        """A goal in the fault window (actionlib's locks held): ``abort`` (accepted, then
+        aborted; the head stops) or ``ignore`` (accepted, the head holds; the loop
+        reports it succeeded at its end time)."""
+        if self.server.accept_new_goal() is None:
+            return
+        with self._lock:
+            if verdict == "ignore":
+                self.head.ignore(goal, offset)
+                self._goal_generation += 1
+                self._goal_active = True
+                return
+            self.head.stop()
+            self._goal_active = False
+        reason = "head controller fault: goal aborted"
+        result = FollowJointTrajectoryResult(
+            error_code=FollowJointTrajectoryResult.PATH_TOLERANCE_VIOLATED, error_string=reason
+        )
+        self.server.set_aborted(result, reason)
+
+    def _reject_next(self, reason: str) -> None:
+        """Reject the goal that has just arrived, without accepting it (actionlib's locks
+        held): SimpleActionServer cannot, so its handle is rejected directly and the
+        server is put back as it was before the goal came (the running goal goes on)."""
+        server = self.server
+        handle = server.next_goal
+        server.new_goal = False
+        server.preempt_request = False  # asked of the running goal when this one came
+        server.next_goal = server.current_goal
+        result = FollowJointTrajectoryResult(
+            error_code=FollowJointTrajectoryResult.INVALID_GOAL, error_string=reason
+        )
+        handle.set_rejected(result, reason)
 
     def _on_preempt(self) -> None:
         """Cancel of the running goal, or a new goal on its way (then _on_goal follows)."""
@@ -336,6 +408,8 @@ class SimNode:
         """Step and publish until :meth:`stop` or ROS shutdown."""
         o = self.options
         t0 = self._clock()
+        with self._lock:
+            self._t0 = t0
         last = t0
         every = {
             "joints": _Every(o.joint_state_rate, t0),
@@ -366,6 +440,10 @@ class SimNode:
                 self._log = None
 
     def _tick(self, t: float, dt: float, now: float, every: dict[str, _Every]) -> None:
+        with self._lock:
+            events = self.fault.update(t)
+        for event in events:
+            self._fault_event(event)
         with self._lock:
             finished = self.head.step(dt)
             self._stepped_at = now
@@ -429,6 +507,37 @@ class SimNode:
         if truth_due:
             self._publish_truth(t, head, pose, views, objects)
 
+    def _fault_event(self, event: str) -> None:
+        """The fault window opens or closes: abort the running goal (``abort``), shut
+        the action server down (``vanish``, the head stops) or start a new one."""
+        mode = self.fault.mode
+        rospy.logwarn(f"attention-sim: head fault '{mode}' window {event}")
+        if event == OPENED and mode == "abort":
+            with self.server.action_server.lock, self.server.lock, self._lock:
+                self.head.stop()
+                running = self._goal_active and self.server.is_active()
+                self._goal_active = False
+                if running:
+                    self.fault.counts.aborted += 1
+                    reason = "head controller fault: goal aborted"
+                    self.server.set_aborted(
+                        FollowJointTrajectoryResult(
+                            error_code=FollowJointTrajectoryResult.PATH_TOLERANCE_VIOLATED,
+                            error_string=reason,
+                        ),
+                        reason,
+                    )
+        elif event == OPENED and mode == "vanish":
+            with self._lock:
+                self.head.stop()
+                if self._goal_active:
+                    self.fault.counts.vanished += 1
+                self._goal_active = False
+                self._goal_generation += 1
+            self.server.action_server.stop()
+        elif event == CLOSED and mode == "vanish":
+            self.server = self._new_server()
+
     def _next_due(self) -> float:
         """The loop-clock time of the next message on its way (inf: none)."""
         dues = [line.next_due for line in (self._faces_line, self._frames_line, self._sound_line)]
@@ -484,6 +593,8 @@ class SimNode:
             "frames": self._frames,
             "realism": self._realism_record(),
         }
+        with self._lock:
+            extra["head_fault"] = self.fault.record(t)
         record = ground_truth(
             t, self.scenario.scenario_time(t), head, pose, views, extra, objects=objects
         )

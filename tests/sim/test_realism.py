@@ -401,3 +401,15 @@ def test_a_bad_realism_names_the_file_and_the_field(
         scenario_from_dict({"realism": realism}, "bad.yaml")
     assert err.value.field == field and words in err.value.reason
     assert "bad.yaml" in str(err.value) and field in str(err.value)
+
+
+def test_command_line_overrides_are_read_as_a_scenario_file_reads_them() -> None:
+    from attention_bt.sim.realism import with_overrides
+
+    r = with_overrides(Realism.ideal(), ["fov_scale=1.5", "head_fault=ignore", "fov_scale=0.9"])
+    assert r.fov_scale == 0.9 and r.head_fault == "ignore"  # in order: the last one wins
+    assert r.face_latency_s == 0.0  # the rest as given
+    with pytest.raises(RealismError, match="realism.fov_size"):
+        with_overrides(Realism(), ["fov_size=1"])
+    with pytest.raises(RealismError, match="key=value"):
+        with_overrides(Realism(), ["fov_scale"])
