@@ -630,5 +630,7 @@ def test_ideal_publishes_faces_at_capture_whatever_the_scenario_says(
     assert any(r["realism"]["on_the_way"]["faces"] > 0 for _, r in robot.records())
     realism = records[-1][1]["realism"]
     assert realism["active"] is False
-    assert not any(realism["settings"].values())
+    matched = {"fov_scale": 1.0, "head_fault": "none"}  # the world camera and head as modelled
+    settings = realism["settings"]
+    assert all(value == matched.get(key, 0) for key, value in settings.items()), settings
     assert realism["face_messages_missed"] == 0 and realism["false_positives"] == 0
