@@ -6,7 +6,7 @@ Run from the repository root as ``.venv/bin/python benchmarks/performance.py``
 Results and how to read them: ``docs/performance.md``.
 
 What runs, all against a ``rosmaster --core`` of its own on a free port
-(``ros_adapter.launcher``: whatever ends the run, SIGTERM, SIGINT and SIGHUP included,
+(``ros_adapter.tools.launcher``: whatever ends the run, SIGTERM, SIGINT and SIGHUP included,
 the master, the node and the helpers are stopped):
 
 - the node under test, ``.venv/bin/attention-node _initialMode:=disabled`` (and the
@@ -80,7 +80,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ros_adapter.launcher import Launcher, Stopped, wait_for
+from ros_adapter.tools.launcher import Launcher, Stopped, wait_for
 
 REPO = Path(__file__).resolve().parent.parent
 VENV_BIN = REPO / ".venv" / "bin"
@@ -682,7 +682,7 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     rospy.init_node("attention_performance", anonymous=True, disable_signals=True)
     probe = Probe(camera)
     node_cmd = [str(VENV_BIN / "attention-node")]
-    if args.node_wrapper:  # e.g. a profiling wrapper that calls ros_adapter.node.main()
+    if args.node_wrapper:  # e.g. a profiling wrapper that calls ros_adapter.node.main.main()
         node_cmd = [sys.executable, str(Path(args.node_wrapper).resolve())]
     # This process's faces and voices are drawn from the head pose of the moment they
     # are published: a detector with no latency. The node is told so; with the robot's
@@ -879,7 +879,7 @@ def main() -> None:
     parser.add_argument(
         "--node-wrapper",
         metavar="SCRIPT",
-        help="run the node as 'python SCRIPT' (a profiling wrapper calling ros_adapter.node.main)",
+        help="run the node as 'python SCRIPT' (a profiling wrapper around the node's main())",
     )
     parser.add_argument("--quick", action="store_true", help="fewer samples (~1 minute)")
     parser.add_argument("--load-s", type=float, default=15.0, help="seconds per load phase")

@@ -23,14 +23,14 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def main() -> int:
-    from ros_adapter import node
+    from ros_adapter.node.main import main as node_main
 
     out = Path(os.environ.get("NODE_PROFILE", REPO / "build" / "node.prof"))
     out.parent.mkdir(parents=True, exist_ok=True)
     profile = cProfile.Profile()
     profile.enable()
     try:
-        return node.main()
+        return node_main()
     finally:
         profile.disable()
         profile.dump_stats(str(out))

@@ -10,7 +10,7 @@ simulator (``attention-sim --scenario ... --seed N``), asks for the mode through
 exclusive lock on ``/tmp/attention-bench.lock`` (other benchmarks on this machine take
 it too), held from the node's start to the end of the recording. Every process it
 starts is stopped when it ends, fails, or gets SIGTERM, SIGINT or SIGHUP (a ``timeout``,
-Ctrl-C, a closed terminal: ``ros_adapter.launcher``); it prints its master's URI early.
+Ctrl-C, a closed terminal: ``ros_adapter.tools.launcher``); it prints its master's URI early.
 
 Runs (seeds 1..N each):
 
@@ -73,7 +73,7 @@ from attention_bt.metrics import (
     summarise,
     truth_offset,
 )
-from ros_adapter.launcher import Launcher, Stopped, wait_for
+from ros_adapter.tools.launcher import Launcher, Stopped, wait_for
 
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent

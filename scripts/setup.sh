@@ -9,7 +9,8 @@
 #      made anew whenever requirements.txt or pyproject.toml changes, so it never keeps
 #      a package that the lock no longer has;
 #   3. the project's ROS interface types generated into .venv/ros (see
-#      ros_adapter/msggen.py; a real installed cssr_system/control_msgs is never shadowed).
+#      ros_adapter/codegen/msggen.py; a real installed cssr_system/control_msgs is
+#      never shadowed).
 # A second run finds everything in place and changes nothing.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -64,8 +65,8 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo "$want" > "$stamp"
 fi
 
-.venv/bin/python -m ros_adapter.msggen --if-changed
-.venv/bin/python -m ros_adapter.cfggen --if-changed  # config/Attention.cfg -> attention_cfg
+.venv/bin/python -m ros_adapter.codegen.msggen --if-changed
+.venv/bin/python -m ros_adapter.codegen.cfggen --if-changed  # config/Attention.cfg -> attention_cfg
 
 # Let the venv's python find the generated types with no environment set; appended
 # after site-packages, so a sourced catkin workspace on PYTHONPATH still wins.

@@ -65,7 +65,7 @@ def package(root: Path, name: str, *depends: str) -> None:
 
 
 def test_a_package_is_generated_after_the_packages_it_depends_on(tmp_path: Path) -> None:
-    from ros_adapter.msggen import generation_order
+    from ros_adapter.codegen.msggen import generation_order
 
     order = generation_order()
     assert order.index("uuid_msgs") < order.index("py_trees_msgs")
@@ -82,7 +82,7 @@ def test_a_package_is_generated_after_the_packages_it_depends_on(tmp_path: Path)
 def test_an_installed_uuid_msgs_is_never_shadowed_and_py_trees_msgs_builds_on_it(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from ros_adapter.msggen import generate_all
+    from ros_adapter.codegen.msggen import generate_all
 
     installed = tmp_path / "installed"
     (installed / "uuid_msgs" / "msg").mkdir(parents=True)

@@ -14,7 +14,7 @@ from geometry_msgs.msg import PointStamped
 from attention_bt.blackboard import AttentionStatus
 from attention_bt.model.config import AttentionConfig, ConfigError, config_from_pairs
 from attention_bt.model.modes import ModeInbox, ModeRequest
-from ros_adapter.look_at import (
+from ros_adapter.node.look_at import (
     LOOK_AT_STATE,
     LookAtInput,
     LookAtRefused,

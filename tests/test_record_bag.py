@@ -13,7 +13,7 @@ import rospy
 from sensor_msgs.msg import JointState
 
 from attention_bt.model.config import load_config, load_topics
-from ros_adapter.record import DEFAULT_CONFIG, read_session, summarise_session
+from ros_adapter.tools.record import DEFAULT_CONFIG, read_session, summarise_session
 
 AMPLITUDE_DEG, DURATION_S, START_S = 40.0, 0.4, 1.0
 PEAK_DEG_S = 1.875 * AMPLITUDE_DEG / DURATION_S  # a minimum-jerk move's peak: 187.5 deg/s

@@ -14,7 +14,7 @@ from py_trees.common import Status
 
 from attention_bt.model.config import AttentionConfig
 from attention_bt.sim.fakes import FakeRobot
-from ros_adapter.tree_topics import (
+from ros_adapter.node.tree_topics import (
     ASCII_SNAPSHOT_TOPIC,
     ASCII_TREE_TOPIC,
     LOG_TREE_TOPIC,

@@ -1,5 +1,5 @@
 """config/Attention.cfg agrees with the parser, and the tuning callback's contract; no
-ROS master (the .cfg is run by ros_adapter.cfggen, as at set-up, into a temporary folder).
+ROS master (the .cfg is run by ros_adapter.codegen.cfggen, as at set-up, into a temporary folder).
 
 The oracle is the parser's own data: every parameter's min and max are its key's
 ``RANGES`` entry, its default the ``AttentionConfig`` default in the file's unit, and
@@ -28,8 +28,8 @@ from attention_bt.model.config import (
     ConfigError,
     config_from_pairs,
 )
-from ros_adapter import cfggen
-from ros_adapter.tuning import LiveTuning
+from ros_adapter.codegen import cfggen
+from ros_adapter.node.tuning import LiveTuning
 
 REQUIRED = [
     "socialFixationTime",

@@ -1,6 +1,6 @@
 """The tick loop's WallRate keeps rospy.Rate's schedule on the monotonic clock.
 
-The schedule is checked on a fake clock (``ros_adapter.node.time`` replaced for the
+The schedule is checked on a fake clock (``ros_adapter.node.main.time`` replaced for the
 test), so what is asserted is when the rate sleeps and until when, not how long this
 machine took to wake up: how punctually the real node ticks under load is a measured
 figure, the tick period and jitter of ``benchmarks/performance.py``.
@@ -12,8 +12,8 @@ import time
 
 import pytest
 
-import ros_adapter.node
-from ros_adapter.node import WallRate
+import ros_adapter.node.main
+from ros_adapter.node.main import WallRate
 
 
 class FakeTime:
@@ -39,7 +39,7 @@ class FakeTime:
 @pytest.fixture
 def clock(monkeypatch: pytest.MonkeyPatch) -> FakeTime:
     fake = FakeTime()
-    monkeypatch.setattr(ros_adapter.node, "time", fake)
+    monkeypatch.setattr(ros_adapter.node.main, "time", fake)
     return fake
 
 

@@ -3,7 +3,7 @@
 One concept: what can be measured from what the robot itself records — its joint
 states, the face detector's and the sound localiser's messages, and the attention
 node's status — in a real room, where nobody knows where the people really are.
-``ros_adapter.record`` reads a rosbag into a :class:`Session`; these functions turn it
+``ros_adapter.tools.record`` reads a rosbag into a :class:`Session`; these functions turn it
 into figures:
 
 - :func:`face_centred_share`: of the time the detector reports faces, the share with

@@ -10,7 +10,7 @@ readings, never with the newest reading.
 :class:`PoseHistory` is that history (interpolated, with gaps where readings paused);
 :class:`SensorCache` keeps the newest of each input plus the histories, thread-safely,
 and stamps each stimulus with its capture time and pose. The ROS subscribers
-(``ros_adapter.sensors``) and the test fakes (``attention_bt.sim.fakes``) both feed it,
+(``ros_adapter.node.sensors``) and the test fakes (``attention_bt.sim.fakes``) both feed it,
 so the same rule holds on the robot and in every test.
 
 Times are seconds of the injected clock; angles radians.

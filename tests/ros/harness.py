@@ -1,6 +1,6 @@
 """A real ROS master for tests, and nodes under test as subprocesses.
 
-Process control is ``ros_adapter.launcher``'s, the same as the demo's and the
+Process control is ``ros_adapter.tools.launcher``'s, the same as the demo's and the
 benchmarks': a ``rosmaster --core`` of our own on a free port (``127.0.0.1``, a
 temporary ROS home), every node in a process group of its own, and everything stopped
 at the end of the session, also when pytest is stopped by SIGTERM, SIGINT or SIGHUP, so
@@ -20,8 +20,8 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import TypeVar
 
-from ros_adapter import launcher
-from ros_adapter.launcher import (
+from ros_adapter.tools import launcher
+from ros_adapter.tools.launcher import (
     GENERATED,
     REPO,
     Launcher,
@@ -53,7 +53,7 @@ it is measured (stamps, simulated time) and asserted."""
 
 
 def wait_for(what: str, probe: Callable[[], T | None], timeout: float = WAIT_S) -> T:
-    """:func:`ros_adapter.launcher.wait_for`, with :data:`WAIT_S` as the default."""
+    """:func:`ros_adapter.tools.launcher.wait_for`, with :data:`WAIT_S` as the default."""
     return launcher.wait_for(what, probe, timeout)
 
 

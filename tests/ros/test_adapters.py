@@ -115,7 +115,7 @@ def topic_map(prefix: str) -> TopicMap:
 def sensors(ros_node: RosMaster) -> Iterator[Callable[[str], Any]]:
     import rospy
 
-    from ros_adapter.sensors import RosSensorSource
+    from ros_adapter.node.sensors import RosSensorSource
 
     made: list[RosSensorSource] = []
 
@@ -246,7 +246,7 @@ def all_inputs_but(source: Any) -> Any:
 
 @pytest.fixture
 def head_ports(ros_node: RosMaster) -> Iterator[Callable[[str], Any]]:
-    from ros_adapter.head import ActionHeadPort
+    from ros_adapter.node.head import ActionHeadPort
 
     made: list[ActionHeadPort] = []
 
@@ -368,7 +368,7 @@ def test_repeated_and_late_cancels_are_quiet(
 
 class FakeTime:
     """``time.monotonic`` and ``time.sleep`` on a clock that moves only when slept on:
-    ``ros_adapter.head.time`` while there is no server, so what is asserted is how long
+    ``ros_adapter.node.head.time`` while there is no server, so what is asserted is how long
     the port waits by its own schedule, not how long this machine took to run it."""
 
     def __init__(self) -> None:
@@ -386,13 +386,13 @@ class FakeTime:
 def test_send_without_a_server_fails_at_once_and_works_once_it_starts(
     spawn: Callable[..., Lines], head_ports: Callable[[str], Any], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import ros_adapter.head
+    import ros_adapter.node.head
 
     action = unique("head_late")
     port = head_ports(action)
     clock = FakeTime()
     with monkeypatch.context() as patch:
-        patch.setattr(ros_adapter.head, "time", clock)
+        patch.setattr(ros_adapter.node.head, "time", clock)
         started = time.monotonic()
         port.send(move(yaw=0.3))
         # at once: no wait at all for the server; and not blocked on anything else
@@ -460,7 +460,7 @@ class TwistLog:
 
 @pytest.fixture
 def base(ros_node: RosMaster) -> Iterator[Callable[[str, float], tuple[Any, TwistLog]]]:
-    from ros_adapter.base import TwistBasePort
+    from ros_adapter.node.base import TwistBasePort
 
     made: list[tuple[TwistBasePort, TwistLog]] = []
 
@@ -545,7 +545,7 @@ def test_velocity_stop_publishes_zero_and_ends_the_timer(base: Callable[..., Any
 def mode_service(ros_node: RosMaster) -> Iterator[tuple[Any, ModeInbox]]:
     import rospy
 
-    from ros_adapter.mode_service import SET_MODE_SERVICE, ModeService
+    from ros_adapter.node.mode_service import SET_MODE_SERVICE, ModeService
 
     inbox = ModeInbox()
     service = ModeService(inbox).start()
@@ -599,7 +599,7 @@ def test_status_publisher_publishes_the_status(ros_node: RosMaster) -> None:
     import rospy
     from cssr_system.msg import Status as StatusMsg
 
-    from ros_adapter.mode_service import STATUS_TOPIC, StatusPublisher
+    from ros_adapter.node.mode_service import STATUS_TOPIC, StatusPublisher
 
     assert StatusPublisher().name == STATUS_TOPIC == "/overtAttention/mode"
     topic = unique("mode")

@@ -23,7 +23,7 @@ from typing import Any
 
 import pytest
 
-from ros_adapter.drivers import (
+from ros_adapter.tools.drivers import (
     DEPTH_RANGE_M,
     IMAGE_HEIGHT,
     IMAGE_WIDTH,

@@ -32,7 +32,7 @@ import pytest
 from attention_bt.blackboard import AttentionStatus
 from attention_bt.model.config import load_config, load_topics
 from attention_bt.model.modes import ModeRequest
-from ros_adapter.health import (
+from ros_adapter.node.health import (
     ERROR,
     OK,
     TICK_RATE_ERROR,
@@ -98,7 +98,7 @@ def test_head_and_mode_verdicts() -> None:
 
 
 def test_the_camera_is_needed_in_scanning_in_social_while_motion_is_on_and_when_verbose() -> None:
-    from ros_adapter.sensors import camera_needed
+    from ros_adapter.node.sensors import camera_needed
 
     assert camera_needed(["scanning", "scanning"], False, False) == "scanning reads frames"
     assert camera_needed(["social", "social"], False, True) == "social watches for motion"

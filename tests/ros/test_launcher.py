@@ -1,4 +1,4 @@
-"""``ros_adapter.launcher`` never leaves a process behind: not when its block ends or
+"""``ros_adapter.tools.launcher`` never leaves a process behind: not when its block ends or
 fails, and not when SIGTERM (a ``timeout``), SIGINT (Ctrl-C) or SIGHUP (a closed
 terminal) stops the program. Real processes throughout; what is left running is read
 from /proc, as a person would look with ``pgrep``."""
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from ros_adapter.launcher import Launcher, master_answers, wait_for
+from ros_adapter.tools.launcher import Launcher, master_answers, wait_for
 
 from .harness import REPO
 

@@ -1,4 +1,4 @@
-"""Uses ros_adapter.launcher as the demo and the benchmarks do: a master of its own and
+"""Uses ros_adapter.tools.launcher as the demo and the benchmarks do: a master of its own and
 one node on it (``status_publisher.py``), then prints ``ready <master URI>`` and sleeps
 until a signal stops it. ``test_launcher`` sends SIGTERM, SIGINT or SIGHUP and checks
 that nothing it started is left running, and that it exits with 128 + the signal."""
@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from ros_adapter.launcher import Launcher, Stopped
+from ros_adapter.tools.launcher import Launcher, Stopped
 
 NODES = Path(__file__).resolve().parent
 

@@ -39,7 +39,7 @@ from attention_bt.metrics.session import (
 )
 from attention_bt.model.config import load_config, load_topics
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 DEFAULT_CONFIG = REPO / "config" / "overtAttentionConfiguration.ini"
 STATUS_TOPIC = "/overtAttention/mode"
 TRUTH_TOPIC = "/attention_sim/ground_truth"
@@ -156,7 +156,11 @@ def read_session(
     topic names; the configured camera and sound latency)."""
     import rosbag
 
-    from .conversions import faces_from_msg, head_from_joint_state, head_velocity_from_joint_state
+    from ros_adapter.conversions import (
+        faces_from_msg,
+        head_from_joint_state,
+        head_velocity_from_joint_state,
+    )
 
     config = load_config(config_path, {"platform": platform})
     topics = _topics(config_path, platform)

@@ -3,7 +3,7 @@
 ``dynparam set /overtAttention peakHeadVelocity 100``, ``rqt_reconfigure`` or
 ``dynamic_reconfigure.client.Client("/overtAttention")`` change the keys of
 ``config/Attention.cfg`` (generated into ``attention_cfg.cfg.AttentionConfig`` by
-:mod:`ros_adapter.cfggen`) while the node runs. Names and units are the configuration
+:mod:`ros_adapter.codegen.cfggen`) while the node runs. Names and units are the configuration
 file's.
 
 Threading contract, as for the mode service: the server's callback runs on rospy's

@@ -1,5 +1,5 @@
-"""The command line the code generators share (``python -m ros_adapter.msggen`` and
-``python -m ros_adapter.cfggen``): ``[--out DIR] [--if-changed]``, where
+"""The command line the code generators share (``python -m ros_adapter.codegen.msggen`` and
+``python -m ros_adapter.codegen.cfggen``): ``[--out DIR] [--if-changed]``, where
 ``--if-changed`` does nothing when the digest written by the last run matches the
 sources and what it generated is there; a failure is one line on stderr and exit 1."""
 

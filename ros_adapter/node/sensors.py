@@ -28,7 +28,7 @@ subscription changes on a thread of its own, since rospy's registration with the
 blocks (and retries for as long as the master is away): never on the tick thread.
 
 Every arrival is also kept in a short window (:meth:`RosSensorSource.arrival_rate`), for
-the rates on ``/diagnostics`` (:mod:`ros_adapter.health`).
+the rates on ``/diagnostics`` (:mod:`ros_adapter.node.health`).
 """
 
 from __future__ import annotations
@@ -50,8 +50,7 @@ from attention_bt.model.capture import SensorCache
 from attention_bt.model.config import AttentionConfig, TopicMap
 from attention_bt.model.geometry import CameraSpec
 from attention_bt.model.percepts import SensorSnapshot
-
-from . import conversions
+from ros_adapter import conversions
 
 REFERENCE_FRAME_BYTES = 640 * 480 * 3
 """One 640x480 rgb8 frame: the image subscriber's buffer holds at least two."""

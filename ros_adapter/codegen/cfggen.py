@@ -1,7 +1,7 @@
 """Generate the node's dynamic_reconfigure Config module from ``config/Attention.cfg``.
 
 catkin runs a package's ``.cfg`` scripts at build time; without catkin this module does
-it at set-up time (``scripts/setup.sh``), as :mod:`ros_adapter.msggen` does for the
+it at set-up time (``scripts/setup.sh``), as :mod:`ros_adapter.codegen.msggen` does for the
 message types. The ``.cfg`` is run as dynamic_reconfigure expects, with its four
 arguments: the templates' root (``/usr/share/dynamic_reconfigure``, from Debian's
 ``libdynamic-reconfigure-config-init-mutex-dev``), a binary and a C++ folder (temporary:
@@ -14,7 +14,7 @@ The ``.cfg`` reads the parser's ranges and defaults (``attention_bt.model.config
 the digest that ``--if-changed`` compares covers that package as well: a second run with
 nothing changed writes nothing.
 
-Run: ``python -m ros_adapter.cfggen [--out DIR] [--if-changed]``.
+Run: ``python -m ros_adapter.codegen.cfggen [--out DIR] [--if-changed]``.
 """
 
 from __future__ import annotations
@@ -27,9 +27,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .codegen import generator_main
+from .cli import generator_main
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 CFG = REPO / "config" / "Attention.cfg"
 DEFAULT_OUT = REPO / ".venv" / "ros"
 TEMPLATES_ROOT = Path("/usr/share/dynamic_reconfigure")

@@ -104,7 +104,7 @@ class DiagnosticPublisher:
             return None
 
     def publish(self) -> None:
-        from .conversions import image_to_msg
+        from ros_adapter.conversions import image_to_msg
 
         diag: Diagnostics | None = self._bb("diagnostics")
         image: CameraFrame | None = self._bb("image")

@@ -22,8 +22,7 @@ import rospy
 from geometry_msgs.msg import Twist
 
 from attention_bt.model.config import BASE_SEMANTICS
-
-from .conversions import rotation_duration, twist_for_rotation
+from ros_adapter.conversions import rotation_duration, twist_for_rotation
 
 
 class TwistBasePort:

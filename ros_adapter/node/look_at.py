@@ -13,7 +13,7 @@ its own status on ``/overtAttention/look_at/status`` (``cssr_system/Status``): s
 ``docs/interfaces.md``). ``/overtAttention/mode`` is untouched: it reports
 ``location`` as for any location request.
 
-Threading contract, as :mod:`ros_adapter.mode_service`: the subscriber callback only
+Threading contract, as :mod:`ros_adapter.node.mode_service`: the subscriber callback only
 validates, transforms and queues (:meth:`LookAtInput.handle`, on rospy's thread for
 this subscriber; the tf2 lookup waits there, never on the tick thread); the tick thread
 calls :meth:`LookAtInput.publish` once a tick. The pure parts (:func:`frame_name`,

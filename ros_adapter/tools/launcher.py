@@ -33,7 +33,7 @@ from types import FrameType, TracebackType
 from typing import Any, Self, TypeVar
 from urllib.parse import urlsplit
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 GENERATED = REPO / ".venv" / "ros"
 SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 

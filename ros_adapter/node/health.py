@@ -1,6 +1,6 @@
 """The node's health on ``/diagnostics``, with ``diagnostic_updater``.
 
-(Not to be confused with :mod:`ros_adapter.diagnostics`, verbose mode's images.)
+(Not to be confused with :mod:`ros_adapter.node.diagnostics`, verbose mode's images.)
 
 One ``diagnostic_updater.Updater`` (hardware id ``pepper-attention``) with one status
 per concern, each named ``overtAttention: <name>`` by the updater:
@@ -175,8 +175,8 @@ class NodeHealth:
     """The verdicts on ``/diagnostics``: make it after ``rospy.init_node``, then call
     :meth:`update` once a tick from the tick thread (it publishes at its own period).
 
-    ``sensors`` is a :class:`ros_adapter.sensors.RosSensorSource`, ``head`` an
-    :class:`ros_adapter.head.ActionHeadPort`, ``clock`` the node's clock (s) and
+    ``sensors`` is a :class:`ros_adapter.node.sensors.RosSensorSource`, ``head`` an
+    :class:`ros_adapter.node.head.ActionHeadPort`, ``clock`` the node's clock (s) and
     ``blackboard`` reads a key of the tree's namespace (None when absent).
     """
 

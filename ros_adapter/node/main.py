@@ -2,8 +2,8 @@
 original C++ node of cssr_system (names and md5sums in ``docs/interfaces.md``).
 
 Threading contract: subscriber callbacks only convert and cache the newest message
-under a lock (:mod:`ros_adapter.sensors`); the service only validates and queues a
-request (:mod:`ros_adapter.mode_service`); everything else, the blackboard included,
+under a lock (:mod:`ros_adapter.node.sensors`); the service only validates and queues a
+request (:mod:`ros_adapter.node.mode_service`); everything else, the blackboard included,
 happens on this module's tick thread at the configured rate.
 
 Run ``attention-node [--config FILE] [--platform robot|simulator]``; private
@@ -34,7 +34,7 @@ from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.motion import minimum_jerk
 from attention_bt.ports import Ports
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 DEFAULT_CONFIG = REPO / "config" / "overtAttentionConfiguration.ini"
 NODE_NAME = "overtAttention"
 TREE_TOPIC = "/overtAttention/tree"

@@ -34,8 +34,7 @@ from control_msgs.msg import FollowJointTrajectoryAction
 
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.ports import MoveStatus
-
-from .conversions import trajectory_limit_problems, trajectory_to_goal
+from ros_adapter.conversions import trajectory_limit_problems, trajectory_to_goal
 
 _STATUS_NAMES = {
     value: name

@@ -37,7 +37,7 @@ from typing import Any
 
 from attention_bt.model.config import AttentionConfig, ConfigError, TopicMap, load_topics
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 DEFAULT_TOPICS = "config/pepperTopics.dat"
 NODE_NAME = "overtAttentionDriver"
 
@@ -260,7 +260,7 @@ def load_driver_topics(path: str, options: DriverOptions) -> TopicMap:
 def main(argv: Sequence[str] | None = None) -> int:
     import rospy
 
-    from .lifecycle import serve
+    from ros_adapter.lifecycle import serve
 
     raw = rospy.myargv(list(sys.argv if argv is None else ["attention-drivers", *argv]))[1:]
     args = build_parser().parse_args(raw)

@@ -21,7 +21,7 @@ does, for instance from a sourced catkin workspace on the robot's PC, nothing is
 for that package and the installed one is used. Our output folder is always *appended*
 to ``PYTHONPATH`` by ``scripts/env.sh``, so a workspace sourced later still wins.
 
-Run: ``python -m ros_adapter.msggen [--out DIR]`` (``scripts/setup.sh`` does it).
+Run: ``python -m ros_adapter.codegen.msggen [--out DIR]`` (``scripts/setup.sh`` does it).
 """
 
 from __future__ import annotations
@@ -35,9 +35,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree
 
-from .codegen import generator_main
+from .cli import generator_main
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 SOURCES = REPO / "msg"
 DEFAULT_OUT = REPO / ".venv" / "ros"
 SYSTEM_PYTHON = "/usr/bin/python3"
