@@ -102,7 +102,7 @@ def test_a_vanishing_server_goes_away_for_its_window_and_comes_back(
     from control_msgs.msg import FollowJointTrajectoryAction
     from std_msgs.msg import String
 
-    from ros_adapter.head import server_connected
+    from ros_adapter.node.head import server_connected
 
     prefix = "/fault_vanish"
     sim = start_sim(
