@@ -37,6 +37,15 @@ Runs (seeds 1..N each):
 - ``scan_motion``: scenarios/two_discs.yaml, 40 s, scanning, with the node's tree
   snapshots: two discs that start to move in turn (time to look at each start; goals
   chosen on motion that was not there).
+- the mismatch matrix (seed 1 only; ``--no-mismatch`` leaves it out): social_three,
+  social_walker and scan again with the node at its defaults and the world differing
+  from its model one way at a time (:data:`MISMATCHES`: true face latency 0 and 0.3 s,
+  field of view -10 % and +10 %, radial distortion k1 = 0.1); the worst time on a face,
+  pursuit lag and scanning revisits over it;
+- ``fault_abort``, ``fault_vanish``, ``fault_reject`` (seed 1 only, with the matrix):
+  scenarios/fault_person_moves.yaml, 18 s, social: the head's server aborts every goal,
+  vanishes, or rejects every goal for 5 s while the person moves 24 deg; the time until
+  the gaze is on them again, and goals planned from where the head was not.
 
 The metrics and their definitions are in ``attention_bt/metrics/`` and
 ``docs/metrics.md``. Prints a table (each metric against its target, by how much it
@@ -73,6 +82,8 @@ from attention_bt.metrics import (
     summarise,
     truth_offset,
 )
+from attention_bt.metrics.faults import FaultRecovery, fault_recovery
+from attention_bt.metrics.summary import Row
 from ros_adapter.tools.launcher import Launcher, Stopped, wait_for
 
 REPO = Path(__file__).resolve().parents[1]
@@ -99,6 +110,16 @@ LOOK_AT_POINTS: tuple[tuple[str, tuple[float, float, float]], ...] = (
 ENGAGED_FULL = ("_engagementMode:=full",)
 ENGAGED_SEMI = ("_engagementMode:=semi",)
 ORIENT_POLICY = ("_voiceOutsideView:=orient",)
+MISMATCHES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("latency0", ("face_latency_s=0.0",)),
+    ("latency0.3", ("face_latency_s=0.3",)),
+    ("fov-10", ("fov_scale=0.9",)),
+    ("fov+10", ("fov_scale=1.1",)),
+    ("k1", ("distortion_k1=0.1",)),
+)
+"""How the world differs from the node's model in the mismatch matrix: one way at a
+time (the matched setting is the main runs), the simulator's ``--realism`` overrides."""
+FAULTS = ("abort", "vanish", "reject")
 
 
 @dataclass(frozen=True)
@@ -117,74 +138,114 @@ class Run:
     until_outcome: bool = False
     scan_until_appear: bool = False
     tree: bool = False  # record the node's tree snapshots (/overtAttention/tree)
+    world: tuple[str, ...] = ()  # the simulator's realism overrides (--realism KEY=VALUE)
+    seeds: int | None = None  # at most this many seeds (the matrix and faults: one)
 
 
-def plan(quick: bool) -> list[Run]:
+def mismatch_runs(main: Sequence[Run]) -> list[Run]:
+    """The mismatch matrix and the fault runs (seed 1 each)."""
+    runs = []
+    for base in main:
+        if base.name not in ("social_three", "social_walker", "scan"):
+            continue
+        for label, world in MISMATCHES:
+            runs.append(
+                replace(
+                    base, name=f"{base.name}@{label}", roles=("mismatch",), world=world, seeds=1
+                )
+            )
+    for fault in FAULTS:
+        window = (f"head_fault={fault}", "head_fault_start_s=6", "head_fault_duration_s=5")
+        runs.append(
+            Run(
+                f"fault_{fault}",
+                "social",
+                "fault_person_moves.yaml",
+                18.0,
+                ("fault",),
+                world=window,
+                seeds=1,
+            )
+        )
+    return runs
+
+
+def plan(quick: bool, mismatch: bool = True) -> list[Run]:
     if not quick:
-        return [
-            Run(
-                "social_three",
-                "social",
-                "three_talking.yaml",
-                24.0,
-                ("orient", "social", "persons", "shifts"),
-            ),
-            Run("social_side", "social", "voice_side.yaml", 22.0, ("orient", "social", "shifts")),
-            Run("social_walker", "social", "walker.yaml", 20.0, ("pursuit",)),
-            Run(
-                "scan",
-                "scanning",
-                "scan_face_appears.yaml",
-                52.0,
-                ("scan", "face_appears"),
-                scan_until_appear=True,
-            ),
-            Run("seek_found", "seeking", "behind.yaml", 100.0, ("seek_found",), until_outcome=True),
-            Run("seek_none", "seeking", "nobody.yaml", 100.0, ("seek_none",), until_outcome=True),
-            Run(
-                "location",
-                "location",
-                "nobody.yaml",
-                0.0,
-                ("location", "look_at"),
-                points=LOCATION_POINTS,
-                look_at=LOOK_AT_POINTS,
-                hold_s=3.0,
-            ),
-            Run(
-                "engaged_full",
-                "social",
-                "engaged_two_talking.yaml",
-                20.0,
-                ("engaged_full",),
-                node_params=ENGAGED_FULL,
-            ),
-            Run(
-                "engaged_semi",
-                "social",
-                "engaged_two_talking.yaml",
-                24.0,
-                ("glances",),
-                node_params=ENGAGED_SEMI,
-            ),
-            Run(
-                "social_three_orient",
-                "social",
-                "three_talking.yaml",
-                24.0,
-                ("orient_policy",),
-                node_params=ORIENT_POLICY,
-            ),
-            Run(
-                "social_side_orient",
-                "social",
-                "voice_side.yaml",
-                22.0,
-                ("orient_policy",),
-                node_params=ORIENT_POLICY,
-            ),
-            Run("scan_motion", "scanning", "two_discs.yaml", 40.0, ("motion",), tree=True),
-        ]
+        main = _full()
+        return main + (mismatch_runs(main) if mismatch else [])
+    return _quick()
+
+
+def _full() -> list[Run]:
+    """The full benchmark's runs at the matched setting (the world as the node's model)."""
+    return [
+        Run(
+            "social_three",
+            "social",
+            "three_talking.yaml",
+            24.0,
+            ("orient", "social", "persons", "shifts"),
+        ),
+        Run("social_side", "social", "voice_side.yaml", 22.0, ("orient", "social", "shifts")),
+        Run("social_walker", "social", "walker.yaml", 20.0, ("pursuit",)),
+        Run(
+            "scan",
+            "scanning",
+            "scan_face_appears.yaml",
+            52.0,
+            ("scan", "face_appears"),
+            scan_until_appear=True,
+        ),
+        Run("seek_found", "seeking", "behind.yaml", 100.0, ("seek_found",), until_outcome=True),
+        Run("seek_none", "seeking", "nobody.yaml", 100.0, ("seek_none",), until_outcome=True),
+        Run(
+            "location",
+            "location",
+            "nobody.yaml",
+            0.0,
+            ("location", "look_at"),
+            points=LOCATION_POINTS,
+            look_at=LOOK_AT_POINTS,
+            hold_s=3.0,
+        ),
+        Run(
+            "engaged_full",
+            "social",
+            "engaged_two_talking.yaml",
+            20.0,
+            ("engaged_full",),
+            node_params=ENGAGED_FULL,
+        ),
+        Run(
+            "engaged_semi",
+            "social",
+            "engaged_two_talking.yaml",
+            24.0,
+            ("glances",),
+            node_params=ENGAGED_SEMI,
+        ),
+        Run(
+            "social_three_orient",
+            "social",
+            "three_talking.yaml",
+            24.0,
+            ("orient_policy",),
+            node_params=ORIENT_POLICY,
+        ),
+        Run(
+            "social_side_orient",
+            "social",
+            "voice_side.yaml",
+            22.0,
+            ("orient_policy",),
+            node_params=ORIENT_POLICY,
+        ),
+        Run("scan_motion", "scanning", "two_discs.yaml", 40.0, ("motion",), tree=True),
+    ]
+
+
+def _quick() -> list[Run]:
     # Quick: one short run of each kind, for tests/ros/test_quality_short.py (the walker
     # for 6 s: one crossing and a turn, about 15 s with the node's start). The seek
     # runs use a short dwell (_seekingDwellTime:=0.6 instead of 1.5 s at each head
@@ -427,8 +488,16 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
         sim = None
         try:
             _wait("the node's status", lambda: rec.latest_status() is not None, 30.0, [node])
+            realism = [a for kv in run.world for a in ("--realism", kv)]
             sim = launcher.start(
-                [str(BIN / "attention-sim"), "--scenario", str(scenario), "--seed", str(seed)],
+                [
+                    str(BIN / "attention-sim"),
+                    "--scenario",
+                    str(scenario),
+                    "--seed",
+                    str(seed),
+                    *realism,
+                ],
                 log=f"{run.name}-{seed}-sim",
             )
             _wait("the simulator's ground truth", rec.has_truth, 30.0, [node, sim])
@@ -490,6 +559,7 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
         window=window,
         tree=[s for s in tree if s[0] >= start - 1.0] if run.tree else [],
         node_params=run.node_params,
+        world=run.world,
     )
 
 
@@ -506,6 +576,8 @@ def record_all(runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: P
             rec = Recorder(any(run.tree for run in runs))
             for seed in seeds:
                 for run in runs:
+                    if run.seeds is not None and seed > run.seeds:
+                        continue
                     t0 = time.monotonic()
                     trace = measure(run, seed, rec, launcher, lock)
                     traces.append(trace)
@@ -521,6 +593,132 @@ def record_all(runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: P
 
                 rospy.signal_shutdown("quality benchmark done")
     return traces
+
+
+# ----------------------------------------------------------------------------------
+# The world unlike the model: the mismatch matrix and the head faults
+# ----------------------------------------------------------------------------------
+
+MISMATCH_HOLD_MIN = 0.90
+MISMATCH_LAG_MAX_DEG = 5.0
+FAULT_RECOVERY_MAX_S = 3.0
+
+
+def robustness(
+    traces: Sequence[Trace], params: dict[str, float]
+) -> tuple[list[Row], dict[str, float | int | None]]:
+    """The worst figures over the mismatch matrix (each condition's runs summarised on
+    their own) and over the fault runs, as report rows and JSON keys."""
+    groups: dict[str, list[Trace]] = {}
+    for tr in traces:
+        if "mismatch" in tr.roles:
+            groups.setdefault(tr.name.split("/")[0], []).append(tr)
+    holds: dict[str, float] = {}
+    lags: dict[str, float] = {}
+    revisits: dict[str, float] = {}
+    for name, group in groups.items():
+        figures = summarise(group, **params).json
+        for key, into in (
+            ("social_on_face_share", holds),
+            ("pursuit_lag_deg", lags),
+            ("scan_revisits", revisits),
+        ):
+            value = figures.get(key)
+            if value is not None and ("social" in name or "scan" in name):
+                into[name] = float(value)
+    faults = {tr.name.split("/")[0]: fault_recovery(tr) for tr in traces if "fault" in tr.roles}
+    recoveries = [f.recovery_s for f in faults.values()]
+    recovery_max = (
+        None
+        if not recoveries
+        else (math.inf if None in recoveries else max(r for r in recoveries if r is not None))
+    )
+    stale = sum(f.stale_goals for f in faults.values()) if faults else None
+
+    def worst(values: dict[str, float], low: bool) -> tuple[float | None, str]:
+        if not values:
+            return None, ""
+        name = (min if low else max)(values, key=lambda k: values[k])
+        return values[name], ", ".join(f"{k} {v:.3g}" for k, v in sorted(values.items()))
+
+    hold, hold_detail = worst(holds, low=True)
+    lag, lag_detail = worst(lags, low=False)
+    rev, rev_detail = worst(revisits, low=False)
+    rows = []
+
+    def row(
+        key: str,
+        label: str,
+        value: float | None,
+        unit: str,
+        target: str,
+        ok: bool | None,
+        detail: str,
+    ) -> None:
+        miss = "" if ok in (None, True) or value is None else f"{value:.3g}"
+        rows.append(
+            Row(key, label, value, unit, target, None if value is None else ok, miss, detail)
+        )
+
+    row(
+        "mismatch_hold_min",
+        "mismatch: worst social time on a face",
+        hold,
+        "",
+        f">= {MISMATCH_HOLD_MIN}",
+        hold is not None and hold >= MISMATCH_HOLD_MIN,
+        hold_detail,
+    )
+    row(
+        "mismatch_scan_revisits_max",
+        "mismatch: most scanning revisits",
+        rev,
+        "",
+        "0",
+        rev is not None and rev == 0,
+        rev_detail,
+    )
+    row(
+        "mismatch_pursuit_lag_deg_max",
+        "mismatch: worst pursuit lag (median)",
+        lag,
+        "deg",
+        f"<= {MISMATCH_LAG_MAX_DEG:g}",
+        lag is not None and lag <= MISMATCH_LAG_MAX_DEG,
+        lag_detail,
+    )
+
+    def told(f: FaultRecovery) -> str:
+        back = "never" if f.recovery_s is None else f"{f.recovery_s:.1f} s"
+        return f"{back} ({f.stale_goals} stale)"
+
+    detail = ", ".join(f"{k} {told(f)}" for k, f in sorted(faults.items()))
+    row(
+        "fault_recovery_s_max",
+        "fault: longest time to the face again",
+        recovery_max,
+        "s",
+        f"<= {FAULT_RECOVERY_MAX_S:g}",
+        recovery_max is not None and recovery_max <= FAULT_RECOVERY_MAX_S,
+        detail,
+    )
+    row(
+        "fault_plan_from_stale",
+        "fault: goals planned from a stale pose",
+        None if stale is None else float(stale),
+        "",
+        "0",
+        stale == 0,
+        detail,
+    )
+    figures_out: dict[str, float | int | None] = {
+        "mismatch_hold_min": hold,
+        "mismatch_scan_revisits_max": None if rev is None else int(rev),
+        "mismatch_pursuit_lag_deg_max": lag,
+        "fault_recovery_s_max": recovery_max,
+        "fault_plan_from_stale": stale,
+    }
+    return rows, figures_out
 
 
 # ----------------------------------------------------------------------------------
@@ -871,6 +1069,17 @@ def main(argv: list[str] | None = None) -> int:
         help="also record /overtAttention/tree snapshots (with --save-traces)",
     )
     parser.add_argument(
+        "--no-mismatch",
+        action="store_true",
+        help="leave out the mismatch matrix and the fault runs (the matched runs only)",
+    )
+    parser.add_argument(
+        "--world",
+        action="append",
+        default=[],
+        help="a realism override for every run's simulator, e.g. face_latency_s=0.0",
+    )
+    parser.add_argument(
         "--node-param",
         action="append",
         default=[],
@@ -883,13 +1092,15 @@ def main(argv: list[str] | None = None) -> int:
         with gzip.open(args.from_traces, "rt", encoding="utf-8") as fh:
             traces = [Trace.from_dict(d) for d in json.load(fh)]
     else:
-        runs = plan(args.quick)
+        runs = plan(args.quick, mismatch=not args.no_mismatch)
         if args.only:
             runs = [r for r in runs if r.name in args.only]
         if args.node_param:
             runs = [replace(r, node_params=(*r.node_params, *args.node_param)) for r in runs]
         if args.record_tree:
             runs = [replace(r, tree=True) for r in runs]
+        if args.world:
+            runs = [replace(r, world=(*r.world, *args.world)) for r in runs]
         log_dir = Path(tempfile.mkdtemp(prefix="attention-quality-"))
         print(f"# logs in {log_dir}", file=sys.stderr)
         try:
@@ -905,12 +1116,16 @@ def main(argv: list[str] | None = None) -> int:
 
     cfg = AttentionConfig()
     window = (cfg.habituation_frames + cfg.ior_frames) / 10.0  # frames at the 10 Hz camera
-    summary = summarise(
-        traces,
-        inhibition_window_s=window,
-        half_hfov_deg=math.degrees(cfg.camera_spec().hfov) / 2,
-        peak_velocity=cfg.peak_head_velocity,
-    )
+    params = {
+        "inhibition_window_s": window,
+        "half_hfov_deg": math.degrees(cfg.camera_spec().hfov) / 2,
+        "peak_velocity": cfg.peak_head_velocity,
+    }
+    matched = [t for t in traces if not {"mismatch", "fault"} & set(t.roles)]
+    summary = summarise(matched, **params)
+    rows, figures = robustness(traces, params)
+    summary.rows.extend(rows)
+    summary.json.update(figures)
     print(
         f"attention quality: {len(traces)} runs, seeds {seeds[0]}..{seeds[-1]}, "
         f"{'quick' if args.quick else 'full'}, {time.monotonic() - started:.0f} s"
@@ -919,8 +1134,9 @@ def main(argv: list[str] | None = None) -> int:
     for tr in traces:
         runs_seen.setdefault(tr.name.split("/")[0], tr)
     for name, tr in runs_seen.items():
-        params = " ".join(tr.node_params) or "defaults"
-        print(f"  {name}: {tr.mode} in {tr.scenario}, node {params}")
+        node = " ".join(tr.node_params) or "defaults"
+        world = f", world {' '.join(tr.world)}" if tr.world else ""
+        print(f"  {name}: {tr.mode} in {tr.scenario}, node {node}{world}")
     print(format_table(summary.rows))
     print()
     for row in summary.rows:

@@ -43,6 +43,8 @@ class Trace:
     ``seek_found``, ``seek_none``, ``location``, ``scan``, ``face_appears``).
     ``window``: for ``scan`` runs, the wall-time interval of the empty room.
     ``node_params``: the node's command-line parameters beyond the platform.
+    ``world``: the simulator's realism overrides (``KEY=VALUE``, as ``attention-sim
+    --realism`` takes them): how the world differs from the node's model.
     ``tree``: ``(received, snapshot)`` of ``/overtAttention/tree`` (only when asked
     for: to see why the tree decided what it did).
     """
@@ -63,6 +65,7 @@ class Trace:
     window: tuple[float, float] | None = None
     tree: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
     node_params: tuple[str, ...] = ()
+    world: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return dict(self.__dict__)
@@ -72,6 +75,7 @@ class Trace:
         d = dict(data)
         d["roles"] = tuple(d.get("roles", ()))
         d["node_params"] = tuple(d.get("node_params", ()))
+        d["world"] = tuple(d.get("world", ()))
         d["joints"] = [tuple(j) for j in d.get("joints", [])]
         d["status"] = [(float(t), str(s), int(v)) for t, s, v in d.get("status", [])]
         d["requests"] = [(float(t), str(m), tuple(p)) for t, m, p in d.get("requests", [])]

@@ -69,9 +69,14 @@ class Watcher:
         with self.lock:
             return sum(1 for t, s, _ in self.statuses if t >= t0 and s == state)
 
-    def first_goal_since(self, t0: float) -> Any:
+    def first_goal_since(self, t0: float, side: float = 0.0) -> Any:
+        """The first head goal received since ``t0``; with ``side`` (+1 left, -1 right)
+        the first that ends on that side: a correction of the previous move, still
+        under way, is not the answer to a new request."""
         with self.lock:
-            return next((g for t, g in self.goals if t >= t0), None)
+            return next(
+                (g for t, g in self.goals if t >= t0 and final_yaw_deg(g) * side >= 0.0), None
+            )
 
     def close(self) -> None:
         for sub in self.subs:
@@ -125,8 +130,12 @@ class Rig:
         # the goal first, with time to spare: a loaded machine delivers it late (one
         # second was not always enough), and a location/2 still published from the
         # previous point may arrive before it
-        goal = wait_for("a head goal", lambda: self.watcher.first_goal_since(t0), 20)
-        wait_for("location/2", lambda: self.watcher.status_since(t0, "location", 2), 20)
+        side = math.copysign(1.0, point[1])
+        goal = wait_for("a head goal", lambda: self.watcher.first_goal_since(t0, side), 20)
+        # held once a location/2 comes after the goal (one from the previous point may
+        # still arrive between the request and the goal)
+        t1 = time.monotonic()
+        wait_for("location/2", lambda: self.watcher.status_since(t1, "location", 2), 20)
         return goal
 
     def client(self) -> Any:
