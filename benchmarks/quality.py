@@ -151,7 +151,11 @@ def mismatch_runs(main: Sequence[Run]) -> list[Run]:
         for label, world in MISMATCHES:
             runs.append(
                 replace(
-                    base, name=f"{base.name}@{label}", roles=("mismatch",), world=world, seeds=1
+                    base,
+                    name=f"{base.name}@{label}",
+                    roles=(*base.roles, "mismatch"),
+                    world=world,
+                    seeds=1,
                 )
             )
     for fault in FAULTS:

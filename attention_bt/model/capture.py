@@ -174,7 +174,7 @@ class SensorCache:
 
     def face_latency(self) -> LatencyEstimate:
         """The face latency faces are dated with: measured from the head's own turns
-        once :data:`~attention_bt.model.latency.MEASUREMENTS_TO_TRUST` agree, else the
+        once enough of them agree (:mod:`attention_bt.model.latency`), else the
         configured one."""
         with self._lock:
             if self._latency is None:

@@ -12,10 +12,11 @@ turn, delayed by the detector. For a candidate latency ``L``, each sighting's ro
 direction is the head's yaw at ``arrival - L`` plus the face's offset in the image;
 the true ``L`` makes the sightings of one face agree (their spread is least). Each head
 turn of at least :data:`MIN_TURN` seen in :data:`MIN_SIGHTINGS` messages of one face
-gives one measurement; the estimate is the median of the last
-:data:`MEASUREMENTS_KEPT`, and the configured value until :data:`MEASUREMENTS_TO_TRUST`
-agree. A person walking during the turn biases one measurement; the median keeps such
-outliers out.
+gives one measurement (every face in view counts); the estimate is the median of the
+last :data:`MEASUREMENTS_KEPT`, and the configured value until
+:data:`MEASUREMENTS_TO_TRUST` are made or two agree to within :data:`AGREE_S`. A
+person walking during the turn biases one measurement; the median keeps such outliers
+out.
 
 Times in seconds of the injected clock, angles in radians.
 """
@@ -54,6 +55,9 @@ and this much more: otherwise the turn does not tell the latencies apart."""
 
 MEASUREMENTS_KEPT = 9
 MEASUREMENTS_TO_TRUST = 3
+AGREE_S = 0.05
+"""Two measurements this close are trusted before a third (their mean): the first
+seconds of a session, with the latency still unknown, are the ones it costs."""
 
 HeadYawAt = Callable[[float], float | None]
 """The head's yaw (rad) at a clock time; None where the joint history does not reach."""
@@ -74,10 +78,8 @@ class LatencyEstimate:
     measurements: int
     spread: float | None = None  # rms agreement of the last measurement (rad)
 
-    @property
-    def trusted(self) -> bool:
-        """Measured (enough head turns agree), not the configured guess."""
-        return self.measurements >= MEASUREMENTS_TO_TRUST
+    trusted: bool = False
+    """Measured (enough head turns agree), not the configured guess."""
 
 
 @dataclass
@@ -94,11 +96,11 @@ class LatencyEstimator:
 
     @property
     def estimate(self) -> LatencyEstimate:
-        if len(self.measured) < MEASUREMENTS_TO_TRUST:
-            return LatencyEstimate(self.configured, len(self.measured), self.last_spread)
-        return LatencyEstimate(
-            statistics.median(self.measured), len(self.measured), self.last_spread
-        )
+        n = len(self.measured)
+        agreeing = n == 2 and abs(self.measured[0] - self.measured[1]) <= AGREE_S
+        if n < MEASUREMENTS_TO_TRUST and not agreeing:
+            return LatencyEstimate(self.configured, n, self.last_spread)
+        return LatencyEstimate(statistics.median(self.measured), n, self.last_spread, True)
 
     def forget(self) -> None:
         """The clock jumped: the sightings are not of now (the measurements stay)."""
@@ -127,21 +129,14 @@ class LatencyEstimator:
         by_label: dict[str, list[Sighting]] = {}
         for s in self.sightings:
             by_label.setdefault(s.label, []).append(s)
-        group = max(by_label.values(), key=len, default=[])
-        if len(group) < MIN_SIGHTINGS:
+        groups = [g for g in by_label.values() if len(g) >= MIN_SIGHTINGS]
+        if not groups:
             return None
         costs: list[tuple[float, float]] = []
         for latency in CANDIDATES_S:
-            yaws = [head_yaw_at(s.arrival - latency) for s in group]
-            if any(y is None for y in yaws):
-                continue
-            heads = [y for y in yaws if y is not None]
-            if max(heads) - min(heads) < MIN_TURN:
-                continue
-            places = [h + s.offset for h, s in zip(heads, group, strict=True)]
-            mean = math.atan2(sum(math.sin(p) for p in places), sum(math.cos(p) for p in places))
-            rms = math.sqrt(sum(wrap_angle(p - mean) ** 2 for p in places) / len(places))
-            costs.append((rms, latency))
+            cost = _misfit(groups, latency, head_yaw_at)
+            if cost is not None:
+                costs.append((cost, latency))
         if len(costs) < 3:
             return None
         rms, latency = min(costs)
@@ -149,3 +144,24 @@ class LatencyEstimator:
         if rms > MAX_SPREAD or max(costs)[0] < 2.0 * rms + DISTINCT:
             return None  # the sightings agree with no latency, or with all alike
         return latency
+
+
+def _misfit(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt) -> float | None:
+    """How far the sightings, posed with the head at ``arrival - latency``, are from
+    agreeing that each face stood still in the room: the rms distance of each sighting
+    from its face's mean place, over every face. None when the head did not turn
+    :data:`MIN_TURN` over any face's sightings there (nothing to tell latencies by)."""
+    squares, count, turned = 0.0, 0, False
+    for group in groups:
+        heads = [head_yaw_at(s.arrival - latency) for s in group]
+        if any(h is None for h in heads):
+            return None
+        yaws = [h for h in heads if h is not None]
+        turned = turned or max(yaws) - min(yaws) >= MIN_TURN
+        places = [y + s.offset for y, s in zip(yaws, group, strict=True)]
+        mean = math.atan2(sum(math.sin(p) for p in places), sum(math.cos(p) for p in places))
+        squares += sum(wrap_angle(p - mean) ** 2 for p in places)
+        count += len(places)
+    if not turned or count == 0:
+        return None
+    return math.sqrt(squares / count)

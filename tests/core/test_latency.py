@@ -69,6 +69,13 @@ def test_until_enough_turns_agree_the_configured_latency_is_used() -> None:
     assert estimate.value == 0.15
 
 
+def test_two_turns_that_agree_are_trusted_before_a_third() -> None:
+    estimate = run(0.0, seconds=2.6).estimate  # the turn out and the turn back
+    assert estimate.measurements == 2
+    assert estimate.trusted
+    assert estimate.value == pytest.approx(0.0, abs=0.02)
+
+
 def test_a_still_head_measures_nothing() -> None:
     estimator = LatencyEstimator(configured=0.15, camera=CAMERA)
     for k in range(80):

@@ -102,9 +102,9 @@ def test_head_and_mode_verdicts() -> None:
 def test_the_face_latency_warns_when_measured_far_from_the_configured_one() -> None:
     unmeasured = latency_verdict(LatencyEstimate(0.15, 1), 0.15)
     assert unmeasured.level == OK and unmeasured.message.startswith("not measured yet")
-    near = latency_verdict(LatencyEstimate(0.12, 5, 0.01), 0.15)
+    near = latency_verdict(LatencyEstimate(0.12, 5, 0.01, trusted=True), 0.15)
     assert (near.level, near.message) == (OK, "measured 0.12 s from the head's turns")
-    far = latency_verdict(LatencyEstimate(0.0, 5, 0.01), 0.15)
+    far = latency_verdict(LatencyEstimate(0.0, 5, 0.01, trusted=True), 0.15)
     assert far.level == WARN and "faceDetectionLatency says 0.15 s" in far.message
     assert ("dated_with_s", "0.00") in far.values
 
