@@ -40,7 +40,10 @@ newest one (a head turn and the detector's latency)."""
 
 MIN_TURN = math.radians(8.0)
 """The head must turn at least this much across the window's candidate moments for the
-sightings to tell latencies apart (a still head gives the same place for every one)."""
+sightings to tell latencies apart (a still head gives the same place for every one),
+and the face must cross this much of the image: while the head follows someone who
+walks, their face stays in one place of the image and the person moves with the head
+(such windows biased the latency by 0.06-0.09 s, and the pursuit lagged twice as far)."""
 
 MIN_SIGHTINGS = 4
 """Messages showing the face in the window."""
@@ -53,11 +56,19 @@ DISTINCT = math.radians(0.5)
 """The worst candidate must spread the sightings at least twice as much as the best,
 and this much more: otherwise the turn does not tell the latencies apart."""
 
+MAX_DRIFT = math.radians(1.0)
+"""rad/s: posed with the best latency, a face whose sightings still drift this fast
+(a least-squares line over the window) is someone walking, and the measurement is not
+made: a walker followed by the head biased it by 0.06 s (0.21 s measured, 0.15 true),
+and the pursuit lagged twice as far."""
+
 MEASUREMENTS_KEPT = 9
 MEASUREMENTS_TO_TRUST = 3
 AGREE_S = 0.05
-"""Two measurements this close are trusted before a third (their mean): the first
-seconds of a session, with the latency still unknown, are the ones it costs."""
+"""Measurements agree when within this (two of them) or when their median absolute
+deviation is (three or more): :func:`agree`. Two are trusted before a third (their
+mean): the first seconds of a session, the latency still unknown, are the ones it
+costs."""
 
 HeadYawAt = Callable[[float], float | None]
 """The head's yaw (rad) at a clock time; None where the joint history does not reach."""
@@ -96,9 +107,10 @@ class LatencyEstimator:
 
     @property
     def estimate(self) -> LatencyEstimate:
+        """The median of the measurements once they agree (:func:`agree`), else the
+        configured latency."""
         n = len(self.measured)
-        agreeing = n == 2 and abs(self.measured[0] - self.measured[1]) <= AGREE_S
-        if n < MEASUREMENTS_TO_TRUST and not agreeing:
+        if not agree(list(self.measured)):
             return LatencyEstimate(self.configured, n, self.last_spread)
         return LatencyEstimate(statistics.median(self.measured), n, self.last_spread, True)
 
@@ -143,6 +155,10 @@ class LatencyEstimator:
         self.last_spread = rms
         if rms > MAX_SPREAD or max(costs)[0] < 2.0 * rms + DISTINCT:
             return None  # the sightings agree with no latency, or with all alike
+        if _drift(groups, latency, head_yaw_at) > MAX_DRIFT:
+            return None  # someone walked: no latency makes them stand still
+        if max(max(s.offset for s in g) - min(s.offset for s in g) for g in groups) < MIN_TURN:
+            return None  # the face stayed in one place of the image: the head followed it
         return latency
 
 
@@ -165,3 +181,39 @@ def _misfit(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt
     if not turned or count == 0:
         return None
     return math.sqrt(squares / count)
+
+
+def _drift(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt) -> float:
+    """The fastest any face's sightings move in the room (rad/s, a least-squares line
+    over their arrival times), posed with the head at ``arrival - latency``."""
+    fastest = 0.0
+    for group in groups:
+        heads = [head_yaw_at(s.arrival - latency) for s in group]
+        if any(h is None for h in heads) or len(group) < 2:
+            continue
+        t0 = group[0].arrival
+        ts = [s.arrival - t0 for s in group]
+        ref = (heads[0] or 0.0) + group[0].offset
+        places = [
+            wrap_angle((h or 0.0) + s.offset - ref) for h, s in zip(heads, group, strict=True)
+        ]
+        mt, mp = sum(ts) / len(ts), sum(places) / len(places)
+        stt = sum((t - mt) ** 2 for t in ts)
+        if stt > 0.0:
+            slope = sum((t - mt) * (p - mp) for t, p in zip(ts, places, strict=True)) / stt
+            fastest = max(fastest, abs(slope))
+    return fastest
+
+
+def agree(measured: list[float]) -> bool:
+    """Whether measurements can be trusted: two within :data:`AGREE_S` of each other,
+    or :data:`MEASUREMENTS_TO_TRUST` or more whose median absolute deviation is within
+    it. Measurements of people standing still agree to 0.01-0.02 s; windows in which
+    the head followed someone walking scatter by 0.1 s and more (0.12-0.32 s measured
+    against 0.15 s true), and are left untrusted rather than averaged."""
+    if len(measured) == 2:
+        return abs(measured[0] - measured[1]) <= AGREE_S
+    if len(measured) < MEASUREMENTS_TO_TRUST:
+        return False
+    mid = statistics.median(measured)
+    return statistics.median(abs(m - mid) for m in measured) <= AGREE_S

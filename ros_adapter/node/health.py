@@ -169,9 +169,8 @@ def latency_verdict(estimate: Any, configured: float) -> Verdict:
         ("last_spread_deg", "none" if spread is None else f"{math.degrees(spread):.1f}"),
     )
     if not estimate.trusted:
-        return Verdict(
-            OK, f"not measured yet: faces dated with the configured {configured:.2f} s", values
-        )
+        why = "measurements disagree" if estimate.measurements > 1 else "not measured yet"
+        return Verdict(OK, f"{why}: faces dated with the configured {configured:.2f} s", values)
     text = f"measured {estimate.value:.2f} s from the head's turns"
     if abs(estimate.value - configured) > LATENCY_WARN_S:
         return Verdict(

@@ -11,7 +11,7 @@ import pytest
 from attention_bt.model.capture import SensorCache
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles
-from attention_bt.model.latency import LatencyEstimator
+from attention_bt.model.latency import LatencyEstimator, agree
 from attention_bt.model.percepts import Face
 
 CAMERA = AttentionConfig().camera_spec()
@@ -74,6 +74,14 @@ def test_two_turns_that_agree_are_trusted_before_a_third() -> None:
     assert estimate.measurements == 2
     assert estimate.trusted
     assert estimate.value == pytest.approx(0.0, abs=0.02)
+
+
+def test_measurements_that_scatter_are_not_trusted() -> None:
+    # windows in which the head followed a walker: 0.12-0.32 s for a true 0.15 s
+    assert not agree([0.30, 0.28, 0.13, 0.12, 0.32, 0.19])
+    # people standing still, with the detector's 30 ms jitter
+    assert agree([0.13, 0.17, 0.13, 0.13, 0.12, 0.15])
+    assert agree([0.02, 0.05]) and not agree([0.02, 0.12]) and not agree([0.1])
 
 
 def test_a_still_head_measures_nothing() -> None:
