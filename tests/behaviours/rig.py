@@ -44,6 +44,7 @@ from attention_bt.model.percepts import Face
 from attention_bt.sim import camera as sim_camera
 from attention_bt.sim import world as sim_world
 from attention_bt.sim.fakes import CENTRE, Command, FakeRobot
+from attention_bt.sim.lens import Lens
 from trees import create_attention_tree
 
 TICK_S = 0.05
@@ -155,6 +156,7 @@ class World:
         self.detector_on = True  # publish face messages (possibly with no face)
         self.panorama: sim_camera.Panorama | None = None
         self.objects: list[sim_world.MovingObject] = []  # drawn over the panorama
+        self.lens: Lens | None = None  # the camera as it really is (None: as configured)
         self.frames = 0
         self._in_flight: list[tuple[float, int, Callable[[float], object]]] = []
         self._sent = 0
@@ -273,7 +275,7 @@ class World:
     def frame_seen(self, head: HeadAngles) -> npt.NDArray[np.uint8] | None:
         if self.panorama is None:
             return None
-        camera = sim_camera.SimCamera(self.camera, self.panorama)
+        camera = sim_camera.SimCamera(self.camera, self.panorama, self.lens)
         looking = self.looking(head)
         shown = [v for _, _, v in self.views(head)] + self.walker_views(head)
         return camera.render(looking.yaw, looking.pitch, shown, self.object_views(head))

@@ -13,6 +13,7 @@ from py_trees.common import Status
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import HeadAngles, wrap_angle
 from attention_bt.sim.camera import Panorama as PhotoPanorama
+from attention_bt.sim.lens import Lens
 
 from .rig import Panorama, Rig, deg, rad, sent_targets
 
@@ -218,6 +219,30 @@ def test_the_heads_own_scanning_moves_over_a_still_room_draw_no_motion_fixation(
     assert on_motion == []
     state = rig.read("scan_state")
     assert state.motion_fixations == 0 and "on motion" not in state.summary(0.0)
+
+
+@pytest.mark.parametrize(
+    ("fov_scale", "k1"),
+    [(0.9, 0.0), (1.1, 0.0), (1.0, 0.1), (1.0, -0.1)],
+    ids=["fov-10", "fov+10", "k1+0.1", "k1-0.1"],
+)
+def test_a_camera_that_is_not_the_model_still_draws_no_motion_fixation(
+    fov_scale: float, k1: float
+) -> None:
+    """The world's camera sees 10 % wider or narrower than the node's model, or with
+    radial distortion: the compensation of the head's own turn leaves residual image
+    motion, which must not be taken for something moving."""
+    rig = Rig.attention(CONFIG)
+    rig.world.lens = Lens.of(CONFIG.camera_spec(), fov_scale, k1)
+    rig.world.show(PhotoPanorama())
+    rig.request("scanning")
+    chosen, on_motion = 0, list[str]()
+    for _ in range(30):  # 30 s of scanning over photographs, checked every second
+        n, moved = motion_selections(rig, 20)
+        chosen, on_motion = chosen + n, on_motion + moved
+    assert chosen >= 15
+    assert on_motion == []
+    assert rig.read("scan_state").motion_fixations == 0
 
 
 def still_disc_away_from_the_gaze(rig: Rig) -> str:
