@@ -328,6 +328,7 @@ class Recorder:
     def __init__(self, tree: bool = False) -> None:
         import rospy
         from cssr_system.msg import Status
+        from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped
         from sensor_msgs.msg import JointState
         from std_msgs.msg import String
@@ -338,6 +339,7 @@ class Recorder:
         rospy.Subscriber("/attention_sim/ground_truth", String, self._truth, queue_size=200)
         rospy.Subscriber("/joint_states", JointState, self._joints, queue_size=500)
         rospy.Subscriber("/overtAttention/mode", Status, self._status, queue_size=500)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self._diagnostics, queue_size=50)
         if tree:
             rospy.Subscriber("/overtAttention/tree", String, self._tree, queue_size=50)
         self.look_at_pub = rospy.Publisher(LOOK_AT_TOPIC, PointStamped, queue_size=10)
@@ -359,6 +361,7 @@ class Recorder:
             self.joints: list[tuple[float, ...]] = []
             self.status: list[tuple[float, str, int]] = []
             self.tree: list[tuple[float, dict[str, Any]]] = []
+            self.face_latency = "no report"  # the node's /diagnostics status of that name
 
     def _tree(self, msg: Any) -> None:
         now = time.time()
@@ -386,6 +389,12 @@ class Recorder:
             return
         with self.lock:
             self.joints.append(sample)
+
+    def _diagnostics(self, msg: Any) -> None:
+        for status in msg.status:
+            if status.name.endswith("face latency"):
+                with self.lock:
+                    self.face_latency = str(status.message)
 
     def _status(self, msg: Any) -> None:
         with self.lock:
@@ -587,7 +596,8 @@ def record_all(runs: Sequence[Run], seeds: Sequence[int], lock: bool, log_dir: P
                     traces.append(trace)
                     print(
                         f"# {trace.name}: {len(trace.truth)} truth, {len(trace.joints)} joint "
-                        f"samples, {time.monotonic() - t0:.0f} s",
+                        f"samples, {time.monotonic() - t0:.0f} s; face latency at the end: "
+                        f"{rec.face_latency}",
                         file=sys.stderr,
                         flush=True,
                     )

@@ -7,16 +7,20 @@ that moment, so a latency 0.15 s off places a face 15° off while the head turns
 100°/s, and the gaze re-aims from that into a limit cycle.
 
 The robot's own head turns measure the latency: a person standing still stays put in
-the room while the head turns, so the image shift of their face mirrors the head's
-turn, delayed by the detector. For a candidate latency ``L``, each sighting's room
-direction is the head's yaw at ``arrival - L`` plus the face's offset in the image;
-the true ``L`` makes the sightings of one face agree (their spread is least). Each head
-turn of at least :data:`MIN_TURN` seen in :data:`MIN_SIGHTINGS` messages of one face
-gives one measurement (every face in view counts); the estimate is the median of the
-last :data:`MEASUREMENTS_KEPT`, and the configured value until
+the room while the head turns, and one walking past keeps their pace over half a
+second, so the image shift of their face mirrors the head's turn, delayed by the
+detector, plus a steady drift of their own. For a candidate latency ``L``, each
+sighting's room direction is the head's yaw at ``arrival - L`` plus the face's offset
+in the image; the true ``L`` makes the sightings of one face lie on a line over time
+(a flat one for someone standing): the residual of that line is least. The head's
+accelerations tell the candidates apart; a head that turns steadily with a walker (or
+not at all) does not, and measures nothing. Each window of :data:`WINDOW_S` in which
+the head turned at least :data:`MIN_TURN`, seen in :data:`MIN_SIGHTINGS` messages of
+one face, gives one measurement (every face in view counts); the estimate is the
+median of the last :data:`MEASUREMENTS_KEPT`, and the configured value until
 :data:`MEASUREMENTS_TO_TRUST` are made or two agree to within :data:`AGREE_S`. A
-person walking during the turn biases one measurement; the median keeps such outliers
-out.
+person who turns round fits no line (:data:`MAX_BEND`); the median keeps what such a
+window still biases out.
 
 Times in seconds of the injected clock, angles in radians.
 """
@@ -29,6 +33,8 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from attention_bt.model.geometry import CameraSpec, wrap_angle
 
 CANDIDATES_S: tuple[float, ...] = tuple(round(0.01 * k, 2) for k in range(0, 51))
@@ -39,28 +45,27 @@ WINDOW_S = 0.6
 newest one (a head turn and the detector's latency)."""
 
 MIN_TURN = math.radians(8.0)
-"""The head must turn at least this much across the window's candidate moments for the
-sightings to tell latencies apart (a still head gives the same place for every one),
-and the face must cross this much of the image: while the head follows someone who
-walks, their face stays in one place of the image and the person moves with the head
-(such windows biased the latency by 0.06-0.09 s, and the pursuit lagged twice as far)."""
+"""The head must turn at least this much across the best candidate's moments for the
+sightings to tell latencies apart (a still head poses the face alike for every one;
+a window whose head moved only for the longest candidates once measured 0.45 s for a
+true 0)."""
 
 MIN_SIGHTINGS = 4
 """Messages showing the face in the window."""
 
 MAX_SPREAD = math.radians(2.0)
-"""A measurement counts only if its best latency makes the sightings agree to within
-this (rms): a face that moved on its own, or one mislabelled, agrees with no latency."""
+"""A measurement counts only if its best latency puts the sightings on their line to
+within this (rms): a face that jumped about, or one mislabelled, fits no latency."""
 
 DISTINCT = math.radians(0.5)
 """The worst candidate must spread the sightings at least twice as much as the best,
 and this much more: otherwise the turn does not tell the latencies apart."""
 
-MAX_DRIFT = math.radians(1.0)
-"""rad/s: posed with the best latency, a face whose sightings still drift this fast
-(a least-squares line over the window) is someone walking, and the measurement is not
-made: a walker followed by the head biased it by 0.06 s (0.21 s measured, 0.15 true),
-and the pursuit lagged twice as far."""
+MAX_BEND = math.radians(1.0)
+"""Posed with the best latency, a face whose path bends more than this over the window
+(:func:`_bend`) is someone turning round, and the measurement is not made: a walker
+turning back at the end of their crossing measured 0.38-0.50 s for a true 0.15 s. A
+person walking straight past at 2 m bends less than half this."""
 
 MEASUREMENTS_KEPT = 9
 MEASUREMENTS_TO_TRUST = 3
@@ -144,65 +149,77 @@ class LatencyEstimator:
         groups = [g for g in by_label.values() if len(g) >= MIN_SIGHTINGS]
         if not groups:
             return None
-        costs: list[tuple[float, float]] = []
+        costs: list[tuple[float, float, float]] = []
         for latency in CANDIDATES_S:
             cost = _misfit(groups, latency, head_yaw_at)
             if cost is not None:
-                costs.append((cost, latency))
+                costs.append((cost[0], latency, cost[1]))
         if len(costs) < 3:
             return None
-        rms, latency = min(costs)
+        rms, latency, turned = min(costs)
         self.last_spread = rms
+        if turned < MIN_TURN:
+            return None  # the head was still then: every latency poses the face alike
         if rms > MAX_SPREAD or max(costs)[0] < 2.0 * rms + DISTINCT:
             return None  # the sightings agree with no latency, or with all alike
-        if _drift(groups, latency, head_yaw_at) > MAX_DRIFT:
-            return None  # someone walked: no latency makes them stand still
-        if max(max(s.offset for s in g) - min(s.offset for s in g) for g in groups) < MIN_TURN:
-            return None  # the face stayed in one place of the image: the head followed it
+        if _bend(groups, latency, head_yaw_at) > MAX_BEND:
+            return None  # someone turned round: no line fits them
         return latency
 
 
-def _misfit(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt) -> float | None:
-    """How far the sightings, posed with the head at ``arrival - latency``, are from
-    agreeing that each face stood still in the room: the rms distance of each sighting
-    from its face's mean place, over every face. None when the head did not turn
-    :data:`MIN_TURN` over any face's sightings there (nothing to tell latencies by)."""
-    squares, count, turned = 0.0, 0, False
-    for group in groups:
-        heads = [head_yaw_at(s.arrival - latency) for s in group]
-        if any(h is None for h in heads):
-            return None
-        yaws = [h for h in heads if h is not None]
-        turned = turned or max(yaws) - min(yaws) >= MIN_TURN
-        places = [y + s.offset for y, s in zip(yaws, group, strict=True)]
-        mean = math.atan2(sum(math.sin(p) for p in places), sum(math.cos(p) for p in places))
-        squares += sum(wrap_angle(p - mean) ** 2 for p in places)
-        count += len(places)
-    if not turned or count == 0:
+def _places(
+    group: list[Sighting], latency: float, head_yaw_at: HeadYawAt
+) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """One face's sightings posed with the head at ``arrival - latency``: their arrival
+    times (from the first), their room yaws (unwrapped around the first) and how far the
+    head turned over them; None where the joint history does not reach."""
+    heads = [head_yaw_at(s.arrival - latency) for s in group]
+    if any(h is None for h in heads):
         return None
-    return math.sqrt(squares / count)
+    yaws = np.array(heads, dtype=float)
+    ref = yaws[0] + group[0].offset
+    places = [wrap_angle(y + s.offset - ref) for y, s in zip(yaws, group, strict=True)]
+    ts = np.array([s.arrival - group[0].arrival for s in group])
+    return ts, np.array(places), float(yaws.max() - yaws.min())
 
 
-def _drift(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt) -> float:
-    """The fastest any face's sightings move in the room (rad/s, a least-squares line
-    over their arrival times), posed with the head at ``arrival - latency``."""
-    fastest = 0.0
+def _misfit(
+    groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt
+) -> tuple[float, float] | None:
+    """How far the sightings, posed with the head at ``arrival - latency``, are from
+    agreeing that each face kept one angular velocity in the room (standing still is
+    velocity zero): the rms residual of a least-squares line through each face's
+    places over time, over every face; and the most the head turned over any face's
+    sightings at those moments. None where the joint history does not reach."""
+    squares, count, turned = 0.0, 0, 0.0
     for group in groups:
-        heads = [head_yaw_at(s.arrival - latency) for s in group]
-        if any(h is None for h in heads) or len(group) < 2:
+        posed = _places(group, latency, head_yaw_at)
+        if posed is None:
+            return None
+        ts, places, turn = posed
+        turned = max(turned, turn)
+        line = np.polyfit(ts, places, 1)
+        squares += float(np.sum((places - np.polyval(line, ts)) ** 2))
+        count += len(places) - 2  # a line through them has two degrees of freedom
+    if count <= 0:
+        return None
+    return math.sqrt(squares / count), turned
+
+
+def _bend(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt) -> float:
+    """How far any face's path, posed with the head at ``arrival - latency``, bends
+    away from a straight line over the window (rad): a parabola's departure from its
+    chord at mid-window. A person turning round bends; the line of :func:`_misfit` then
+    fits no latency and the least bad one is biased."""
+    worst = 0.0
+    for group in groups:
+        posed = _places(group, latency, head_yaw_at)
+        if posed is None:
             continue
-        t0 = group[0].arrival
-        ts = [s.arrival - t0 for s in group]
-        ref = (heads[0] or 0.0) + group[0].offset
-        places = [
-            wrap_angle((h or 0.0) + s.offset - ref) for h, s in zip(heads, group, strict=True)
-        ]
-        mt, mp = sum(ts) / len(ts), sum(places) / len(places)
-        stt = sum((t - mt) ** 2 for t in ts)
-        if stt > 0.0:
-            slope = sum((t - mt) * (p - mp) for t, p in zip(ts, places, strict=True)) / stt
-            fastest = max(fastest, abs(slope))
-    return fastest
+        ts, places, _ = posed
+        curvature = float(np.polyfit(ts, places, 2)[0])
+        worst = max(worst, abs(curvature) * (float(ts[-1] - ts[0]) / 2.0) ** 2)
+    return worst
 
 
 def agree(measured: list[float]) -> bool:

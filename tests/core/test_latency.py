@@ -5,6 +5,7 @@ one. The sightings are made here by hand from a head turn and a true latency."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import pytest
 
@@ -45,12 +46,29 @@ def pixel_of(offset: float) -> float:
     return (lo + hi) / 2
 
 
-def run(true_latency: float, person_yaw: float = D(12.0), seconds: float = 8.0) -> LatencyEstimator:
+def standing(yaw: float) -> Callable[[float], float]:
+    return lambda t: yaw
+
+
+def walking_to_and_fro(t: float) -> float:
+    """A person's world yaw (rad) walking at 25 deg/s from -25 to +25 deg and back, and
+    so on (turning round every 2 s, at once)."""
+    phase = t % 4.0
+    return D(-25.0 + 25.0 * phase) if phase < 2.0 else D(25.0 - 25.0 * (phase - 2.0))
+
+
+def run(
+    true_latency: float,
+    person: Callable[[float], float] = standing(D(12.0)),
+    seconds: float = 8.0,
+) -> LatencyEstimator:
+    """Face messages at 10 Hz, each of the image taken ``true_latency`` before, of a
+    person whose world yaw is ``person(t)``, while the head turns as :func:`turning_head`."""
     estimator = LatencyEstimator(configured=0.15, camera=CAMERA)
     t = 0.5
-    while t < seconds:  # face messages at 10 Hz, images taken true_latency before
+    while t < seconds:
         capture = t - true_latency
-        offset = person_yaw - turning_head(capture)
+        offset = person(capture) - turning_head(capture)
         estimator.observe(t, [("ana", pixel_of(offset))], turning_head)
         t += 0.1
     return estimator
@@ -61,6 +79,17 @@ def test_the_latency_is_measured_from_the_heads_turns(true_latency: float) -> No
     estimate = run(true_latency).estimate
     assert estimate.trusted
     assert estimate.value == pytest.approx(true_latency, abs=0.02)
+
+
+@pytest.mark.parametrize("true_latency", [0.0, 0.15, 0.3])
+def test_a_person_walking_past_measures_it_too(true_latency: float) -> None:
+    # the head's turns do not follow the walker: its accelerations tell latencies apart
+    estimator = run(true_latency, person=walking_to_and_fro, seconds=12.0)
+    assert estimator.estimate.trusted
+    assert estimator.estimate.value == pytest.approx(true_latency, abs=0.02)
+    # a window in which they turned round fits no line: measured not at all, or a
+    # little off (a turn at the window's edge bends the path less than MAX_BEND)
+    assert all(m == pytest.approx(true_latency, abs=0.06) for m in estimator.measured)
 
 
 def test_until_enough_turns_agree_the_configured_latency_is_used() -> None:
