@@ -482,7 +482,6 @@ class SelectScanTarget(AttentionBehaviour):
             )
         return from_world(ahead, known_heading(scan.heading, now_heading))
 
-
     def _in_range(self, angles: HeadAngles) -> HeadAngles:
         c = self.config
         yaw = min(max(angles.yaw, -c.scan_yaw_limit), c.scan_yaw_limit)

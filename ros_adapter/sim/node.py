@@ -496,9 +496,7 @@ class SimNode:
                 world_yaw = pose.theta + head.yaw
                 frame = self.camera.render(world_yaw, head.pitch, views, objects)
                 stamped = stamp + self._frame_stamp_error  # the world's stamp error
-                self._frames_line.push(
-                    image_msg(frame, stamped, "camera"), now + r.frame_latency_s
-                )
+                self._frames_line.push(image_msg(frame, stamped, "camera"), now + r.frame_latency_s)
         if sound_due:
             direction = self.world.sound(views, head)
             if direction is not None:

@@ -54,9 +54,7 @@ def test_a_move_begun_by_another_behaviour_is_retargeted_at_the_speed_it_has() -
     rig.tick(3)  # the sweep's first move, to -60 deg, is under way
     sends = rig.commands("send")
     assert sends and sends[-1].trajectory is not None
-    rig.tick_until(
-        lambda: abs(deg(rig.head().yaw)) > 20.0, limit=40, what="the head turning fast"
-    )
+    rig.tick_until(lambda: abs(deg(rig.head().yaw)) > 20.0, limit=40, what="the head turning fast")
     sweep = rig.commands("send")[-1].trajectory
     assert sweep is not None
     now = rig.robot.clock.now()
@@ -65,8 +63,10 @@ def test_a_move_begun_by_another_behaviour_is_retargeted_at_the_speed_it_has() -
     rig.world.add_person(deg(rig.head().yaw) - 10.0, depth=1.0, mutual_gaze=True)
     before = len(rig.commands("send"))
     rig.tick_until(
-        lambda: rig.node("Meet the eyes").status == Status.RUNNING
-        and len(rig.commands("send")) > before,
+        lambda: (
+            rig.node("Meet the eyes").status == Status.RUNNING
+            and len(rig.commands("send")) > before
+        ),
         limit=40,
         what="Meet the eyes",
     )

@@ -59,11 +59,13 @@ def walking_to_and_fro(t: float) -> float:
 
 def run(
     true_latency: float,
-    person: Callable[[float], float] = standing(D(12.0)),
+    person: Callable[[float], float] | None = None,
     seconds: float = 8.0,
 ) -> LatencyEstimator:
     """Face messages at 10 Hz, each of the image taken ``true_latency`` before, of a
-    person whose world yaw is ``person(t)``, while the head turns as :func:`turning_head`."""
+    person whose world yaw is ``person(t)`` (standing at 12 deg unless given), while the
+    head turns as :func:`turning_head`."""
+    person = person or standing(D(12.0))
     estimator = LatencyEstimator(configured=0.15, camera=CAMERA)
     t = 0.5
     while t < seconds:

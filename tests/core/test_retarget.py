@@ -24,6 +24,7 @@ from attention_bt.model.motion import (
 PEAK = math.radians(200.0)
 DT = 0.02  # the trajectories' 50 Hz samples
 
+
 def test_a_retarget_mid_move_starts_at_the_speed_the_head_has() -> None:
     first = minimum_jerk(HeadAngles(0.0, 0.0), HeadAngles(math.radians(60.0), 0.0), PEAK)
     half = first.duration / 2.0

@@ -22,6 +22,7 @@ from attention_bt.model.superposition import JUNCTION_JERK, GazePlan
 PEAK = math.radians(200.0)
 DT = 0.02  # the control cycle: targets arrive on it, samples are on it
 
+
 def min_jerk(a: float, t: np.ndarray, duration: float) -> np.ndarray:
     tau = np.clip(t / duration, 0.0, 1.0)
     q: np.ndarray = a * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
