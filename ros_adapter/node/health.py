@@ -38,6 +38,9 @@ from attention_bt.model.config import AttentionConfig
 
 OK, WARN, ERROR = 0, 1, 2  # diagnostic_msgs/DiagnosticStatus levels
 HARDWARE_ID = "pepper-attention"
+DIAGNOSTIC_PERIOD_S = 1.0
+"""s, ``~diagnostic_period`` when the launch does not set it (diagnostic_updater's own
+default, set on the parameter server so that the updater reads it from rospy's cache)."""
 RATE_WINDOW_S = 5.0
 """The window (s) that input rates and the tick's rate and jitter are measured over."""
 TICK_RATE_WARN = 0.9
@@ -216,6 +219,7 @@ class NodeHealth:
         blackboard: Callable[[str], Any],
     ) -> None:
         import diagnostic_updater
+        import rospy
 
         self._config = config
         self._sensors = sensors
@@ -223,6 +227,10 @@ class NodeHealth:
         self._clock = clock
         self._blackboard = blackboard
         self._ticks: deque[float] = deque(maxlen=int(RATE_WINDOW_S * config.tick_rate_hz) + 1)
+        if not rospy.has_param("~diagnostic_period"):
+            # unset, the updater asks the master for it every 0.25 s (rospy caches only a
+            # value that exists), each call blocking the tick for up to 3.4 ms
+            rospy.set_param("~diagnostic_period", DIAGNOSTIC_PERIOD_S)
         self._updater = diagnostic_updater.Updater()
         self._updater.setHardwareID(HARDWARE_ID)
         for name, key in INPUTS:

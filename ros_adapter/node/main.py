@@ -38,6 +38,7 @@ REPO = Path(__file__).resolve().parents[2]
 DEFAULT_CONFIG = REPO / "config" / "overtAttentionConfiguration.ini"
 NODE_NAME = "overtAttention"
 TREE_TOPIC = "/overtAttention/tree"
+ROSOUT_TOPICS_PARAM = "/rosout_disable_topics_generation"
 HEARTBEAT_S = 10.0
 SNAPSHOT_PERIOD_S = 0.2
 EVENTS_TOPIC = "/overtAttention/events"
@@ -248,6 +249,7 @@ class AttentionNode:
         started = time.monotonic()
         next_beat = started + HEARTBEAT_S
         next_snapshot = 0.0
+        tree_sent = False
         next_waiting = started
         ticks = 0
         while not rospy.is_shutdown() and not stop.is_set():
@@ -268,7 +270,11 @@ class AttentionNode:
             wall = time.monotonic()
             if wall >= next_snapshot:
                 next_snapshot = wall + SNAPSHOT_PERIOD_S
-                self.tree_pub.publish(String(data=json.dumps(snapshot(self.root))))
+                if self.tree_pub.get_num_connections() > 0 or not tree_sent:
+                    # built only for a listener (0.26 % of a core at 5 Hz for nobody);
+                    # once at the start, so that the latched topic has a tree
+                    self.tree_pub.publish(String(data=json.dumps(snapshot(self.root))))
+                    tree_sent = True
                 self.tree_topics.publish(self.root)
                 if self.diagnostics is not None:
                     self.diagnostics.publish()
@@ -422,6 +428,10 @@ def main(argv: list[str] | None = None) -> int:
     # Our own signal handling: Ctrl-C ends the tick loop, then the head is centred
     # while rospy can still talk, then rospy shuts down.
     rospy.init_node(NODE_NAME, disable_signals=True)
+    if not rospy.has_param(ROSOUT_TOPICS_PARAM):
+        # rospy reads it on every log line, from the master unless it is set (each call
+        # blocks the logging thread, the tick's when it logs); False is its default
+        rospy.set_param(ROSOUT_TOPICS_PARAM, False)
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())

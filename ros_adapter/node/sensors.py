@@ -9,7 +9,9 @@ Faces and sound are subscribed as ``rospy.AnyMsg`` and decoded by the type in th
 connection header, so one subscriber accepts both the current and the older test
 driver's types (``cssr_system/face_detection_msg_file`` or
 ``unit_tests/faceDetection``; ``std_msgs/Float32`` or ``Float64``), and a publisher of
-a wrong type is reported instead of being dropped silently by an md5 mismatch.
+a wrong type is reported instead of being dropped silently by an md5 mismatch. Joint
+states come the same way: only the head's two positions are read from the bytes
+(:mod:`ros_adapter.joint_state_wire`), and an unusual message is decoded whole.
 
 Arrival times are the injected clock's (``rospy.get_time`` on the robot). Each
 stimulus is dated back to its capture and given the head and base pose of that
@@ -52,6 +54,7 @@ from attention_bt.model.geometry import CameraSpec
 from attention_bt.model.latency import LatencyEstimate
 from attention_bt.model.percepts import SensorSnapshot
 from ros_adapter import conversions
+from ros_adapter.joint_state_wire import HeadJointReader
 
 REFERENCE_FRAME_BYTES = 640 * 480 * 3
 """One 640x480 rgb8 frame: the image subscriber's buffer holds at least two."""
@@ -162,6 +165,7 @@ class RosSensorSource:
         self._camera_switch = threading.Lock()  # serialises (un)subscribing the camera
         self._problems = _ProblemLog(problem_period_s, lambda text: rospy.logwarn(text))
         self.started_at: float | None = None
+        self._joint_reader = HeadJointReader()
 
     # --- lifecycle -----------------------------------------------------------------
 
@@ -175,7 +179,7 @@ class RosSensorSource:
         for key in INPUT_KEYS:
             self._arrivals.subscribed(t[key], self.started_at)
         self._subscribers = [
-            rospy.Subscriber(t["JointStates"], JointState, self._on_joints, queue_size=10),
+            rospy.Subscriber(t["JointStates"], rospy.AnyMsg, self._on_joints, queue_size=10),
             rospy.Subscriber(t["FaceDetection"], rospy.AnyMsg, self._on_faces, queue_size=10),
             rospy.Subscriber(t["SoundLocalization"], rospy.AnyMsg, self._on_sound, queue_size=10),
             rospy.Subscriber(t["RobotPose"], Pose2DMsg, self._on_pose, queue_size=10),
@@ -367,15 +371,22 @@ class RosSensorSource:
             self._cache.put_voice(voice.yaw, now)
         self._problems.report(topic, problems)
 
-    def _on_joints(self, msg: Any) -> None:
+    def _on_joints(self, raw: Any) -> None:
         topic = self.topic_of["JointStates"]
-        head = conversions.head_from_joint_state(msg)
         now = self._now()
         self._arrived(topic, now)
-        if head is not None:
-            self._cache.put_joints(head, now)
-        else:
-            self._problems.report(topic, [conversions.joint_state_problem(msg)])
+        head = None
+        if isinstance(raw, rospy.AnyMsg) and _is_joint_state(raw):
+            head = self._joint_reader.head(raw._buff)  # the two joints, not all 20
+        if head is None:  # anything unusual: decoded whole, and said what is wrong
+            msg = self._decode(topic, raw, (JointState,))
+            if msg is None:
+                return
+            head = conversions.head_from_joint_state(msg)
+            if head is None:
+                self._problems.report(topic, [conversions.joint_state_problem(msg)])
+                return
+        self._cache.put_joints(head, now)
 
     def _on_pose(self, msg: Any) -> None:
         topic = self.topic_of["RobotPose"]
@@ -402,6 +413,14 @@ class RosSensorSource:
             self._problems.once(f"{topic} {msg.width}x{msg.height}", f"{topic}: {size}")
             problems = [p for p in problems if p != size]
         self._problems.report(topic, problems)
+
+
+def _is_joint_state(raw: Any) -> bool:
+    """A raw message's connection says sensor_msgs/JointState with its md5sum."""
+    header = getattr(raw, "_connection_header", None) or {}
+    return bool(
+        header.get("type") == JointState._type and header.get("md5sum") == JointState._md5sum
+    )
 
 
 def _stamp_seconds(msg: Any) -> float | None:

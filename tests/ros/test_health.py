@@ -397,3 +397,19 @@ def test_the_camera_is_subscribed_only_while_scanning_or_social_and_scanning_sti
     assert said.count(f"camera {CAMERA_TOPIC}: subscribing (scanning reads frames)") == 1
     assert said.count(f"camera {CAMERA_TOPIC}: not subscribed (not needed in seeking)") == 1
     assert f"camera {CAMERA_TOPIC}: not subscribed (not needed in social)" not in said
+
+
+def test_the_node_asks_the_master_for_a_cached_parameter_once(rig: Rig) -> None:
+    # diagnostic_updater reads ~diagnostic_period every 0.25 s and rospy's logging
+    # /rosout_disable_topics_generation on every line: from rospy's cache when set,
+    # from the master (blocking the caller) when not; the node sets both
+    wait_for("two updates of the node's diagnostics", lambda: len(rig.statuses("tick", 0.0)) >= 2)
+    master_log = Path(rig.ros.env["ROS_LOG_DIR"]) / "master.log"
+    lookups = [
+        line
+        for line in master_log.read_text(encoding="utf-8").splitlines()
+        if "+CACHEDPARAM" in line and line.endswith(" by /overtAttention")
+    ]
+    for param in ("/overtAttention/diagnostic_period", "/rosout_disable_topics_generation"):
+        asked = sum(f"[{param}]" in line for line in lookups)
+        assert asked <= 1, f"{param}: {asked} lookups on the master"
