@@ -8,7 +8,7 @@ import math
 
 from sensor_msgs.msg import JointState
 
-from ros_adapter.joint_state_wire import HeadJointReader
+from ros_adapter.node.joint_state_wire import HeadJointReader
 
 PEPPER = [
     "HeadPitch",

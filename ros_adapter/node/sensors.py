@@ -11,7 +11,7 @@ driver's types (``cssr_system/face_detection_msg_file`` or
 ``unit_tests/faceDetection``; ``std_msgs/Float32`` or ``Float64``), and a publisher of
 a wrong type is reported instead of being dropped silently by an md5 mismatch. Joint
 states come the same way: only the head's two positions are read from the bytes
-(:mod:`ros_adapter.joint_state_wire`), and an unusual message is decoded whole.
+(:mod:`ros_adapter.node.joint_state_wire`), and an unusual message is decoded whole.
 
 Arrival times are the injected clock's (``rospy.get_time`` on the robot). Each
 stimulus is dated back to its capture and given the head and base pose of that
@@ -54,7 +54,7 @@ from attention_bt.model.geometry import CameraSpec
 from attention_bt.model.latency import LatencyEstimate
 from attention_bt.model.percepts import SensorSnapshot
 from ros_adapter import conversions
-from ros_adapter.joint_state_wire import HeadJointReader
+from ros_adapter.node.joint_state_wire import HeadJointReader
 
 REFERENCE_FRAME_BYTES = 640 * 480 * 3
 """One 640x480 rgb8 frame: the image subscriber's buffer holds at least two."""
