@@ -132,7 +132,30 @@ def still_fixated(
             continue
         if same_place(m.world(target.angles), fixation.world, match):
             return target
-    return face_dropped(state, m)
+    return relabelled(state, targets, m) or face_dropped(state, m)
+
+
+def relabelled(state: SocialState, targets: list[Target], m: Moment) -> Target | None:
+    """The fixated face under a new label: its label is in none of the targets, and a
+    face with another label is where the pursuit track puts the person at that face's
+    capture time (within twice the habituation radius). A tracker that loses a face
+    and finds it again labels it anew (the simulator's every 20 s on average); the
+    person, and their track, are the same."""
+    fixation = state.fixation
+    if fixation is None or fixation.target.kind != "face" or not fixation.target.label:
+        return None
+    faces = [t for t in targets if t.kind == "face"]
+    if any(t.label == fixation.target.label for t in faces):
+        return None
+    found = [t for t in faces if t.label and where_tracked(state, t, m)]
+    return found[0] if len(found) == 1 else None
+
+
+def where_tracked(state: SocialState, face: Target, m: Moment) -> bool:
+    """The face is where the pursuit track puts its person at the face's capture time."""
+    expected = state.track.at(face.stamp)
+    match = m.config.habituation_radius * 2.0
+    return expected is not None and same_place(m.world(face.angles), expected, match)
 
 
 def confirmed(
@@ -219,8 +242,10 @@ def same_person(state: SocialState, target: Target, world: WorldAngles, m: Momen
     old = state.fixation
     if old is None or old.target.kind != "face" or target.kind != "face":
         return False
+    if old.target.label and target.label and old.target.label == target.label:
+        return True
     if old.target.label and target.label:
-        return old.target.label == target.label
+        return where_tracked(state, target, m)  # relabelled by the detector's tracker
     return same_place(world, old.world, m.config.habituation_radius * 2.0)
 
 

@@ -32,6 +32,12 @@ MIN_SPAN_S = 0.2
 MAX_SPEED = 1.5
 """rad/s: faster is not a person walking (a track that jumped to someone else)."""
 
+MAX_JUMP = math.radians(20.0)
+"""A sighting this far from the last is someone else (or the same person seen by a
+detector after a long gap): the track starts again from it whatever the time between
+(a face that jumped 24° between messages read as a person walking fast, and the head
+led them 22-30° past the next face)."""
+
 STILL_SPEED = math.radians(3.0)
 """rad/s below which the person counts as standing still: no prediction."""
 
@@ -54,12 +60,24 @@ class Track:
     sightings: deque[tuple[float, float, float]] = field(default_factory=lambda: deque(maxlen=32))
 
     def add(self, stamp: float, world: WorldAngles) -> None:
-        """A sighting at capture time ``stamp``; an older or equal one is ignored."""
+        """A sighting at capture time ``stamp``; an older or equal one is ignored. One
+        that only a jump could reach from the last (faster than :data:`MAX_SPEED`, or
+        farther than :data:`MAX_JUMP`) starts the track afresh: it is not walking."""
         if not (math.isfinite(stamp) and world.is_finite):
             return
-        if self.sightings and stamp <= self.sightings[-1][0]:
-            return
+        if self.sightings:
+            last, yaw, pitch = self.sightings[-1]
+            if stamp <= last:
+                return
+            moved = math.hypot(wrap_angle(world.yaw - yaw), world.pitch - pitch)
+            if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last):
+                self.sightings.clear()
         self.sightings.append((stamp, world.yaw, world.pitch))
+
+    def at(self, stamp: float) -> WorldAngles | None:
+        """Where the fitted line puts the person at capture time ``stamp`` (their newest
+        sighting if the fit has no velocity); None before any sighting."""
+        return self.predict(stamp, lead_s=0.0)
 
     def velocity(self) -> HeadAngles | None:
         """Yaw and pitch rates (rad/s) fitted over the last :data:`WINDOW_S`, each zero

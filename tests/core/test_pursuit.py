@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from attention_bt.model.geometry import WorldAngles
 from attention_bt.model.pursuit import LEAD_S, Track
@@ -57,3 +58,24 @@ def test_exact_sightings_of_a_slow_walker_are_led() -> None:
     predicted = track.predict(0.5)
     assert predicted is not None
     assert abs(math.degrees(predicted.yaw) - (10.0 + 6.0 * (0.5 + LEAD_S))) < 1e-9
+
+
+def test_a_sighting_only_a_jump_could_reach_starts_the_track_afresh() -> None:
+    """A face 24 deg from the last one 0.1 s later (240 deg/s) is not someone walking:
+    it is not led, and the next sightings of a person standing there are not either."""
+    track = sightings(29.0, 0.0, 0)  # a walker, led
+    walker_led = track.predict(0.5)
+    assert walker_led is not None and walker_led.yaw > track.sightings[-1][1]
+    jumped = math.radians(10.0 + 29.0 * 0.5 + 24.0)
+    for k in range(3):
+        track.add(0.6 + 0.1 * k, WorldAngles(jumped, 0.0))
+    predicted = track.predict(0.9)
+    assert predicted is not None
+    assert math.degrees(predicted.yaw) == pytest.approx(math.degrees(jumped), abs=1e-9)
+    assert len(track.sightings) == 3  # the walker's sightings are gone
+
+
+def test_sightings_a_walker_can_reach_stay_on_the_track() -> None:
+    track = sightings(29.0, 0.0, 0)
+    track.add(1.0, WorldAngles(math.radians(10.0 + 29.0 * 1.0), 0.0))  # after a dropout
+    assert len(track.sightings) == 7

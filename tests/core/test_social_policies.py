@@ -11,7 +11,7 @@ import pytest
 
 from attention_bt.model.config import AttentionConfig
 from attention_bt.model.engagement import engaged_look
-from attention_bt.model.fixation import FACE_DROPOUT_S, commit, still_fixated
+from attention_bt.model.fixation import FACE_DROPOUT_S, commit, relabelled, still_fixated
 from attention_bt.model.geometry import (
     HeadAngles,
     WorldAngles,
@@ -19,6 +19,7 @@ from attention_bt.model.geometry import (
     known_heading,
     rebase,
 )
+from attention_bt.model.pursuit import LEAD_S
 from attention_bt.model.social_choice import choose
 from attention_bt.model.social_state import SocialState, Target
 from attention_bt.model.social_targets import Look, Moment, Wait
@@ -187,3 +188,31 @@ def test_an_unknown_capture_heading_is_taken_as_the_heading_of_now() -> None:
     # with both known, the base turned 60 deg left since: the thing is 20 deg right now
     assert math.degrees(rebase(seen, 0.0, D(60)).yaw) == about(-20.0)
     assert captured_in_world(seen, 0.0, D(60)) == WorldAngles(D(40), 0.0)
+
+
+def test_a_walker_relabelled_by_the_tracker_is_still_followed_and_led() -> None:
+    # 29 deg/s from -20 deg, seen at 10 Hz as "ana"; then the detector's tracker loses
+    # and finds them again as "107": the same person where their track puts them
+    config = AttentionConfig()
+    state = SocialState(config)
+    looks = []
+    for k in range(12):
+        t = 0.1 * k
+        label = "ana" if k < 8 else "107"
+        looks.append(
+            choose(state, "faces only", [face(-20 + 29 * t, label, t)], None, at(config, t + 0.05))
+        )
+    assert state.fixation is not None and state.fixation.target.label == "107"
+    assert all(isinstance(look, Look) and "leading them" in look.why for look in looks[-4:])
+    # led to where they are 0.05 s after the image plus the lead, not where they were
+    assert aim_deg(looks[-1]) == about(-20 + 29 * (1.1 + 0.05 + LEAD_S), within=1.0)
+
+
+def test_someone_else_under_a_new_label_elsewhere_is_not_the_walker() -> None:
+    config = AttentionConfig()
+    state = SocialState(config)
+    for k in range(8):
+        t = 0.1 * k
+        choose(state, "faces only", [face(-20 + 29 * t, "ana", t)], None, at(config, t + 0.05))
+    assert relabelled(state, [face(30.0, "107", 0.8)], at(config, 0.85)) is None
+    assert relabelled(state, [face(-20 + 29 * 0.8, "107", 0.8)], at(config, 0.85)) is not None
