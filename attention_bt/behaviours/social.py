@@ -39,7 +39,7 @@ from attention_bt.model.motion_gaze import motion_look
 from attention_bt.model.percepts import engaged_face
 from attention_bt.model.social_choice import choose
 from attention_bt.model.social_state import SocialState
-from attention_bt.model.social_targets import CASES, Look, Moment, Wait, find_targets
+from attention_bt.model.social_targets import CASES, Look, Moment, TargetsMemo, Wait
 
 
 class BeginSocial(BeginMode):
@@ -98,6 +98,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         self.config = config
         self.camera = config.camera_spec()
         self.case = case
+        self.memo = TargetsMemo()  # the targets of one face message are computed once
 
     def update(self) -> Status:
         state = _social_state(self)
@@ -105,7 +106,7 @@ class ChooseSocialTarget(AttentionBehaviour):
             return self.says(Status.FAILURE, "social mode has not begun: no social_state")
         state.memory.retune(AttentionMemory.for_social(self.config))  # tuned live
         m = _moment(self, self.config)
-        targets, voice = find_targets(
+        targets, voice = self.memo.targets(
             self.case,
             self.get("faces"),
             self.get("voice"),

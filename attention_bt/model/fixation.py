@@ -182,10 +182,14 @@ def confirmed(
             return True
         if len(state.frames) < FACE_FRAMES_TO_CHOOSE:
             return False
-        return all(
+        judged = state.confirmations.verdict(face, stamp, match)
+        if judged is not None:  # this message's face, judged in the tick before
+            return judged
+        earlier = all(
             any(same_place(here, seen, match) for seen in frame)
             for _, frame in list(state.frames)[:-1]
         )
+        return state.confirmations.judge(face, stamp, match, earlier)
 
     kept = [f for f in faces if seen_before(f)]
     dropped = {id(f) for f in faces} - {id(f) for f in kept}

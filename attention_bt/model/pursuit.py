@@ -58,6 +58,11 @@ class Track:
     """The recent sightings of one person and their angular velocity."""
 
     sightings: deque[tuple[float, float, float]] = field(default_factory=lambda: deque(maxlen=32))
+    # the fit of the sightings as they were (newest stamp, count): refitted only after
+    # a sighting is added, not in every tick that asks
+    _fitted: tuple[tuple[float, int], tuple[HeadAngles, WorldAngles] | None] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def add(self, stamp: float, world: WorldAngles) -> None:
         """A sighting at capture time ``stamp``; an older or equal one is ignored. One
@@ -91,6 +96,14 @@ class Track:
         newest sighting's time (less scattered than that sighting alone)."""
         if not self.sightings:
             return None
+        key = (self.sightings[-1][0], len(self.sightings))
+        if self._fitted is not None and self._fitted[0] == key:
+            return self._fitted[1]
+        fitted = self._fit_now()
+        self._fitted = (key, fitted)
+        return fitted
+
+    def _fit_now(self) -> tuple[HeadAngles, WorldAngles] | None:
         newest = self.sightings[-1][0]
         recent = [s for s in self.sightings if s[0] >= newest - WINDOW_S]
         if len(recent) < 3 or recent[-1][0] - recent[0][0] < MIN_SPAN_S:

@@ -86,6 +86,32 @@ class MotionGaze:
     why: str
 
 
+class Confirmations:
+    """Whether each face of the newest face message was also in the messages before it
+    (the confirmation against false positives), judged once per message: the ticks
+    between two messages see the same faces (the same :class:`Target` objects, from
+    :class:`~attention_bt.model.social_targets.TargetsMemo`) against the same earlier
+    messages. A new message, or a tuned match radius, forgets the verdicts."""
+
+    def __init__(self) -> None:
+        self._of: tuple[float, float] | None = None  # (message stamp, match radius)
+        self._verdicts: dict[int, tuple[Target, bool]] = {}
+
+    def verdict(self, face: Target, stamp: float, radius: float) -> bool | None:
+        """The verdict on ``face`` (this object) in this message, None if not judged."""
+        if self._of != (stamp, radius):
+            return None
+        kept = self._verdicts.get(id(face))
+        return kept[1] if kept is not None and kept[0] is face else None
+
+    def judge(self, face: Target, stamp: float, radius: float, seen: bool) -> bool:
+        if self._of != (stamp, radius):
+            self._of = (stamp, radius)
+            self._verdicts.clear()
+        self._verdicts[id(face)] = (face, seen)
+        return seen
+
+
 class SocialState:
     """What social mode keeps between ticks (``social_state``): fixation, memory, rng;
     and, for when nobody is there, the frames watched for motion and the look at it.
@@ -108,6 +134,7 @@ class SocialState:
         self.frames: deque[tuple[float, list[WorldAngles]]] = deque(
             maxlen=FACE_FRAMES_TO_CHOOSE
         )  # the last face messages (capture stamp, faces in the room's frame)
+        self.confirmations = Confirmations()  # this message's faces, seen before or not
         self.watch = MotionWatch()  # nobody to attend: the frames compared for motion
         self.watched: int | None = None  # the sequence number of the last frame compared
         self.motion_gaze: MotionGaze | None = None  # looking where something moved

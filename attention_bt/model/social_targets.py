@@ -165,3 +165,56 @@ def find_targets(
         why = f"voice at {math.degrees(voice.yaw):+.0f} deg"
         voice_target = Target("voice", 0, "", heard, why, 1.0, voice.stamp)
     return faces, voice_target
+
+
+class TargetsMemo:
+    """:func:`find_targets` once per new input, not once per tick.
+
+    Faces arrive at the detector's rate (10 Hz), voices slower, and the tree ticks at
+    20 Hz: in every other tick the inputs are those of the tick before, and so are the
+    targets. The memo is exact: the same case, face message and voice reading (the same
+    objects: the sensor cache makes one per message), voice track, head pitch where a
+    voice needs it, base heading and values of the keys it reads give the same targets
+    (a voice reading already added to the track adds nothing). Anything else computes
+    them anew. One slot: each social case's behaviour keeps its own memo.
+    """
+
+    def __init__(self) -> None:
+        self._key: tuple[object, ...] = ()
+        self._targets: tuple[list[Target], Target | None] = ([], None)
+        self.hits = 0  # ticks answered from the memo (the live tree and tests read it)
+
+    def targets(
+        self,
+        case: str,
+        frame: FaceFrame | None,
+        voice: VoiceReading | None,
+        joints: HeadAngles | None,
+        camera: CameraSpec,
+        voices: VoiceTrack,
+        m: Moment,
+    ) -> tuple[list[Target], Target | None]:
+        c = m.config
+        pitch = None if voice is None or joints is None else joints.pitch
+        same = (frame, voice, voices)  # compared by identity
+        values = (
+            case,
+            camera,
+            pitch,
+            m.heading,
+            c.unknown_depth_m,
+            c.x_offset_to_head_yaw,
+            c.y_offset_to_head_pitch,
+            c.voice_persist_s,
+            c.voice_face_match,
+            c.neutral_pitch,
+        )
+        key = self._key
+        if key and all(a is b for a, b in zip(key[:3], same, strict=True)) and key[3:] == values:
+            self.hits += 1
+            faces, voice_target = self._targets
+            return list(faces), voice_target
+        faces, voice_target = find_targets(case, frame, voice, joints, camera, voices, m)
+        self._key = (*same, *values)
+        self._targets = (list(faces), voice_target)
+        return faces, voice_target
