@@ -160,6 +160,7 @@ class EventWatch:
         self._shift = NOWHERE  # where the move under way goes
         self._status: tuple[str, int] | None = None
         self._engaged: _Engagement | None = None
+        self._faces_read: FaceFrame | None = None  # the face message _people last read
 
     # -- reading the blackboard -------------------------------------------------------
 
@@ -221,7 +222,10 @@ class EventWatch:
     def _people(self, v: TickValues) -> list[AttentionEvent]:
         events: list[AttentionEvent] = []
         frame = v.faces
-        if frame is not None:
+        # a message read in the tick before (faces come at 10 Hz, ticks at 20) has
+        # nothing new: each of its people is tracked, and seen when it says
+        if frame is not None and frame is not self._faces_read:
+            self._faces_read = frame
             for face in frame.faces:
                 if not face.label:
                     continue  # no label, nobody to follow from frame to frame

@@ -37,7 +37,7 @@ from attention_bt.model.config import AttentionConfig
 from attention_bt.model.geometry import CameraSpec, HeadAngles, head_to_pixel, in_image, wrap_angle
 from attention_bt.model.percepts import Face
 from attention_bt.sim.fakes import FakeRobot
-from trees import create_attention_tree
+from trees import AttentionTree, create_attention_tree
 
 TICK_S = 0.05
 TARGETS_US = {"social": 500.0, "scanning": 1500.0}
@@ -193,7 +193,7 @@ def time_mode(
     py_trees.blackboard.Blackboard.clear()
     robot = FakeRobot(start=HeadAngles(0.0, 0.0))
     root = create_attention_tree(config, robot.ports)
-    tree = py_trees.trees.BehaviourTree(root)
+    tree = AttentionTree(root)
     tree.setup()
     scene = make_scene(mode, robot, config)
     scene.request()

@@ -6,8 +6,10 @@ from .root import create_attention_tree, create_mode_dispatcher
 from .scanning import create_scanning
 from .seeking import create_seeking
 from .social import create_social
+from .tree import AttentionTree
 
 __all__ = [
+    "AttentionTree",
     "create_attention_tree",
     "create_disabled",
     "create_location",

@@ -183,12 +183,11 @@ class AttentionNode:
         self.topics = topics
 
     def start(self) -> None:
-        import py_trees
         import rospy
         from std_msgs.msg import String
 
         from attention_bt.model.modes import ModeInbox
-        from trees import create_attention_tree
+        from trees import AttentionTree, create_attention_tree
 
         from .base import TwistBasePort
         from .diagnostics import DiagnosticPublisher
@@ -218,7 +217,7 @@ class AttentionNode:
         self.diagnostics = DiagnosticPublisher(self.config) if self.config.verbose_mode else None
         ports = Ports(self.head, self.base, self.sensors, self.clock, self.inbox)
         self.root = create_attention_tree(self.config, ports)
-        self.tree = py_trees.trees.BehaviourTree(self.root)
+        self.tree = AttentionTree(self.root)
         self.tree.setup(timeout=5.0)
         self.tree_topics = TreePublishers(self.clock.now).start()  # for rqt_py_trees
         self.tree.add_visitor(self.tree_topics.visitor)

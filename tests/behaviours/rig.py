@@ -45,7 +45,7 @@ from attention_bt.sim import camera as sim_camera
 from attention_bt.sim import world as sim_world
 from attention_bt.sim.fakes import CENTRE, Command, FakeRobot
 from attention_bt.sim.lens import Lens
-from trees import create_attention_tree
+from trees import AttentionTree, create_attention_tree
 
 TICK_S = 0.05
 MISSING = object()
@@ -385,7 +385,7 @@ class Rig:
 
     def use_tree(self, root: py_trees.behaviour.Behaviour) -> None:
         self.root = root
-        self.tree = py_trees.trees.BehaviourTree(root)
+        self.tree = AttentionTree(root)
         self.tree.add_visitor(self._snapshot)
         self.tree.setup(ports=self.robot.ports)
 
