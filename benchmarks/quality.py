@@ -91,6 +91,7 @@ BIN = Path(sys.executable).parent
 SCENARIOS = REPO / "scenarios"
 LOCK = "/tmp/attention-bench.lock"
 LOOK_AT_TOPIC = "/overtAttention/look_at"
+HEAD_GOAL_TOPIC = "/pepper_dcm/Head_controller/follow_joint_trajectory/goal"
 
 LOCATION_POINTS: tuple[tuple[float, float, float], ...] = (
     (1.5, 1.0, 0.8),  # ahead-left, table height (the demo's point)
@@ -327,6 +328,7 @@ class Recorder:
 
     def __init__(self, tree: bool = False) -> None:
         import rospy
+        from control_msgs.msg import FollowJointTrajectoryActionGoal
         from cssr_system.msg import Status
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped
@@ -342,6 +344,9 @@ class Recorder:
         rospy.Subscriber("/diagnostics", DiagnosticArray, self._diagnostics, queue_size=50)
         if tree:
             rospy.Subscriber("/overtAttention/tree", String, self._tree, queue_size=50)
+        rospy.Subscriber(
+            HEAD_GOAL_TOPIC, FollowJointTrajectoryActionGoal, self._goal, queue_size=200
+        )
         self.look_at_pub = rospy.Publisher(LOOK_AT_TOPIC, PointStamped, queue_size=10)
 
     @staticmethod
@@ -361,6 +366,7 @@ class Recorder:
             self.joints: list[tuple[float, ...]] = []
             self.status: list[tuple[float, str, int]] = []
             self.tree: list[tuple[float, dict[str, Any]]] = []
+            self.goals: list[tuple[float, float, float]] = []
             self.face_latency = "no report"  # the node's /diagnostics status of that name
 
     def _tree(self, msg: Any) -> None:
@@ -368,6 +374,18 @@ class Recorder:
         snap = json.loads(msg.data)
         with self.lock:
             self.tree.append((now, snap))
+
+    def _goal(self, msg: Any) -> None:
+        now = time.time()
+        traj = msg.goal.trajectory
+        try:
+            last = traj.points[-1].positions
+            names = list(traj.joint_names)
+            yaw, pitch = float(last[names.index("HeadYaw")]), float(last[names.index("HeadPitch")])
+        except (ValueError, IndexError):
+            return
+        with self.lock:
+            self.goals.append((now, yaw, pitch))
 
     def _truth(self, msg: Any) -> None:
         now = time.time()
@@ -541,6 +559,7 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
                 joints = list(rec.joints)
                 status = list(rec.status)
                 tree = list(rec.tree)
+                goals = list(rec.goals)
         finally:
             launcher.stop(node)
             if sim is not None:
@@ -571,6 +590,7 @@ def measure(run: Run, seed: int, rec: Recorder, launcher: Launcher, lock: bool) 
         appear=appear,
         window=window,
         tree=[s for s in tree if s[0] >= start - 1.0] if run.tree else [],
+        goals=[g for g in goals if start - 1.0 <= g[0] <= stop],
         node_params=run.node_params,
         world=run.world,
     )

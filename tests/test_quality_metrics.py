@@ -24,10 +24,11 @@ from attention_bt.metrics.motion import (
     smooth_move_peak_jerk,
     velocity_steps,
 )
-from attention_bt.metrics.pursuit import pursuit_samples, turn_times
+from attention_bt.metrics.pursuit import pursuit_samples, pursuit_stalls, turn_times
 from attention_bt.metrics.scanning import distinct_directions, fixations, revisits
 from attention_bt.metrics.search import SeekResult, location_aims, seek_result
 from attention_bt.metrics.social import (
+    choice_changes,
     dwells,
     gaze_shifts,
     orient_events,
@@ -631,6 +632,31 @@ def test_gaze_shifts_count_yaw_reversals_onto_faces() -> None:
     assert [math.copysign(1, g.amplitude_deg) for g in shifts] == [1, -1, 1]
 
 
+def test_a_change_of_choice_is_a_goal_elsewhere_during_a_shift() -> None:
+    d = math.radians
+    goals = [
+        (T0 - 1.0, d(0.0), 0.0),  # the fixation before: not in the shift
+        (T0 - 0.1, d(30.0), 0.0),  # the shift's choice, just before the head moves
+        (T0 + 0.1, d(32.0), 0.0),  # the same person, a little farther: a re-aim
+        (T0 + 0.2, d(-20.0), 0.0),  # someone else
+        (T0 + 0.3, d(32.0), d(1.0)),  # back to the first
+        (T0 + 0.6, d(0.0), 0.0),  # after the shift
+    ]
+    assert choice_changes(goals, T0, T0 + 0.4) == 2
+    assert choice_changes(goals[:3], T0, T0 + 0.4) == 0
+
+
+def test_gaze_shifts_count_the_changes_of_choice_in_each_when_goals_are_recorded() -> None:
+    tr = shifting_trace()
+    assert [g.choice_changes for g in gaze_shifts(tr)] == [None, None, None]
+    shifts = gaze_shifts(tr)
+    d = math.radians
+    # each shift's goal, sent as the head leaves; in the last, a goal back to A first
+    tr.goals = [(g.start - 0.05, d(30.0), 0.0) for g in shifts]
+    tr.goals.insert(2, (shifts[2].start - 0.06, d(0.0), 0.0))
+    assert [g.choice_changes for g in gaze_shifts(tr)] == [0, 0, 1]
+
+
 def test_settled_aim_is_the_angle_from_the_face_at_the_end_of_each_fixation() -> None:
     aims = settled_aims(shifting_trace())
     assert [a.person for a in aims] == ["A", "B", "A", "B"]  # not the rest at -30 deg
@@ -703,6 +729,33 @@ def test_pursuit_lag_counts_steady_walking_away_from_the_turns() -> None:
     assert summary.json["pursuit_lag_deg"] == pytest.approx(3.0, abs=1e-3)
     # p90 by nearest rank: the 40th of 44 sorted values (9 of 1 deg, 35 of 3 deg)
     assert summary.json["pursuit_lag_p90_deg"] == pytest.approx(3.0, abs=1e-3)
+
+
+def test_a_head_that_stops_behind_a_walker_is_one_stall() -> None:
+    """The walker of :func:`walker_trace`, with the head following 3 deg behind on the
+    way out but holding still from 1.5 s to 2.0 s, and following on the way back."""
+    truth = []
+    for k in range(81):
+        t = k / 10.0
+        if t <= 4.0:
+            bearing = -40.0 + 20.0 * t
+            head = (-40.0 + 20.0 * 1.5 if 1.5 <= t < 2.0 else bearing) - 3.0
+        elif t <= 6.0:
+            bearing = 40.0 - 40.0 * (t - 4.0)
+            head = bearing - 1.0
+        else:
+            bearing = -40.0 + 5.0 * (t - 6.0)
+            head = bearing - 1.0
+        b = math.radians(bearing)
+        them = person("1", 2 * math.cos(b), 2 * math.sin(b), yaw=bearing - head)
+        truth.append(record(T0 + t, [them], head=(head, 0.0)))
+    tr = trace(truth=truth, start=T0 - WARM, end=T0 + 8.0, roles=("pursuit",))
+    # the camera's speed by central differences: 10 deg/s at 1.5 s (half the
+    # walker's), 0 at 1.6-1.8 s, the catch-up at 1.9 s
+    (stall,) = pursuit_stalls(tr)
+    assert stall.t == pytest.approx(T0 + 1.6) and stall.duration_s == pytest.approx(0.3)
+    assert pursuit_stalls(walker_trace()) != []  # a head that never moves stalls
+    assert summarise([tr]).json["pursuit_stalls"] == 1
 
 
 def test_summary_reports_peak_jerk_steps_and_the_new_figures() -> None:

@@ -103,3 +103,62 @@ def pursuit_samples(
                 PursuitSample(float(t[k]), pid, float(speed[k]), off_axis_deg(yaw, pitch), behind)
             )
     return out
+
+
+STALL_FRACTION = 0.1
+"""The head counts as stopped while it turns slower than this fraction of the walker."""
+
+
+@dataclass(frozen=True)
+class Stall:
+    """The head stopped while a person walked steadily in view: when it began, who
+    walked, how long it lasted (s, over consecutive ground-truth records)."""
+
+    t: float
+    person: str
+    duration_s: float
+
+
+def pursuit_stalls(
+    trace: Trace,
+    *,
+    fraction: float = STALL_FRACTION,
+    min_speed_deg_s: float = PURSUIT_MIN_SPEED_DEG_S,
+    turn_margin_s: float = TURN_MARGIN_S,
+    warmup_s: float = WARMUP_S,
+) -> list[Stall]:
+    """Stop-and-go in a pursuit: each time the camera's world yaw speed (central
+    differences over the records' ``camera.world_yaw_deg``) falls below ``fraction``
+    of the speed of a person who walks steadily (as :func:`pursuit_samples` counts
+    them) and is visible. Consecutive such records are one stall."""
+    records = trace.truth
+    if len(records) < 3:
+        return []
+    rt = np.array([float(r["wall"]) for r in records])
+    camera = np.degrees(np.unwrap(np.radians([r["camera"]["world_yaw_deg"] for r in records])))
+    camera_speed = dict(zip(rt.tolist(), np.gradient(camera, rt).tolist(), strict=True))
+    ids = sorted({str(p["id"]) for r in records for p in r.get("people", [])})
+    out: list[Stall] = []
+    for pid in ids:
+        t, bearing, entries = _bearings(trace, pid)
+        if len(t) < 3:
+            continue
+        speed = np.gradient(bearing, t)
+        turns = turn_times(t, bearing)
+        since: float | None = None
+        for k in range(len(t)):
+            steady = (
+                t[k] >= trace.start + warmup_s
+                and abs(speed[k]) > min_speed_deg_s
+                and not any(abs(t[k] - tt) < turn_margin_s for tt in turns)
+                and bool(entries[k].get("visible", False))
+            )
+            stopped = steady and abs(camera_speed[float(t[k])]) < fraction * abs(speed[k])
+            if stopped and since is None:
+                since = float(t[k])
+            elif not stopped and since is not None:
+                out.append(Stall(since, pid, float(t[k]) - since))
+                since = None
+        if since is not None:
+            out.append(Stall(since, pid, float(t[-1]) - since))
+    return out

@@ -10,7 +10,7 @@ samples aimed at a face.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -257,6 +257,12 @@ def dwells(
 FACE_FIXATION_DEG = 8.0  # a fixation with a face this close to the axis is on that face
 FACE_FIXATION_MIN_S = 0.3  # the camera at rest at least this long: a fixation
 REVERSAL_SPEED_DEG_S = 3.0  # yaw velocity beyond +-this has a sign (hysteresis)
+CHOICE_CHANGE_DEG = 6.0
+"""A head goal whose end point is this far from the goal before it is a change of
+choice: farther than a walker (1 m/s at 2 m) moves between two face messages (3 deg),
+nearer than two people stand apart."""
+SHIFT_GOAL_LEAD_S = 0.15
+"""The goal that begins a gaze shift goes out up to this long before the head moves."""
 
 
 def _face_fixations(trace: Trace, dense: Dense, warmup_s: float) -> list[Fixation]:
@@ -331,6 +337,7 @@ class GazeShift:
     reversals: int
     amplitude_deg: float = 0.0  # camera world yaw, from the first fixation to the second
     overshoot_deg: float = 0.0  # how far the camera went past the second one's yaw
+    choice_changes: int | None = None  # goals elsewhere after the first (None: no goals)
 
 
 def _yaw_velocity_deg_s(trace: Trace) -> tuple[FloatArray, FloatArray]:
@@ -351,6 +358,20 @@ def sign_changes(velocity: FloatArray, *, dead_band: float = REVERSAL_SPEED_DEG_
     (a velocity that hovers around zero, or a slow start, is not a reversal)."""
     signs = [1 if v > 0 else -1 for v in velocity if abs(v) > dead_band]
     return sum(1 for a, b in zip(signs, signs[1:], strict=False) if a != b)
+
+
+def choice_changes(goals: Sequence[tuple[float, float, float]], start: float, end: float) -> int:
+    """How often the node changed its mind within a gaze shift from ``start`` to
+    ``end``: the goals sent from :data:`SHIFT_GOAL_LEAD_S` before ``start`` to ``end``
+    whose end point lies more than :data:`CHOICE_CHANGE_DEG` from the previous goal's
+    (the first goal of the shift is its choice, not a change)."""
+    during = [g for g in goals if start - SHIFT_GOAL_LEAD_S <= g[0] <= end]
+    limit = math.radians(CHOICE_CHANGE_DEG)
+    return sum(
+        1
+        for a, b in zip(during, during[1:], strict=False)
+        if math.hypot(math.remainder(b[1] - a[1], math.tau), b[2] - a[2]) > limit
+    )
 
 
 def gaze_shifts(
@@ -393,5 +414,8 @@ def gaze_shifts(
         on_way = (dense.t >= a.end) & (dense.t <= b.start)
         past = (dense.world_yaw_deg[on_way] - b.yaw_deg + 180.0) % 360.0 - 180.0
         overshoot = float(np.max(np.sign(amplitude) * past, initial=0.0)) if amplitude else 0.0
-        out.append(GazeShift(a.end, b.start, near[0], reversals, amplitude, max(0.0, overshoot)))
+        changes = choice_changes(trace.goals, a.end, b.start) if trace.goals else None
+        out.append(
+            GazeShift(a.end, b.start, near[0], reversals, amplitude, max(0.0, overshoot), changes)
+        )
     return out

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import statistics
+from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -20,7 +21,7 @@ from attention_bt.metrics.motion import (
     run_minutes,
     velocity_steps,
 )
-from attention_bt.metrics.pursuit import pursuit_samples
+from attention_bt.metrics.pursuit import pursuit_samples, pursuit_stalls
 from attention_bt.metrics.scanning import (
     distinct_directions,
     first_fixation_on,
@@ -609,6 +610,27 @@ def _gaze_shifts(runs: _Runs) -> None:
             ),
         )
     )
+    judged = [(name, g) for name, g in shifts if g.choice_changes is not None]
+    changes = max((g.choice_changes or 0 for _, g in judged), default=None)
+    rows.append(
+        _at_most(
+            "choice_changes_per_shift",
+            "changes of target (a goal elsewhere) in a gaze shift onto a face (most)",
+            float(changes) if changes is not None else None,
+            1.0,
+            "",
+            f"{len(judged)} shifts with their goals recorded; "
+            + ", ".join(
+                f"{n} with {k}"
+                for k, n in sorted(Counter(g.choice_changes for _, g in judged).items())
+            )
+            + "".join(
+                f"; {name} at {g.start - _start_of(traces, name):.2f} s: {g.choice_changes}"
+                for name, g in sorted(judged, key=lambda x: -(x[1].choice_changes or 0))[:5]
+                if (g.choice_changes or 0) > 1
+            ),
+        )
+    )
     details["gaze_shifts"] = [{"run": name, **g.__dict__} for name, g in shifts]
     face_aims = [
         (tr.name, a) for tr in by_role("shifts") for a in settled_aims(tr, dense_cache[id(tr)])
@@ -669,6 +691,22 @@ def _pursuit(runs: _Runs) -> None:
         )
     )
     details["pursuit"] = [{"run": name, **s.__dict__} for name, s in chase]
+    pursuers = list(by_role("pursuit"))
+    stalls = [(tr.name, st) for tr in pursuers for st in pursuit_stalls(tr)]
+    rows.append(
+        _none_of(
+            "pursuit_stalls",
+            "the head stopped (under 10 % of a walker's speed) while they walked in view",
+            len(stalls) if pursuers else None,
+            "stalls",
+            f"{len(pursuers)} pursuit runs"
+            + "".join(
+                f"; {name} at {st.t - _start_of(traces, name):.1f} s for {st.duration_s:.1f} s"
+                for name, st in stalls[:5]
+            ),
+        )
+    )
+    details["pursuit_stalls"] = [{"run": name, **st.__dict__} for name, st in stalls]
 
     lim = sum(counter_delta(tr, "head_goals", "limit_violations") for tr in traces)
     vel = sum(counter_delta(tr, "head_goals", "velocity_violations") for tr in traces)
@@ -882,7 +920,9 @@ def _json(rows: Sequence[Row]) -> dict[str, float | int | None]:
         "velocity_steps",
         "pursuit_lag_deg",
         "pursuit_lag_p90_deg",
+        "pursuit_stalls",
         "reversals_per_shift",
+        "choice_changes_per_shift",
         "settled_aim_deg",
         "settled_aim_p90_deg",
         "fully_engaged_share",
@@ -899,7 +939,9 @@ def _json(rows: Sequence[Row]) -> dict[str, float | int | None]:
         "scan_revisits",
         "limit_violations",
         "velocity_steps",
+        "pursuit_stalls",
         "reversals_per_shift",
+        "choice_changes_per_shift",
         "glances_missed",
         "voices_unanswered_orient_policy",
         "self_motion_fixations",

@@ -47,6 +47,8 @@ class Trace:
     --realism`` takes them): how the world differs from the node's model.
     ``tree``: ``(received, snapshot)`` of ``/overtAttention/tree`` (only when asked
     for: to see why the tree decided what it did).
+    ``goals``: ``(received, yaw_rad, pitch_rad)`` of every head goal the node sent (the
+    trajectory's last point): where the head was told to go, goal by goal.
     """
 
     name: str
@@ -64,6 +66,7 @@ class Trace:
     appear: dict[str, float] = field(default_factory=dict)
     window: tuple[float, float] | None = None
     tree: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
+    goals: list[tuple[float, float, float]] = field(default_factory=list)
     node_params: tuple[str, ...] = ()
     world: tuple[str, ...] = ()
 
@@ -83,6 +86,7 @@ class Trace:
         w = d.get("window")
         d["window"] = tuple(w) if w is not None else None
         d["tree"] = [(float(t), dict(snap)) for t, snap in d.get("tree", [])]
+        d["goals"] = [(float(t), float(y), float(p)) for t, y, p in d.get("goals", [])]
         return cls(**d)
 
     def truth_in(self, start: float, end: float) -> list[dict[str, Any]]:
