@@ -30,23 +30,36 @@ that benchmarks of other people on this machine do not run at the same time):
 
 1. idle: mode disabled, no inputs at all (no head server yet): CPU.
 2. idle + joints: disabled, head helper up (joint states at 50 Hz, as on the robot).
-3. latency: mode social. One face (always the same label) jumps between two places
-   +-12 deg of yaw either side of the centre; then the voice jumps between +-15 deg
-   (faces gone). A trial publishes the message at the new place when the head has
-   settled (at a random phase of the tick), and the latency is from ``publish()`` to
-   the arrival of the next head goal, both in this process. The stimulus is
-   republished at 10 Hz throughout, while the head turns and after (as a detector
-   does, from the head's pose of the moment), until the next trial 0.45-0.65 s later.
-   A goal's target is checked against the place.
-   (The social fixation follows a person by label, so a face that moves is followed at
-   once: no parameter change is needed for every message to retarget.)
+3. latency: mode social. First sightings: nine times, nobody is reported for 1.2 s
+   (social's fixation on the last face ends), then a new person appears at +-12 deg;
+   social mode confirms a new face with the second message, so these wait one
+   detector period (``latency_first_face_ms_*``, target <= 100 + 50 + 5 = 155 ms).
+   Then one face (always the same label: followed, its first sighting a tenth first
+   one) jumps between two places +-12 deg of yaw either side of the centre; then the
+   voice jumps between +-15 deg (faces gone). A trial publishes the message at the new
+   place when the head has settled (measured still over 60 ms, and no goal in the last
+   100 ms: a head just sent somewhere has not started yet) at a random phase of the
+   tick, and the latency is from ``publish()`` to the arrival of the next head goal,
+   both in this process (``latency_ms_*``: followed faces and voices). The stimulus is
+   reported at 10 Hz all the time it is there, whatever the benchmark waits for (while
+   the head turns and after, as a detector does, from the head's pose of the moment),
+   until the next trial 0.45-0.65 s later. A goal's target is checked against the
+   place. (The social fixation follows a person by label, so a face that moves is
+   followed at once: no parameter change is needed for every message to retarget.)
 4. social: 10 people at fixed places (yaw +-14 deg, 0.8-4 m, some with mutual gaze),
    published at 10 Hz as the camera would see them from the current head pose: CPU,
    peak memory, jitter.
+4b. social, static: three people who stand still (all in view), reported at a camera's
+   30 fps with 1.5 px of detector noise: ``goals_per_min_social_static`` (target <= 60:
+   a goal a second at most while nobody moves).
 5. scanning: the camera helper's frames at 30 Hz: CPU, peak memory, jitter.
 6. disabled + camera: mode disabled while the camera helper goes on streaming: CPU
    (the node subscribes to the camera only in a mode that reads frames, so this should
    cost what idle + joints does: ``cpu_disabled_camera``, target <= 1.2x).
+
+CPU targets (same machine, same run): idle <= 2.5 %, social <= 5 %, scanning <= 12 % of
+one core; ``social_vs_idle`` and ``scanning_vs_idle`` give the ratios, which carry from
+one machine to another better than the percentages do.
 
 CPU is the node process's (utime + stime) delta over the wall time of the phase, as a
 fraction of one core; peak memory is the node's ``VmHWM`` (peak resident set). Jitter
@@ -106,11 +119,18 @@ CLK_TCK = os.sysconf("SC_CLK_TCK")
 DETECTOR_PERIOD_S = 0.1
 """The latency trials report their stimulus at 10 Hz, as a face detector does."""
 
+FACE_GONE_S = 1.2
+"""Before a first-face trial nobody is reported for this long: longer than social
+mode's ``FACE_DROPOUT_S`` (0.5 s), so the fixation on the last face is over."""
+
 TARGETS = {
-    "latency_ms_p99": 55.0,  # one tick period + 5 ms
+    "latency_ms_p99": 55.0,  # followed faces and voices: one tick period + 5 ms
+    "latency_first_face_ms_p99": 155.0,  # one detector period (the confirmation) + tick + 5
     "cpu_social": 0.05,
-    "cpu_scanning": 0.15,
+    "cpu_idle": 0.025,
+    "cpu_scanning": 0.12,
     "disabled_camera_vs_idle_joints": 1.2,  # a mode that reads no frame pays for none
+    "goals_per_min_social_static": 60.0,  # three still people: one goal a second at most
 }
 
 
@@ -398,11 +418,15 @@ class Probe:
         with self.lock:
             return (self.joints[-1][1], self.joints[-1][2]) if self.joints else None
 
-    def settled(self, within: float = 1e-4) -> bool:
-        """The head has not moved over the last 4 joint readings (60 ms), all fresh."""
+    def settled(self, within: float = 1e-4, quiet_s: float = 0.1) -> bool:
+        """The head has not moved over the last 4 joint readings (60 ms), all fresh, and
+        no goal went out in the last ``quiet_s``: a head just sent somewhere has not
+        started to move yet, and is not settled."""
+        now = time.monotonic()
         with self.lock:
             recent = self.joints[-4:]
-        if len(recent) < 4 or time.monotonic() - recent[-1][0] > 0.1:
+            last_goal = self.goals[-1][0] if self.goals else -math.inf
+        if len(recent) < 4 or now - recent[-1][0] > 0.1 or now - last_goal < quiet_s:
             return False
         return all(
             abs(a[1] - b[1]) < within and abs(a[2] - b[2]) < within
@@ -530,57 +554,94 @@ class Trial:
     extra_goals: int
 
 
+class Stimulus:
+    """What a detector reports: the stimulus where it is, again every
+    :data:`DETECTOR_PERIOD_S`, whatever else this process waits for (no untimed gaps);
+    nothing while it is gone (``place`` None)."""
+
+    def __init__(self, publish: Callable[[str, float], None]) -> None:
+        self.publish = publish
+        self.label = ""
+        self.place: float | None = None
+        self.next_report = 0.0
+        self.reported_at = math.nan
+
+    def show(self, label: str, place: float | None) -> float:
+        """The stimulus is now at ``place`` (None: gone); reported at once. Returns the
+        moment of the report (latency counts from it)."""
+        self.label, self.place = label, place
+        self.next_report = time.monotonic()
+        self.report()
+        return self.reported_at
+
+    def report(self) -> None:
+        if self.place is not None and time.monotonic() >= self.next_report:
+            self.reported_at = time.monotonic()
+            self.publish(self.label, self.place)
+            self.next_report = self.reported_at + DETECTOR_PERIOD_S
+
+    def until(self, deadline: float) -> None:
+        """Go on reporting until ``deadline``."""
+        while time.monotonic() < deadline:
+            self.report()
+            time.sleep(0.005)
+
+    def wait(self, what: str, ready: Callable[[], Any], timeout: float) -> Any:
+        def check() -> Any:
+            self.report()
+            return ready()
+
+        return wait_for(what, check, timeout)
+
+
 def latency_trials(
-    probe: Probe, kind: str, n: int, rng: random.Random, places: tuple[float, float]
+    probe: Probe,
+    kind: str,
+    n: int,
+    rng: random.Random,
+    places: tuple[float, float],
+    first: int = 0,
 ) -> list[Trial]:
-    """``n`` jumps of a face (kind 'face') or the voice (kind 'sound') between places."""
+    """``n`` jumps of a face (kind 'face') or the voice (kind 'sound') between places.
+
+    Faces: the first trial of the series is its person's first sighting (a trial of
+    kind 'first': social mode confirms a new face with a second message), and before
+    the series come ``first`` more first sightings, each a new person appearing where
+    nobody has been reported for :data:`FACE_GONE_S`.
+    """
     from attention_bt.model.geometry import HeadAngles
     from attention_bt.model.limits import clamp_head
 
     pitch = -0.2
-    publish: Callable[[float], None]
+    publish: Callable[[str, float], None]
     if kind == "face":
 
-        def publish(yaw: float) -> None:
-            probe.faces.publish(probe.face_msg([("person-1", yaw, pitch, 1.5, False)]))
+        def publish(label: str, yaw: float) -> None:
+            probe.faces.publish(probe.face_msg([(label, yaw, pitch, 1.5, False)]))
     else:
 
-        def publish(yaw: float) -> None:
+        def publish(label: str, yaw: float) -> None:
             probe.sound.publish(probe.sound_msg(yaw))
 
+    stimulus = Stimulus(publish)
     trials: list[Trial] = []
-    shown: float | None = None  # where the stimulus is now: a detector keeps reporting it
-    next_report = 0.0
-
-    def report() -> None:
-        """The stimulus where it is, again, if a detector period has passed."""
-        nonlocal next_report
-        if shown is not None and time.monotonic() >= next_report:
-            publish(shown)
-            next_report = time.monotonic() + DETECTOR_PERIOD_S
-
-    def settled() -> bool:
-        report()
-        return probe.settled()
-
-    def goals_since(since: float) -> list[Any]:
-        report()
-        return probe.goals_since(since)
-
-    for i in range(n):
-        yaw = places[i % 2]
-        wait_for("the head to settle", settled, 3.0)
-        # a random phase relative to the node's tick (and to the 50 Hz joint states)
-        time.sleep(rng.uniform(0.0, TICK_S))
-        t_pub = time.monotonic()
-        shown, next_report = yaw, t_pub
-        report()  # the new place; latency counts from this first message
+    schedule = [(f"visitor-{k + 1}", places[k % 2], True) for k in range(first)]
+    schedule += [("person-1", places[i % 2], kind == "face" and i == 0) for i in range(n)]
+    for label, yaw, new_person in schedule:
+        if new_person:
+            stimulus.show(label, None)  # nobody there for a while: the fixation ends
+            stimulus.until(time.monotonic() + FACE_GONE_S)
+        stimulus.wait("the head to settle", probe.settled, 3.0)
+        # a random phase relative to the node's tick (and to the 50 Hz joint states),
+        # the stimulus reported all the while
+        stimulus.until(time.monotonic() + rng.uniform(0.0, TICK_S))
+        t_pub = stimulus.show(label, yaw)  # latency counts from this first message
         end = t_pub + rng.uniform(0.45, 0.65)
-
+        trial_kind = "first" if new_person else kind
         try:
-            goals = wait_for("a head goal", functools.partial(goals_since, t_pub), 1.0)
+            goals = stimulus.wait("a head goal", functools.partial(probe.goals_since, t_pub), 1.0)
         except TimeoutError:
-            trials.append(Trial(kind, None, False, 0))
+            trials.append(Trial(trial_kind, None, False, 0))
             continue
         goal = goals[0]
         latency = (goal[0] - t_pub) * 1000.0
@@ -590,11 +651,9 @@ def latency_trials(
             ok = ok and abs(goal[2] - want.pitch) < math.radians(2.0)
         # the stimulus stays reported while the head turns to it and after, as a
         # detector does (from the head's pose of the moment: no detection latency)
-        while time.monotonic() < end:
-            report()
-            time.sleep(0.005)
+        stimulus.until(end)
         extra = len(probe.goals_since(goal[0] + 1e-6))
-        trials.append(Trial(kind, latency, ok, extra))
+        trials.append(Trial(trial_kind, latency, ok, extra))
     return trials
 
 
@@ -611,14 +670,34 @@ def social_people(rng: random.Random) -> list[tuple[str, float, float, float, bo
     ]
 
 
+STATIC_PEOPLE = (
+    ("still-1", math.radians(-9.0), math.radians(-6.0), 1.2, True),
+    ("still-2", math.radians(6.0), math.radians(-3.0), 1.8, False),
+    ("still-3", math.radians(13.0), math.radians(-8.0), 2.6, False),
+)
+"""Three people who stand still, all in view from the centre: the goal-flood phase."""
+
+
 def stream_faces(
-    probe: Probe, people: list[Any], rate_hz: float, counts: list[int] | None = None
+    probe: Probe,
+    people: list[Any],
+    rate_hz: float,
+    counts: list[int] | None = None,
+    noise_px: float = 0.0,
+    rng: random.Random | None = None,
 ) -> Callable[[float], None]:
+    """Report ``people`` at ``rate_hz`` until the deadline, as the camera sees them from
+    the head of the moment; ``noise_px``: a detector's pixel noise on each centroid."""
+
     def work(deadline: float) -> None:
         period = 1.0 / rate_hz
         t = time.monotonic()
         while t < deadline:
             msg = probe.face_msg(people)
+            if noise_px > 0.0 and rng is not None:
+                for c in msg.centroids:
+                    c.x += rng.gauss(0.0, noise_px)
+                    c.y += rng.gauss(0.0, noise_px)
             probe.faces.publish(msg)
             if counts is not None:
                 counts.append(len(msg.centroids))
@@ -719,7 +798,12 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     def latency_work(deadline: float) -> None:
         trials.extend(
             latency_trials(
-                probe, "face", args.face_trials, rng, (math.radians(12), math.radians(-12))
+                probe,
+                "face",
+                args.face_trials,
+                rng,
+                (math.radians(12), math.radians(-12)),
+                first=args.first_face_trials,
             )
         )
         time.sleep(1.0)  # the face goes stale: voice only from now on
@@ -746,6 +830,16 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
         stream_faces(probe, people, 10.0, in_view),
     )
 
+    # three people standing still, reported at a camera's 30 fps with a detector's
+    # pixel noise: how many goals does social send while nobody moves?
+    stream_faces(probe, [], 10.0)(time.monotonic() + FACE_GONE_S)  # the ten are gone
+    still = stream_faces(probe, list(STATIC_PEOPLE), 30.0, noise_px=1.5, rng=rng)
+    still(time.monotonic() + 2.0)
+    log(f"social, three still people at 30 fps: {args.load_s:.0f} s")
+    phases["social_static"] = measure(
+        "social static", args.load_s, node.pid, probe, [head.pid], still
+    )
+
     set_mode("scanning")
     cam = helper(launcher, "camera", "camera", "--rate", "30")
     wait_for("scanning goals", lambda: probe.goals_since(time.monotonic() - 1.0), 20)
@@ -766,7 +860,8 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
 
 
 def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]) -> dict[str, Any]:
-    lat = [t.latency_ms for t in trials if t.latency_ms is not None]
+    lat = [t.latency_ms for t in trials if t.kind != "first" and t.latency_ms is not None]
+    first = [t.latency_ms for t in trials if t.kind == "first" and t.latency_ms is not None]
     face = [t.latency_ms for t in trials if t.kind == "face" and t.latency_ms is not None]
     sound = [t.latency_ms for t in trials if t.kind == "sound" and t.latency_ms is not None]
     missing = sum(1 for t in trials if t.latency_ms is None)
@@ -777,6 +872,11 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
     jitter = [x for p in measured for x in p.jitter()]
     peak = max(p.hwm_mb for p in phases.values())
     cores = os.cpu_count() or 1
+    idle = phases["idle"].cpu
+    static = phases["social_static"]
+
+    def vs_idle(cpu: float) -> float:
+        return round(cpu / idle, 2) if idle > 0 else math.nan
 
     out = {
         "latency_ms_p50": round(percentile(lat, 50), 2),
@@ -785,6 +885,14 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         "cpu_social": round(phases["social"].cpu, 4),
         "cpu_scanning": round(phases["scanning"].cpu, 4),
         "cpu_disabled_camera": round(phases["disabled_camera"].cpu, 4),
+        "cpu_idle": round(idle, 4),
+        "social_vs_idle": vs_idle(phases["social"].cpu),
+        "scanning_vs_idle": vs_idle(phases["scanning"].cpu),
+        "latency_first_face_ms_p50": round(percentile(first, 50), 2),
+        "latency_first_face_ms_p99": round(percentile(first, 99), 2),
+        "latency_first_face_n": len(first),
+        "goals_per_min_social_static": round(static.goals / static.wall_s * 60.0, 1),
+        "cpu_social_static": round(static.cpu, 4),
         "jitter_ms_p99": round(percentile(jitter, 99), 2),
         "peak_rss_mb": round(peak, 1),
         "latency_n": len(lat),
@@ -796,7 +904,6 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         "latency_missing_goals": missing,
         "latency_wrong_targets": wrong,
         "latency_extra_goals": extra,
-        "cpu_idle": round(phases["idle"].cpu, 4),
         "cpu_idle_joints": round(phases["idle_joints"].cpu, 4),
         "disabled_camera_vs_idle_joints": round(
             phases["disabled_camera"].cpu / phases["idle_joints"].cpu, 2
@@ -841,18 +948,40 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         f"  social: {extras['social_faces_in_view_mean']:.1f} of 10 faces in view per message"
     )
     print(f"\n{'latency':<8} {'n':>4} {'p50 ms':>8} {'p90 ms':>8} {'p99 ms':>8} {'max ms':>8}")
-    for name, values in (("face", face), ("sound", sound), ("all", lat)):
+    for name, values in (
+        ("first", first),
+        ("face", face),
+        ("sound", sound),
+        ("followed", lat),
+    ):
         print(
             f"{name:<8} {len(values):>4} {percentile(values, 50):>8.2f} "
             f"{percentile(values, 90):>8.2f} {percentile(values, 99):>8.2f} "
             f"{max(values) if values else math.nan:>8.2f}"
         )
-    print(f"  goals missing {missing}, wrong target {wrong}, extra goals {extra}")
+    print(
+        "  first: a new person's first sighting (confirmed by the second message); face:\n"
+        "  a followed face's jump; followed: face and sound together (latency_ms_*)\n"
+        f"  goals missing {missing}, wrong target {wrong}, extra goals {extra}"
+    )
     print("\ntargets:")
     checks = (
         ("latency p99 <= 55 ms", out["latency_ms_p99"], TARGETS["latency_ms_p99"], "ms"),
+        (
+            "first face p99 <= 155 ms",
+            out["latency_first_face_ms_p99"],
+            TARGETS["latency_first_face_ms_p99"],
+            "ms",
+        ),
+        ("cpu idle <= 2.5 %", out["cpu_idle"], TARGETS["cpu_idle"], ""),
         ("cpu social <= 5 %", out["cpu_social"], TARGETS["cpu_social"], ""),
-        ("cpu scanning <= 15 %", out["cpu_scanning"], TARGETS["cpu_scanning"], ""),
+        ("cpu scanning <= 12 %", out["cpu_scanning"], TARGETS["cpu_scanning"], ""),
+        (
+            "goals/min, 3 still people <= 60",
+            out["goals_per_min_social_static"],
+            TARGETS["goals_per_min_social_static"],
+            "",
+        ),
         (
             "disabled+cam <= 1.2x idle+joints",
             out["disabled_camera_vs_idle_joints"],
@@ -886,6 +1015,12 @@ def main() -> None:
     parser.add_argument("--idle-joints-s", type=float, default=8.0)
     parser.add_argument("--face-trials", type=int, default=110)
     parser.add_argument("--sound-trials", type=int, default=50)
+    parser.add_argument(
+        "--first-face-trials",
+        type=int,
+        default=9,
+        help="new people appearing before the followed-face series (whose first is one more)",
+    )
     args = parser.parse_args()
     if args.helper == "head":
         helper_head()
@@ -895,6 +1030,7 @@ def main() -> None:
         return
     if args.quick:
         args.load_s, args.idle_joints_s, args.face_trials, args.sound_trials = 6.0, 4.0, 30, 16
+        args.first_face_trials = 3
     try:
         out = run(args)
     except Stopped as stop:

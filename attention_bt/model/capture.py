@@ -123,6 +123,29 @@ class PoseHistory:
             out.append(a + f * d)
         return tuple(out)
 
+    def first_at(self, times: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """``at(t)[0]`` for many times at once, NaN where :meth:`at` says None: for the
+        latency's search, which asks for the head's yaw at hundreds of moments. For a
+        component whose consecutive readings never differ by half a turn (a joint
+        angle: its wrapped and plain differences are the same), without ``hold``."""
+        if self.hold:
+            raise ValueError("PoseHistory.first_at: not for a history that holds")
+        times = np.asarray(times, dtype=np.float64)
+        if not self._stamps:
+            return np.full(times.shape, np.nan)
+        stamps = np.asarray(self._stamps)
+        values = np.asarray([v[0] for v in self._values])
+        out = np.interp(times, stamps, values)
+        i = np.clip(np.searchsorted(stamps, times, side="right"), 1, len(stamps) - 1)
+        gap = stamps[i] - stamps[i - 1] > MAX_GAP_S if len(stamps) > 1 else False
+        ahead = times >= stamps[-1]
+        unknown = ~np.isfinite(times) | (times < stamps[0])
+        unknown |= ahead & (times - stamps[-1] > MAX_AHEAD_S)
+        unknown |= ~ahead & gap
+        out[ahead] = values[-1]
+        out[unknown] = np.nan
+        return np.asarray(out, dtype=np.float64)
+
 
 @dataclass(frozen=True)
 class Capture:
@@ -226,7 +249,9 @@ class SensorCache:
         with self._lock:
             latency = self.face_latency_s
             if self._latency is not None:
-                self._latency.observe(now, [(f.label, f.x) for f in faces], self._head_yaw_at)
+                self._latency.observe(
+                    now, [(f.label, f.x) for f in faces], self._head_yaw_at, self._head.first_at
+                )
                 latency = self._latency.estimate.value
             c = self._capture(now - latency)
             frame = FaceFrame(faces, c.stamp, c.head, c.heading, now, c.head_speed)

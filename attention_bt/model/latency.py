@@ -77,6 +77,8 @@ costs."""
 
 HeadYawAt = Callable[[float], float | None]
 """The head's yaw (rad) at a clock time; None where the joint history does not reach."""
+HeadYawsAt = Callable[[np.ndarray], np.ndarray]
+"""The same for many times at once: NaN where the joint history does not reach."""
 
 
 @dataclass(frozen=True)
@@ -125,10 +127,16 @@ class LatencyEstimator:
         self._last_measured_at = -math.inf
 
     def observe(
-        self, arrival: float, faces: list[tuple[str, float]], head_yaw_at: HeadYawAt
+        self,
+        arrival: float,
+        faces: list[tuple[str, float]],
+        head_yaw_at: HeadYawAt,
+        head_yaws_at: HeadYawsAt | None = None,
     ) -> None:
         """A face message that arrived at ``arrival``: its labelled faces as (label,
-        pixel x). Measures once the window holds a head turn with one face in it."""
+        pixel x). Measures once the window holds a head turn with one face in it.
+        ``head_yaws_at``, if given, answers as ``head_yaw_at`` for many times at once
+        (the search asks for hundreds)."""
         for label, x in faces:
             if label and math.isfinite(x):
                 offset = self.camera.yaw_of(float(x)) + self.yaw_offset
@@ -137,34 +145,86 @@ class LatencyEstimator:
             self.sightings.popleft()
         if arrival - self._last_measured_at < WINDOW_S:
             return  # one measurement per window: the same turn is not counted twice
-        best = self._measure(head_yaw_at)
+        best = self._measure(head_yaw_at, head_yaws_at)
         if best is not None:
             self.measured.append(best)
             self._last_measured_at = arrival
 
-    def _measure(self, head_yaw_at: HeadYawAt) -> float | None:
+    def _measure(self, head_yaw_at: HeadYawAt, head_yaws_at: HeadYawsAt | None) -> float | None:
         by_label: dict[str, list[Sighting]] = {}
         for s in self.sightings:
             by_label.setdefault(s.label, []).append(s)
         groups = [g for g in by_label.values() if len(g) >= MIN_SIGHTINGS]
         if not groups:
             return None
-        costs: list[tuple[float, float, float]] = []
-        for latency in CANDIDATES_S:
-            cost = _misfit(groups, latency, head_yaw_at)
-            if cost is not None:
-                costs.append((cost[0], latency, cost[1]))
-        if len(costs) < 3:
+        heads, column = _heads(groups, head_yaw_at, head_yaws_at)
+        if not np.any(np.fmax.reduce(heads, axis=1) - np.fmin.reduce(heads, axis=1) >= MIN_TURN):
+            return None  # the head was still: every latency poses the faces alike
+        rms, turned = _misfits(groups, heads, column)
+        valid = np.flatnonzero(np.isfinite(rms))
+        if len(valid) < 3:
             return None
-        rms, latency, turned = min(costs)
-        self.last_spread = rms
-        if turned < MIN_TURN:
+        best = int(valid[np.argmin(rms[valid])])  # the least latency of any tie
+        self.last_spread = float(rms[best])
+        if turned[best] < MIN_TURN:
             return None  # the head was still then: every latency poses the face alike
-        if rms > MAX_SPREAD or max(costs)[0] < 2.0 * rms + DISTINCT:
+        if rms[best] > MAX_SPREAD or float(np.max(rms[valid])) < 2.0 * rms[best] + DISTINCT:
             return None  # the sightings agree with no latency, or with all alike
+        latency = CANDIDATES_S[best]
         if _bend(groups, latency, head_yaw_at) > MAX_BEND:
             return None  # someone turned round: no line fits them
         return latency
+
+
+def _heads(
+    groups: list[list[Sighting]], head_yaw_at: HeadYawAt, head_yaws_at: HeadYawsAt | None
+) -> tuple[np.ndarray, dict[float, int]]:
+    """The head's yaw at each message's arrival less each candidate latency: one row
+    per candidate, one column per message (the faces of one message share its
+    moments; NaN where the joint history does not reach), and each arrival's column."""
+    arrivals = sorted({s.arrival for group in groups for s in group})
+    column = {a: j for j, a in enumerate(arrivals)}
+    moments = np.asarray(arrivals)[None, :] - np.asarray(CANDIDATES_S)[:, None]
+    if head_yaws_at is not None:
+        return np.asarray(head_yaws_at(moments.ravel()), dtype=float).reshape(moments.shape), column
+    heads = np.full(moments.shape, np.nan)
+    for index, moment in np.ndenumerate(moments):
+        yaw = head_yaw_at(float(moment))
+        if yaw is not None:
+            heads[index] = yaw
+    return heads, column
+
+
+def _misfits(
+    groups: list[list[Sighting]], heads: np.ndarray, column: dict[float, int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """For every candidate latency at once: how far the sightings, posed with the head
+    at ``arrival - latency``, are from agreeing that each face kept one angular
+    velocity in the room (standing still is velocity zero): the rms residual of a
+    least-squares line through each face's places over time, over every face (NaN
+    where the joint history does not reach); and the most the head turned over any
+    face's sightings at those moments."""
+    squares = np.zeros(len(CANDIDATES_S))
+    turned = np.zeros(len(CANDIDATES_S))
+    count = 0
+    for group in groups:
+        yaws = heads[:, [column[s.arrival] for s in group]]  # candidates x sightings
+        offsets = np.array([s.offset for s in group])
+        places = yaws + offsets
+        places = np.remainder(places - places[:, :1] + math.pi, 2.0 * math.pi) - math.pi
+        ts = np.array([s.arrival - group[0].arrival for s in group])
+        dt = ts - ts.mean()
+        dp = places - places.mean(axis=1, keepdims=True)
+        var = float(np.sum(dt * dt))
+        residual = np.sum(dp * dp, axis=1)
+        if var > 0.0:
+            residual -= (dp @ dt) ** 2 / var
+        squares += np.maximum(residual, 0.0)
+        turned = np.maximum(turned, yaws.max(axis=1) - yaws.min(axis=1))
+        count += len(group) - 2  # a line through them has two degrees of freedom
+    if count <= 0:
+        return np.full(len(CANDIDATES_S), np.nan), turned
+    return np.sqrt(squares / count), turned
 
 
 def _places(
@@ -181,29 +241,6 @@ def _places(
     places = [wrap_angle(y + s.offset - ref) for y, s in zip(yaws, group, strict=True)]
     ts = np.array([s.arrival - group[0].arrival for s in group])
     return ts, np.array(places), float(yaws.max() - yaws.min())
-
-
-def _misfit(
-    groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt
-) -> tuple[float, float] | None:
-    """How far the sightings, posed with the head at ``arrival - latency``, are from
-    agreeing that each face kept one angular velocity in the room (standing still is
-    velocity zero): the rms residual of a least-squares line through each face's
-    places over time, over every face; and the most the head turned over any face's
-    sightings at those moments. None where the joint history does not reach."""
-    squares, count, turned = 0.0, 0, 0.0
-    for group in groups:
-        posed = _places(group, latency, head_yaw_at)
-        if posed is None:
-            return None
-        ts, places, turn = posed
-        turned = max(turned, turn)
-        line = np.polyfit(ts, places, 1)
-        squares += float(np.sum((places - np.polyval(line, ts)) ** 2))
-        count += len(places) - 2  # a line through them has two degrees of freedom
-    if count <= 0:
-        return None
-    return math.sqrt(squares / count), turned
 
 
 def _bend(groups: list[list[Sighting]], latency: float, head_yaw_at: HeadYawAt) -> float:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from attention_bt.model.capture import MAX_AHEAD_S, MAX_GAP_S, PoseHistory, SensorCache
@@ -159,3 +160,22 @@ def test_a_capture_long_after_the_last_pose_has_that_pose_s_heading() -> None:
     frame = cache.put_faces((), now=5.0)
     assert frame.heading == pytest.approx(math.radians(60.0))
     assert frame.head is not None  # the joints, reported at 50 Hz, are known as before
+
+
+def test_many_moments_at_once_are_what_each_alone_is() -> None:
+    """A head that turns at 1 rad/s, reported at 50 Hz, pauses (longer than
+    ``MAX_GAP_S``) and goes on: asked before, within, at the pause's start, across it,
+    and after the newest reading."""
+    history = PoseHistory(angular=(True, False))
+    for k in range(20):
+        history.add(0.02 * k, (0.02 * k, -0.1))
+    for k in range(10):
+        history.add(1.0 + 0.02 * k, (0.5 + 0.02 * k, -0.1))
+    times = np.array([-0.1, 0.0, 0.111, 0.38, 0.5, 1.05, 1.18, 1.18 + MAX_AHEAD_S / 2, 1.4])
+    one_by_one = [history.at(float(t)) for t in times]
+    expected = [math.nan if v is None else v[0] for v in one_by_one]
+    assert history.first_at(times) == pytest.approx(expected, nan_ok=True)
+    unknown = [v is None for v in one_by_one]
+    assert unknown == [True, False, False, True, True, False, False, False, True]
+    assert history.first_at(np.array([0.111, math.nan]))[0] == pytest.approx(0.111)  # 1 rad/s
+    assert math.isnan(history.first_at(np.array([math.nan]))[0])
