@@ -68,6 +68,10 @@ includes the transport and this process's scheduling; ``jitter_ms_p99`` pools ev
 phase. ``--node-wrapper SCRIPT`` runs the node as ``python SCRIPT`` instead (e.g.
 ``benchmarks/profile_node.py``, under cProfile).
 
+``--py-spy`` records the node with ``py-spy --gil`` in each load phase and prints its
+samples by activity (``ros_adapter.tools.stacks``); py-spy pauses the node to sample
+it, so that run's CPU figures are inflated: use it for the shares only.
+
 Prints a table, then ONE JSON object as the last line.
 """
 
@@ -88,6 +92,7 @@ import subprocess
 import sys
 import threading
 import time
+from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -348,6 +353,7 @@ class Phase:
     helpers_cpu: float = math.nan
     goals: int = 0
     late: tuple[int, int] = (0, 0)
+    stacks: Counter[str] | None = None  # py-spy's samples by activity (--py-spy)
 
     def jitter(self) -> list[float]:
         return [abs(p - TICK_S * 1000.0) for p in self.periods_ms]
@@ -517,11 +523,19 @@ def measure(
     probe: Probe,
     helper_pids: list[int],
     work: Callable[[float], None] | None = None,
+    spy: Path | None = None,
 ) -> Phase:
-    """Hold the lock for ``seconds`` of ``work(deadline)`` (or sleep) and read the node."""
+    """Hold the lock for ``seconds`` of ``work(deadline)`` (or sleep) and read the node;
+    with ``spy`` (a folder), py-spy records the node meanwhile (a phase of fixed length)."""
+    from ros_adapter.tools.stacks import record, shares
+
     phase = Phase(name)
     with bench_lock() as waited:
         phase.waited_s = waited
+        spying = None
+        if spy is not None and seconds > 0:
+            stacks = spy / f"{name.replace(' ', '_').replace('+', '_')}.txt"
+            spying = (record(node_pid, seconds, stacks), stacks)
         helpers0 = sum(cpu_seconds(p) for p in helper_pids)
         machine0 = all_processes_cpu()
         cpu0, t0 = cpu_seconds(node_pid), time.monotonic()
@@ -533,6 +547,8 @@ def measure(
             time.sleep(remaining)
         cpu1, t1 = cpu_seconds(node_pid), time.monotonic()
         machine1 = all_processes_cpu()
+        if spying is not None and spying[0].wait() == 0:
+            phase.stacks = shares(spying[1].read_text())
         helpers1 = sum(cpu_seconds(p) for p in helper_pids)
     phase.wall_s = t1 - t0
     phase.cpu = (cpu1 - cpu0) / phase.wall_s
@@ -759,6 +775,11 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     import rospy
 
     rospy.init_node("attention_performance", anonymous=True, disable_signals=True)
+    spy = REPO / "build" / "performance-stacks" if args.py_spy else None
+    if spy is not None:
+        from ros_adapter.tools.stacks import py_spy
+
+        py_spy()  # installed now, not in the first phase
     probe = Probe(camera)
     node_cmd = [str(VENV_BIN / "attention-node")]
     if args.node_wrapper:  # e.g. a profiling wrapper that calls ros_adapter.node.main.main()
@@ -783,13 +804,15 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     phases: dict[str, Phase] = {}
 
     log(f"idle (disabled, no inputs): {args.load_s:.0f} s")
-    phases["idle"] = measure("idle", args.load_s, node.pid, probe, [])
+    phases["idle"] = measure("idle", args.load_s, node.pid, probe, [], spy=spy)
 
     head = helper(launcher, "head", "head")
     wait_for("joint states", probe.settled, 20)
     time.sleep(2.0)  # the disabled tree centres the head once
     log(f"idle with joint states: {args.idle_joints_s:.0f} s")
-    phases["idle_joints"] = measure("idle+joints", args.idle_joints_s, node.pid, probe, [head.pid])
+    phases["idle_joints"] = measure(
+        "idle+joints", args.idle_joints_s, node.pid, probe, [head.pid], spy=spy
+    )
 
     set_mode("social")
     time.sleep(0.5)
@@ -828,6 +851,7 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
         probe,
         [head.pid],
         stream_faces(probe, people, 10.0, in_view),
+        spy=spy,
     )
 
     # three people standing still, reported at a camera's 30 fps with a detector's
@@ -837,7 +861,7 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     still(time.monotonic() + 2.0)
     log(f"social, three still people at 30 fps: {args.load_s:.0f} s")
     phases["social_static"] = measure(
-        "social static", args.load_s, node.pid, probe, [head.pid], still
+        "social static", args.load_s, node.pid, probe, [head.pid], still, spy=spy
     )
 
     set_mode("scanning")
@@ -845,7 +869,9 @@ def measure_node(args: argparse.Namespace, launcher: Launcher) -> dict[str, Any]
     wait_for("scanning goals", lambda: probe.goals_since(time.monotonic() - 1.0), 20)
     time.sleep(2.0)
     log(f"scanning: 640x480 rgb8 at 30 Hz, {args.load_s:.0f} s")
-    phases["scanning"] = measure("scanning", args.load_s, node.pid, probe, [head.pid, cam.pid])
+    phases["scanning"] = measure(
+        "scanning", args.load_s, node.pid, probe, [head.pid, cam.pid], spy=spy
+    )
 
     set_mode("disabled")  # the camera helper streams on; the node should stop listening
     time.sleep(2.0)  # the head centres, the camera subscription goes
@@ -947,6 +973,12 @@ def report(phases: dict[str, Phase], trials: list[Trial], extras: dict[str, Any]
         "  from the head helper (a stall of this process or of the machine, not the node's);\n"
         f"  social: {extras['social_faces_in_view_mean']:.1f} of 10 faces in view per message"
     )
+    from ros_adapter.tools.stacks import table
+
+    for p in phases.values():
+        if p.stacks:
+            print(f"\n{p.name}: py-spy --gil, node CPU {p.cpu * 100:.2f} % (inflated by py-spy)")
+            print("\n".join("  " + line for line in table(p.stacks, p.wall_s)))
     print(f"\n{'latency':<8} {'n':>4} {'p50 ms':>8} {'p90 ms':>8} {'p99 ms':>8} {'max ms':>8}")
     for name, values in (
         ("first", first),
@@ -1011,6 +1043,12 @@ def main() -> None:
         help="run the node as 'python SCRIPT' (a profiling wrapper around the node's main())",
     )
     parser.add_argument("--quick", action="store_true", help="fewer samples (~1 minute)")
+    parser.add_argument(
+        "--py-spy",
+        action="store_true",
+        help="py-spy --gil on the node in each load phase: shares by activity (its CPU "
+        "figures are then inflated; stacks in build/performance-stacks)",
+    )
     parser.add_argument("--load-s", type=float, default=15.0, help="seconds per load phase")
     parser.add_argument("--idle-joints-s", type=float, default=8.0)
     parser.add_argument("--face-trials", type=int, default=110)

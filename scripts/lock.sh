@@ -13,7 +13,8 @@
 # Then run ./scripts/test.sh (set-up sees the new lock and remakes .venv), update the
 # README's table of tested versions, and commit requirements.txt with the change.
 # uv itself comes from scripts/lock-tool.txt (locked the same way, refreshed here too)
-# into a throw-away venv: it is never part of the project's venv.
+# into a throw-away venv: it is never part of the project's venv. So does py-spy, for
+# benchmarks/profile_node.py (scripts/profile-tools.txt, into build/tools-venv).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
@@ -43,7 +44,9 @@ compile=("$uv" pip compile --quiet --generate-hashes --python /usr/bin/python3
   --custom-compile-command "./scripts/lock.sh" "${upgrade[@]}")
 echo "$build_requires" | "${compile[@]}" pyproject.toml - --extra test -o requirements.txt
 echo "uv" | "${compile[@]}" - -o scripts/lock-tool.txt
+echo "py-spy" | "${compile[@]}" - -o scripts/profile-tools.txt
 
 echo "lock: requirements.txt"
 grep -E '^[A-Za-z0-9._-]+==' requirements.txt | sed 's/ .*//; s/^/  /'
 echo "lock: scripts/lock-tool.txt: $(grep -E '^uv==' scripts/lock-tool.txt | sed 's/ .*//')"
+echo "lock: scripts/profile-tools.txt: $(grep -E '^py-spy==' scripts/profile-tools.txt | sed 's/ .*//')"
