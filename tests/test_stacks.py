@@ -12,14 +12,18 @@ TICK = (
 )
 CHOOSE = (
     TICK
-    + ";update (attention_bt/behaviours/social.py:103);find_targets (attention_bt/model/social_targets.py:140)"
+    + ";update (attention_bt/behaviours/social.py:103)"
+    + ";find_targets (attention_bt/model/social_targets.py:140)"
 )
 JOINTS = (
     "_bootstrap (threading.py:995);run (threading.py:975);"
     "receive_loop (rospy/impl/tcpros_base.py:800);_on_joints (ros_adapter/node/sensors.py:120);"
     "read (ros_adapter/node/joint_state_wire.py:60)"
 )
-RECEIVE = "_bootstrap (threading.py:995);receive_loop (rospy/impl/tcpros_base.py:790);read_ros_handshake_header (rospy/impl/tcpros_base.py:700)"
+RECEIVE = (
+    "_bootstrap (threading.py:995);receive_loop (rospy/impl/tcpros_base.py:790);"
+    "read_ros_handshake_header (rospy/impl/tcpros_base.py:700)"
+)
 
 
 def test_a_tick_is_put_with_the_mode_whose_behaviour_runs() -> None:
