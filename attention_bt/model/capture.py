@@ -123,6 +123,19 @@ class PoseHistory:
             out.append(a + f * d)
         return tuple(out)
 
+    def first_range(self, t0: float, t1: float) -> float | None:
+        """How far the first component ranged from ``t0`` to ``t1``: the largest minus
+        the smallest of its readings between them and of :meth:`at` at both ends (so
+        no interpolated moment between them lies outside); None with no reading
+        there."""
+        stamps = self._stamps
+        i, j = bisect.bisect_left(stamps, t0), bisect.bisect_right(stamps, t1)
+        inside = [v[0] for v in self._values[i:j]]
+        for end in (self.at(t0), self.at(t1)):
+            if end is not None:
+                inside.append(end[0])
+        return max(inside) - min(inside) if inside else None
+
     def first_at(self, times: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """``at(t)[0]`` for many times at once, NaN where :meth:`at` says None: for the
         latency's search, which asks for the head's yaw at hundreds of moments. For a
@@ -250,7 +263,11 @@ class SensorCache:
             latency = self.face_latency_s
             if self._latency is not None:
                 self._latency.observe(
-                    now, [(f.label, f.x) for f in faces], self._head_yaw_at, self._head.first_at
+                    now,
+                    [(f.label, f.x) for f in faces],
+                    self._head_yaw_at,
+                    self._head.first_at,
+                    self._head.first_range,
                 )
                 latency = self._latency.estimate.value
             c = self._capture(now - latency)

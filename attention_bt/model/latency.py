@@ -79,6 +79,8 @@ HeadYawAt = Callable[[float], float | None]
 """The head's yaw (rad) at a clock time; None where the joint history does not reach."""
 HeadYawsAt = Callable[[np.ndarray], np.ndarray]
 """The same for many times at once: NaN where the joint history does not reach."""
+HeadYawRange = Callable[[float, float], float | None]
+"""How far the head's yaw ranged between two clock times (rad; None: no reading)."""
 
 
 @dataclass(frozen=True)
@@ -132,11 +134,14 @@ class LatencyEstimator:
         faces: list[tuple[str, float]],
         head_yaw_at: HeadYawAt,
         head_yaws_at: HeadYawsAt | None = None,
+        head_yaw_range: HeadYawRange | None = None,
     ) -> None:
         """A face message that arrived at ``arrival``: its labelled faces as (label,
         pixel x). Measures once the window holds a head turn with one face in it.
         ``head_yaws_at``, if given, answers as ``head_yaw_at`` for many times at once
-        (the search asks for hundreds)."""
+        (the search asks for hundreds); ``head_yaw_range``, if given, says how far the
+        head turned over a span, so that a window in which it stayed still (most of
+        them) is passed over before the search."""
         for label, x in faces:
             if label and math.isfinite(x):
                 offset = self.camera.yaw_of(float(x)) + self.yaw_offset
@@ -145,18 +150,29 @@ class LatencyEstimator:
             self.sightings.popleft()
         if arrival - self._last_measured_at < WINDOW_S:
             return  # one measurement per window: the same turn is not counted twice
-        best = self._measure(head_yaw_at, head_yaws_at)
+        best = self._measure(head_yaw_at, head_yaws_at, head_yaw_range)
         if best is not None:
             self.measured.append(best)
             self._last_measured_at = arrival
 
-    def _measure(self, head_yaw_at: HeadYawAt, head_yaws_at: HeadYawsAt | None) -> float | None:
+    def _measure(
+        self,
+        head_yaw_at: HeadYawAt,
+        head_yaws_at: HeadYawsAt | None,
+        head_yaw_range: HeadYawRange | None,
+    ) -> float | None:
         by_label: dict[str, list[Sighting]] = {}
         for s in self.sightings:
             by_label.setdefault(s.label, []).append(s)
         groups = [g for g in by_label.values() if len(g) >= MIN_SIGHTINGS]
         if not groups:
             return None
+        if head_yaw_range is not None:  # every candidate's moments lie in this span
+            first = min(g[0].arrival for g in groups)
+            last = max(g[-1].arrival for g in groups)
+            span = head_yaw_range(first - CANDIDATES_S[-1], last - CANDIDATES_S[0])
+            if span is not None and span < MIN_TURN:
+                return None  # the head was still: every latency poses the faces alike
         heads, column = _heads(groups, head_yaw_at, head_yaws_at)
         if not np.any(np.fmax.reduce(heads, axis=1) - np.fmin.reduce(heads, axis=1) >= MIN_TURN):
             return None  # the head was still: every latency poses the faces alike

@@ -179,3 +179,15 @@ def test_many_moments_at_once_are_what_each_alone_is() -> None:
     assert unknown == [True, False, False, True, True, False, False, False, True]
     assert history.first_at(np.array([0.111, math.nan]))[0] == pytest.approx(0.111)  # 1 rad/s
     assert math.isnan(history.first_at(np.array([math.nan]))[0])
+
+
+def test_how_far_the_head_turned_over_a_span_counts_its_interpolated_ends() -> None:
+    history = PoseHistory(angular=(True, False))
+    for k in range(20):  # 1 rad/s for 0.38 s, then still at 0.38 rad for 0.4 s
+        history.add(0.02 * k, (0.02 * k, -0.1))
+    for k in range(1, 21):
+        history.add(0.38 + 0.02 * k, (0.38, -0.1))
+    assert history.first_range(0.105, 0.255) == pytest.approx(0.15)
+    assert history.first_range(0.3, 0.7) == pytest.approx(0.08)
+    assert history.first_range(0.5, 0.7) == pytest.approx(0.0)
+    assert history.first_range(5.0, 6.0) is None
