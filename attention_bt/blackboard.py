@@ -231,7 +231,14 @@ KEYS: tuple[Key, ...] = (
         ("LookAt",),
         "where the head should look",
     ),
-    Key("head_busy", "bool", "-", ("LookAt",), (), "a head move (or realignment) is under way"),
+    Key(
+        "head_busy",
+        "bool",
+        "-",
+        ("LookAt",),
+        ("ChooseSocialTarget",),
+        "a head move (or realignment) is under way (social: a gaze shift commits)",
+    ),
     Key(
         "handover",
         "int | None",

@@ -596,18 +596,29 @@ class Stimulus:
             self.publish(self.label, self.place)
             self.next_report = self.reported_at + DETECTOR_PERIOD_S
 
+    def _pause(self, longest: float) -> None:
+        """Sleep until the next report is due, ``longest`` at most (a detector's period
+        is kept to a millisecond or two, not to a poll interval)."""
+        time.sleep(max(0.0, min(longest, self.next_report - time.monotonic())))
+
     def until(self, deadline: float) -> None:
         """Go on reporting until ``deadline``."""
         while time.monotonic() < deadline:
             self.report()
-            time.sleep(0.005)
+            self._pause(min(0.005, deadline - time.monotonic()))
 
     def wait(self, what: str, ready: Callable[[], Any], timeout: float) -> Any:
-        def check() -> Any:
+        """Go on reporting until ``ready()`` says something; TimeoutError after
+        ``timeout``."""
+        deadline = time.monotonic() + timeout
+        while True:
             self.report()
-            return ready()
-
-        return wait_for(what, check, timeout)
+            value = ready()
+            if value:
+                return value
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"timed out after {timeout} s waiting for {what}")
+            self._pause(0.002)
 
 
 def latency_trials(

@@ -70,8 +70,8 @@ def _social_state(behaviour: AttentionBehaviour) -> SocialState | None:
     return state if isinstance(state, SocialState) else None
 
 
-def _moment(behaviour: AttentionBehaviour, config: AttentionConfig) -> Moment:
-    return Moment(config, behaviour.now(), int(behaviour.get("tick", 0)), behaviour.heading())
+def _moment(behaviour: AttentionBehaviour, config: AttentionConfig, busy: bool = False) -> Moment:
+    return Moment(config, behaviour.now(), int(behaviour.get("tick", 0)), behaviour.heading(), busy)
 
 
 class ChooseSocialTarget(AttentionBehaviour):
@@ -82,7 +82,7 @@ class ChooseSocialTarget(AttentionBehaviour):
     FAILURE only if the inputs it needs are gone.
     """
 
-    READS = ("faces", "voice", "joints", "pose", "tick", "social_state")
+    READS = ("faces", "voice", "joints", "pose", "tick", "social_state", "head_busy")
     WRITES = ("goal", "social_state")
 
     def __init__(
@@ -105,7 +105,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         if state is None:
             return self.says(Status.FAILURE, "social mode has not begun: no social_state")
         state.memory.retune(AttentionMemory.for_social(self.config))  # tuned live
-        m = _moment(self, self.config)
+        m = _moment(self, self.config, bool(self.get("head_busy", False)))
         targets, voice = self.memo.targets(
             self.case,
             self.get("faces"),

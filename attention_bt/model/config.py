@@ -104,6 +104,8 @@ class AttentionConfig:
     social_engaged_distance_m: float = 3.0  # a face this close counts as engagement
     social_fixation_s: float = 2.0  # how long social mode stays on a person at least
     voice_face_match: float = math.radians(15.0)  # a face this close to a voice is the speaker
+    gaze_shift_hysteresis: float = math.radians(10.0)  # a shift under way: nearer is the same
+    gaze_shift_salience_margin: float = 0.5  # ...farther must be this much more salient
     engagement_mode: str = "unengaged"  # unengaged (D5.3), semi (glances), full (stays)
     glance_s: float = 1.0  # semi-engaged: how long a glance at a new stimulus lasts
     engagement_lost_s: float = 3.0  # engaged: the person unseen this long is lost
@@ -499,6 +501,14 @@ KEYS: dict[str, tuple[str, Callable[[str], Any]]] = {
     "voiceFaceMatch": (
         "voice_face_match",
         _angle(0, 90, "sound localisation is good to about 20 deg", open_low=True),
+    ),
+    "gazeShiftHysteresis": (
+        "gaze_shift_hysteresis",
+        _angle(0, 90, "a person's face is about 10 deg across at 1 m"),
+    ),
+    "gazeShiftSalienceMargin": (
+        "gaze_shift_salience_margin",
+        _in_range(0, 10.0, "", "a fraction of the salience: 0 commits to nothing"),
     ),
     "engagementMode": ("engagement_mode", _one_of(ENGAGEMENT_MODES)),
     "glanceTime": (

@@ -18,6 +18,7 @@ from attention_bt.model.social_state import (
     FACE_FRAMES_TO_CHOOSE,
     Engaged,
     Fixation,
+    Shift,
     SocialState,
     Target,
 )
@@ -260,14 +261,18 @@ def commit(
     m: Moment,
     keep: bool = False,
     follow: bool = True,
+    salience: float | None = None,
 ) -> Look:
-    """Look at ``target``: a new choice (remembered, a new fixation) or ``keep`` the
-    fixation on it; ``follow`` a face by its track (not for a glance elsewhere)."""
+    """Look at ``target``: a new choice (remembered, a new fixation, the gaze shift of
+    ``salience``, its weight unless given) or ``keep`` the fixation on it; ``follow`` a
+    face by its track (not for a glance elsewhere)."""
     world = m.world(target.angles)
     c = m.config
     if not keep:
         if not same_person(state, target, world, m):
             state.track = Track()
+        weight = target.weight if salience is None else salience
+        state.shift = Shift(world, weight, m.now)
         state.memory.remember(world, state.selections)
         state.selections += 1
         state.fixation = Fixation(target, m.now + c.social_fixation_s, world)
@@ -308,6 +313,7 @@ def commit(
         state.track.add(target.stamp, world)
         predicted = state.track.predict(m.now)
         if predicted is not None and predicted != world:
-            aim = m.base(predicted)
-            why = f"{why}, moving: leading them"
+            aim = m.base(predicted)  # ahead of a walker; a still face's recent mean
+            if pursuing(state):
+                why = f"{why}, moving: leading them"
     return Look(aim, why)

@@ -120,16 +120,29 @@ class Track:
         at = WorldAngles(wrap_angle(y0 + yaw.value_at(ts[-1])), pitch.value_at(ts[-1]))
         return rate, at
 
+    def _still_at(self) -> WorldAngles:
+        """Where someone standing still is: the mean of their sightings over the last
+        :data:`WINDOW_S` (each sighting scatters by the detector's pixel noise and, while
+        the head turns, its timing jitter times the head's speed; the newest alone sent
+        the head a few degrees back and forth about a still face)."""
+        newest = self.sightings[-1][0]
+        recent = [s for s in self.sightings if s[0] >= newest - WINDOW_S]
+        y0 = recent[-1][1]
+        yaw = y0 + sum(wrap_angle(s[1] - y0) for s in recent) / len(recent)
+        return WorldAngles(wrap_angle(yaw), sum(s[2] for s in recent) / len(recent))
+
     def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
         """Where the person is at ``now + lead_s`` if they keep their velocity (from
-        the fitted line); their newest sighting if they stand still; None before any
-        sighting."""
+        the fitted line); the mean of their recent sightings if they stand still (their
+        newest sighting while too few fit); None before any sighting."""
         if not self.sightings:
             return None
         stamp, yaw, pitch = self.sightings[-1]
         fitted = self._fit()
-        if fitted is None or math.hypot(fitted[0].yaw, fitted[0].pitch) < STILL_SPEED:
+        if fitted is None:
             return WorldAngles(yaw, pitch)
+        if math.hypot(fitted[0].yaw, fitted[0].pitch) < STILL_SPEED:
+            return self._still_at()
         rate, at = fitted
         ahead = max(0.0, now - stamp) + lead_s
         return WorldAngles(wrap_angle(at.yaw + rate.yaw * ahead), at.pitch + rate.pitch * ahead)

@@ -8,6 +8,7 @@ choice, by saliency or at random, a voice giving way to its speaker's face.
 
 from __future__ import annotations
 
+from attention_bt.model.commitment import held_by_shift
 from attention_bt.model.engagement import engaged_look
 from attention_bt.model.fixation import (
     commit,
@@ -66,8 +67,13 @@ def choose(
         chosen, why = random_choice(state, faces, voice, m)
     else:
         chosen, why = salient_choice(state, targets, len(faces), m)
+    salience = chosen.weight  # a speaker's face counts as its voice
     if chosen.kind == "voice":
         face = speaker(faces, chosen, match)
         if face is not None:
             chosen, why = face, f"{why}; face {face.index} is speaking"
-    return commit(state, chosen, why, m, keep=False)
+    held = held_by_shift(state, targets, chosen, salience, m)
+    if held is not None:
+        why = f"committed to the gaze shift to {held.why}: {why}, not clearly better"
+        return commit(state, held, why, m, keep=True)
+    return commit(state, chosen, why, m, keep=False, salience=salience)

@@ -77,6 +77,17 @@ class Fixation:
 
 
 @dataclass(frozen=True)
+class Shift:
+    """The last new choice, the gaze shift it began: where to (room frame), how
+    salient the choice was (its weight before habituation; a speaker's face, its
+    voice's), and when."""
+
+    world: WorldAngles
+    salience: float
+    began: float
+
+
+@dataclass(frozen=True)
 class MotionGaze:
     """A look at what moved (nobody to attend): where in the room (odometry frame),
     until when, and why."""
@@ -123,6 +134,7 @@ class SocialState:
         self.memory = AttentionMemory.for_social(config)
         self.selections = 0  # the social memory's frame counter: one per choice
         self.fixation: Fixation | None = None
+        self.shift: Shift | None = None  # the gaze shift of the last new choice
         self.track = Track()  # where the person stayed with has been seen: pursuit
         self.voices = VoiceTrack()  # what was heard lately, in the room's frame
         self.engaged: Engaged | None = None  # semi/full engagement: with whom

@@ -37,12 +37,14 @@ CASES = ("faces and voice", "faces only", "voice only")
 @dataclass(frozen=True)
 class Moment:
     """What one social decision is made with: the configuration (tuned live), the
-    injected clock's time, the tree's tick and the base's world heading now."""
+    injected clock's time, the tree's tick, the base's world heading now, and whether
+    the head is moving."""
 
     config: AttentionConfig
     now: float
     tick: int
     heading: Heading
+    head_busy: bool = False  # a head move is under way (the last tick's LookAt says)
 
     def world(self, angles: HeadAngles) -> WorldAngles:
         """A base-frame direction of now in the room's frame."""

@@ -26,15 +26,20 @@ def sightings(speed_dps: float, scatter_deg: float, seed: int) -> Track:
 
 
 def test_a_person_standing_still_is_not_led_however_scattered_the_sightings() -> None:
-    led = 0
+    """Standing at 10 deg, each sighting up to 3 deg off: the aim is led off (beyond
+    the scatter, by a velocity read into the scatter) for few of them, and is nearer
+    the person than the newest sighting alone, which sent the head a few degrees back
+    and forth."""
+    aim_errors, newest_errors = [], []
     for seed in range(200):
         track = sightings(0.0, 3.0, seed)
-        newest = track.sightings[-1][1]
         predicted = track.predict(0.5)
         assert predicted is not None
-        if abs(predicted.yaw - newest) > 1e-12:
-            led += 1
+        aim_errors.append(abs(math.degrees(predicted.yaw) - 10.0))
+        newest_errors.append(abs(math.degrees(track.sightings[-1][1]) - 10.0))
+    led = sum(1 for e in aim_errors if e > 3.0)
     assert led <= 10, f"{led} of 200 static people were led"
+    assert np.median(aim_errors) < 0.6 * np.median(newest_errors)
 
 
 def test_a_walker_is_led_to_where_they_are_now() -> None:

@@ -6,6 +6,7 @@ at a known bearing, a base turned by a known angle."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 
@@ -216,3 +217,51 @@ def test_someone_else_under_a_new_label_elsewhere_is_not_the_walker() -> None:
         choose(state, "faces only", [face(-20 + 29 * t, "ana", t)], None, at(config, t + 0.05))
     assert relabelled(state, [face(30.0, "107", 0.8)], at(config, 0.85)) is None
     assert relabelled(state, [face(-20 + 29 * 0.8, "107", 0.8)], at(config, 0.85)) is not None
+
+
+def person(yaw_deg: float, label: str, stamp: float, weight: float) -> Target:
+    """A face with the salience the saliency strategy gives it (0.4 at 1.5 m, 0.2 at 4 m;
+    a voice in view weighs 1)."""
+    return replace(face(yaw_deg, label, stamp), weight=weight)
+
+
+def three_and_a_voice(
+    state: SocialState, config: AttentionConfig, voice_deg: float, t: float, busy: bool
+) -> Look | Wait:
+    """Ana at +30, Ben at 0, Cid at -30 deg, 1.5 m away, and a voice heard from
+    ``voice_deg`` (in view: on the saliency map), at time ``t``."""
+    faces = [person(30, "ana", t, 0.4), person(0, "ben", t, 0.4), person(-30, "cid", t, 0.4)]
+    heard = voice(voice_deg, t)
+    moment = Moment(config, t + 0.05, 1, 0.0, busy)
+    return choose(state, "faces and voice", [*faces, heard], heard, moment)
+
+
+def test_a_gaze_shift_to_a_speaker_is_not_turned_back_by_a_stray_voice_reading() -> None:
+    """Ben speaks and the head sets off to him; a reading 32 deg off his voice (a
+    localiser good to +-10 deg) names Ana the speaker. Mid-shift that is not clearly
+    better (the same salience: a speaker's face); once the head is still, it is."""
+    config = AttentionConfig()
+    for busy, expected in ((True, 0.0), (False, 30.0)):
+        state = SocialState(config)
+        three_and_a_voice(state, config, 0.0, 0.0, False)
+        started = three_and_a_voice(state, config, 0.0, 0.1, False)
+        assert aim_deg(started) == about(0.0)  # Ben speaks: to him
+        stray = three_and_a_voice(state, config, 32.0, 0.2, busy)
+        assert aim_deg(stray) == about(expected), f"head moving: {busy}"
+
+
+def test_a_gaze_shift_gives_way_to_a_choice_clearly_more_salient() -> None:
+    """The shift is to Ben, 4 m away (a weak face, nobody speaking); Ana, as far, starts
+    to speak: her voice (1) is clearly more salient than his face (0.2), and the head
+    turns to her at once, moving or not."""
+    config = AttentionConfig()
+    state = SocialState(config)
+    for t in (0.0, 0.1):
+        faces = [person(0, "ben", t, 0.25), person(35, "ana", t, 0.2)]
+        started = choose(state, "faces only", faces, None, Moment(config, t + 0.05, 1, 0.0))
+    assert aim_deg(started) == about(0.0)  # Ben, the nearer of the two
+    faces = [person(0, "ben", 0.2, 0.25), person(35, "ana", 0.2, 0.2)]
+    heard = voice(35.0, 0.2)  # beyond twice voiceFaceMatch: it calls
+    moment = Moment(config, 0.25, 1, 0.0, True)
+    look = choose(state, "faces and voice", [*faces, heard], heard, moment)
+    assert aim_deg(look) == about(35.0)
