@@ -293,7 +293,7 @@ def commit(
             and same_place(world, fixation.world, error)
             and not pursuing(state)
         ):  # within what the image's own dating error could place it
-            state.track.add(target.stamp, world)  # the pursuit's fit weighs it
+            state.track.add(target.stamp, world, error)  # the pursuit's fit weighs it
             if target.stamp > fixation.target.stamp:  # seen again: when, for dropouts
                 fixation.target = replace(fixation.target, stamp=target.stamp)
             return Look(m.base(fixation.world), why, "image taken mid-turn: aim kept")
@@ -310,7 +310,7 @@ def commit(
         state.engaged = Engaged(target.label, world, m.now)
     aim = target.angles
     if target.kind == "face" and follow:  # follow a person who moves: where they are now
-        state.track.add(target.stamp, world)
+        state.track.add(target.stamp, world, target.head_speed * DATING_ERROR_S)
         predicted = state.track.predict(m.now)
         if predicted is not None and predicted != world:
             aim = m.base(predicted)  # ahead of a walker; a still face's recent mean

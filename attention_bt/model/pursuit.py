@@ -64,17 +64,21 @@ class Track:
         default=None, repr=False, compare=False
     )
 
-    def add(self, stamp: float, world: WorldAngles) -> None:
+    def add(self, stamp: float, world: WorldAngles, slack: float = 0.0) -> None:
         """A sighting at capture time ``stamp``; an older or equal one is ignored. One
         that only a jump could reach from the last (faster than :data:`MAX_SPEED`, or
-        farther than :data:`MAX_JUMP`) starts the track afresh: it is not walking."""
+        farther than :data:`MAX_JUMP`, beyond ``slack``: how far the sighting itself may
+        be off, its dating error times the head's speed when its image was taken)
+        starts the track afresh: it is not walking. Without the slack, a walker seen
+        while the head caught up with them at 150 deg/s read as a jump, the track
+        started again with no velocity, and the head stopped behind them."""
         if not (math.isfinite(stamp) and world.is_finite):
             return
         if self.sightings:
             last, yaw, pitch = self.sightings[-1]
             if stamp <= last:
                 return
-            moved = math.hypot(wrap_angle(world.yaw - yaw), world.pitch - pitch)
+            moved = math.hypot(wrap_angle(world.yaw - yaw), world.pitch - pitch) - slack
             if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last):
                 self.sightings.clear()
         self.sightings.append((stamp, world.yaw, world.pitch))

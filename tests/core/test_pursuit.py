@@ -84,3 +84,17 @@ def test_sightings_a_walker_can_reach_stay_on_the_track() -> None:
     track = sightings(29.0, 0.0, 0)
     track.add(1.0, WorldAngles(math.radians(10.0 + 29.0 * 1.0), 0.0))  # after a dropout
     assert len(track.sightings) == 7
+
+
+def test_a_walker_seen_while_the_head_catches_up_stays_on_the_track() -> None:
+    """Walking at 29 deg/s; the next image is taken while the head turns at 150 deg/s
+    to catch up, so its 60 ms of dating error may place the face 9 deg off: 8 deg
+    ahead of the walk here (109 deg/s from the last sighting, beyond a walker's 86).
+    Within that slack it is the same walker, still led; without it, a jump."""
+    for slack, kept in ((math.radians(150.0 * 0.06), True), (0.0, False)):
+        track = sightings(29.0, 0.0, 0)
+        off = math.radians(10.0 + 29.0 * 0.6 + 8.0)
+        track.add(0.6, WorldAngles(off, 0.0), slack)
+        assert (len(track.sightings) == 7) is kept
+        velocity = track.velocity()
+        assert (velocity is not None and velocity.yaw > 0.0) is kept
