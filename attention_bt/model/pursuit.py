@@ -63,6 +63,7 @@ class Track:
     _fitted: tuple[tuple[float, int], tuple[HeadAngles, WorldAngles] | None] | None = field(
         default=None, repr=False, compare=False
     )
+    _against: bool = field(default=False, repr=False, compare=False)  # the last step: back
 
     def add(self, stamp: float, world: WorldAngles, slack: float = 0.0) -> None:
         """A sighting at capture time ``stamp``; an older or equal one is ignored. One
@@ -78,10 +79,27 @@ class Track:
             last, yaw, pitch = self.sightings[-1]
             if stamp <= last:
                 return
-            moved = math.hypot(wrap_angle(world.yaw - yaw), world.pitch - pitch) - slack
+            step = (wrap_angle(world.yaw - yaw), world.pitch - pitch)
+            moved = math.hypot(*step) - slack
             if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last):
                 self.sightings.clear()
+            elif self._turned_round(step):
+                # two steps in a row against the fitted walk: they turned round, and
+                # the sightings before the turn would hold the fit at no velocity
+                while len(self.sightings) > 2:
+                    self.sightings.popleft()
         self.sightings.append((stamp, world.yaw, world.pitch))
+
+    def _turned_round(self, step: tuple[float, float]) -> bool:
+        """Whether ``step`` (from the newest sighting to the next) and the one before
+        both go against the fitted velocity, which is a walk (at least
+        :data:`STILL_SPEED`)."""
+        fitted = self._fit()
+        rate = None if fitted is None else fitted[0]
+        walking = rate is not None and math.hypot(rate.yaw, rate.pitch) >= STILL_SPEED
+        against = walking and rate is not None and step[0] * rate.yaw + step[1] * rate.pitch < 0.0
+        before, self._against = self._against, bool(against)
+        return bool(against and before)
 
     def at(self, stamp: float) -> WorldAngles | None:
         """Where the fitted line puts the person at capture time ``stamp`` (their newest

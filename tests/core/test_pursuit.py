@@ -98,3 +98,18 @@ def test_a_walker_seen_while_the_head_catches_up_stays_on_the_track() -> None:
         assert (len(track.sightings) == 7) is kept
         velocity = track.velocity()
         assert (velocity is not None and velocity.yaw > 0.0) is kept
+
+
+def test_a_walker_who_turns_round_is_led_the_new_way_after_three_sightings() -> None:
+    """Left at 29 deg/s for half a second, then back the same way, seen exactly at
+    10 Hz: three sightings after the turn, the track has the new direction (the half
+    second before the turn, kept in the fit, held it at about no velocity)."""
+    track = Track()
+    for k in range(6):
+        track.add(0.1 * k, WorldAngles(math.radians(10.0 + 2.9 * k), 0.0))
+    top = 10.0 + 2.9 * 5
+    for k in range(1, 4):
+        track.add(0.5 + 0.1 * k, WorldAngles(math.radians(top - 2.9 * k), 0.0))
+    velocity = track.velocity()
+    assert velocity is not None
+    assert math.degrees(velocity.yaw) == pytest.approx(-29.0, abs=3.0)
