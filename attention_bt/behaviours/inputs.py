@@ -21,7 +21,12 @@ class Inputs2BB(AttentionBehaviour):
     """Copies the newest sensor readings to the blackboard, fresh ones only.
 
     A face, voice or image older than the staleness budget (by its capture time) is
-    None, and so are faces or voices switched off (``faceStimulus``,
+    None; a face or voice message dated further back than its configured latency (the
+    face latency measured from the head's turns) has that much more: the budget is the
+    time since capture the configured latency leaves, and a detector 0.3 s late where
+    0.15 s was configured would otherwise leave its faces 0.2 s of freshness, less than
+    one missed message at 10 Hz (the fixated walker dropped out and was chosen afresh,
+    its track lost, every few seconds). and so are faces or voices switched off (``faceStimulus``,
     ``voiceStimulus``); so are joint angles older than ``jointStateTimeout`` (nothing plans a head
     move from where the head was). A reading stamped in the future came from before a
     clock jump backwards: not fresh either. The pose is kept whatever its age
@@ -66,12 +71,13 @@ class Inputs2BB(AttentionBehaviour):
         }
         self.set("input_ages", {k: None if v is None else now - v for k, v in stamps.items()})
 
-        def fresh(name: str, budget: float) -> bool:
+        def fresh(name: str, budget: float, latency: float | None = None) -> bool:
             stamp = stamps[name]
             if stamp is None:
                 missing.append(f"no {name}")
                 return False
             age = now - stamp
+            budget += _later_than(getattr(snap, name), latency)
             if age < -self.FUTURE_S:
                 missing.append(f"{name} from {-age:.1f} s in the future (the clock jumped back)")
                 return False
@@ -81,8 +87,9 @@ class Inputs2BB(AttentionBehaviour):
             return True
 
         budget, joint_budget = self.config.staleness_s, self.config.joint_state_timeout_s
-        faces = snap.faces if fresh("faces", budget) else None
-        voice = snap.voice if fresh("voice", budget) else None
+        c = self.config
+        faces = snap.faces if fresh("faces", budget, c.face_detection_latency_s) else None
+        voice = snap.voice if fresh("voice", budget, c.sound_localization_latency_s) else None
         if not self.config.face_stimulus and faces is not None:
             faces = None
             missing.append("faces switched off")
@@ -103,6 +110,16 @@ class Inputs2BB(AttentionBehaviour):
         if not missing:
             return self.says(Status.SUCCESS, "all inputs fresh")
         return self.says(Status.SUCCESS, "; ".join(missing))
+
+
+def _later_than(reading: object, configured: float | None) -> float:
+    """How much further back than ``configured`` (s) a reading was dated from its
+    arrival (its ``received`` less its capture ``stamp``); 0 if not, or unknown."""
+    received, stamp = getattr(reading, "received", None), getattr(reading, "stamp", None)
+    if configured is None or received is None or stamp is None:
+        return 0.0
+    later = float(received) - float(stamp) - configured
+    return later if later > 0.0 and later == later else 0.0
 
 
 def _stamp(reading: object) -> float | None:

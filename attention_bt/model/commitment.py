@@ -17,6 +17,7 @@ tick). A pure function on :class:`~attention_bt.model.social_state.SocialState`.
 
 from __future__ import annotations
 
+from attention_bt.model.fixation import same_person
 from attention_bt.model.social_state import SocialState, Target
 from attention_bt.model.social_targets import Moment, same_place
 
@@ -27,7 +28,9 @@ def held_by_shift(
     """The target of the shift under way if it holds against ``chosen`` (of
     ``salience``): the fixated person as this message shows them (their label, else
     their place within the hysteresis); None when there is no shift under way,
-    ``chosen`` is the same person or clearly better, or the shift's target is no
+    ``chosen`` is the same person (within the hysteresis of the shift's target, or
+    the fixated face by its label or track: a walker is followed, not held where the
+    shift began) or clearly better, or the shift's target is no
     candidate now (out of view; a voice off the map, which D5.3 ignores while faces are
     seen)."""
     shift, fixation = state.shift, state.fixation
@@ -38,6 +41,8 @@ def held_by_shift(
         return None  # a turn to a voice outside the view, which the policy tuned in ignores
     if same_place(m.world(chosen.angles), shift.world, c.gaze_shift_hysteresis):
         return None  # the same target, re-aimed
+    if same_person(state, chosen, m.world(chosen.angles), m):
+        return None  # the person the shift goes to, who walked on: followed, not held
     if salience >= shift.salience * (1.0 + c.gaze_shift_salience_margin):
         return None  # clearly better: the shift gives way
     held = fixation.target

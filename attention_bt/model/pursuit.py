@@ -49,6 +49,15 @@ still (30 ms at 100°/s: 3°); without this test such a scatter reads as walking
 third of the time after a fast head turn, and the head "leads" a static face by up to
 8° and comes back. A walker at 29°/s stands 10 standard errors clear."""
 
+SCATTER = math.radians(0.5)
+"""A sighting's own scatter (the detector's pixel noise) when the head was still; one
+taken while the head turned is off by its dating error times the head's speed as well
+(the ``slack`` of :meth:`Track.add`, three standard deviations of it), and the fit
+weighs each sighting by the inverse of its variance: the images of a fast head turn,
+each a few degrees off, no longer pull the walk's line off the steady ones (a walker
+seen while the head swung back after they turned round was placed 5 deg behind where
+they were, and the head stopped behind them)."""
+
 LEAD_S = 0.1
 """How far ahead of now the prediction aims: the head's own lag behind its plan."""
 
@@ -58,6 +67,8 @@ class Track:
     """The recent sightings of one person and their angular velocity."""
 
     sightings: deque[tuple[float, float, float]] = field(default_factory=lambda: deque(maxlen=32))
+    # each sighting's standard deviation (rad), in step with ``sightings``
+    spreads: deque[float] = field(default_factory=lambda: deque(maxlen=32), repr=False)
     # the fit of the sightings as they were (newest stamp, count): refitted only after
     # a sighting is added, not in every tick that asks
     _fitted: tuple[tuple[float, int], tuple[HeadAngles, WorldAngles] | None] | None = field(
@@ -83,12 +94,15 @@ class Track:
             moved = math.hypot(*step) - slack
             if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last):
                 self.sightings.clear()
+                self.spreads.clear()
             elif self._turned_round(step):
                 # two steps in a row against the fitted walk: they turned round, and
                 # the sightings before the turn would hold the fit at no velocity
                 while len(self.sightings) > 2:
                     self.sightings.popleft()
+                    self.spreads.popleft()
         self.sightings.append((stamp, world.yaw, world.pitch))
+        self.spreads.append(math.hypot(SCATTER, max(0.0, slack) / 3.0))
 
     def _turned_round(self, step: tuple[float, float]) -> bool:
         """Whether ``step`` (from the newest sighting to the next) and the one before
@@ -126,16 +140,15 @@ class Track:
         return fitted
 
     def _fit_now(self) -> tuple[HeadAngles, WorldAngles] | None:
-        newest = self.sightings[-1][0]
-        recent = [s for s in self.sightings if s[0] >= newest - WINDOW_S]
+        recent, weights = self._recent()
         if len(recent) < 3 or recent[-1][0] - recent[0][0] < MIN_SPAN_S:
             return None
         t0, y0, _ = recent[0]
         ts = [s[0] - t0 for s in recent]
         yaws = [wrap_angle(s[1] - y0) for s in recent]  # unwrapped around the first
         pitches = [s[2] for s in recent]
-        yaw = _line(ts, yaws)
-        pitch = _line(ts, pitches)
+        yaw = _line(ts, yaws, weights)
+        pitch = _line(ts, pitches, weights)
         if math.hypot(yaw.slope, pitch.slope) > MAX_SPEED:
             return None
         rate = HeadAngles(yaw.significant_slope, pitch.significant_slope)
@@ -143,15 +156,23 @@ class Track:
         return rate, at
 
     def _still_at(self) -> WorldAngles:
-        """Where someone standing still is: the mean of their sightings over the last
-        :data:`WINDOW_S` (each sighting scatters by the detector's pixel noise and, while
-        the head turns, its timing jitter times the head's speed; the newest alone sent
-        the head a few degrees back and forth about a still face)."""
+        """Where someone standing still is: the weighted mean of their sightings over
+        the last :data:`WINDOW_S` (each sighting scatters by the detector's pixel noise
+        and, while the head turns, its timing jitter times the head's speed; the newest
+        alone sent the head a few degrees back and forth about a still face)."""
+        recent, weights = self._recent()
+        y0, total = recent[-1][1], sum(weights)
+        pairs = list(zip(recent, weights, strict=True))
+        off = sum(w * wrap_angle(s[1] - y0) for s, w in pairs) / total
+        return WorldAngles(wrap_angle(y0 + off), sum(w * s[2] for s, w in pairs) / total)
+
+    def _recent(self) -> tuple[list[tuple[float, float, float]], list[float]]:
+        """The sightings of the last :data:`WINDOW_S` and their weights (inverse
+        variances, relative to a still head's sighting)."""
         newest = self.sightings[-1][0]
-        recent = [s for s in self.sightings if s[0] >= newest - WINDOW_S]
-        y0 = recent[-1][1]
-        yaw = y0 + sum(wrap_angle(s[1] - y0) for s in recent) / len(recent)
-        return WorldAngles(wrap_angle(yaw), sum(s[2] for s in recent) / len(recent))
+        pairs = [(s, d) for s, d in zip(self.sightings, self.spreads, strict=True)]
+        recent = [(s, (SCATTER / d) ** 2) for s, d in pairs if s[0] >= newest - WINDOW_S]
+        return [s for s, _ in recent], [w for _, w in recent]
 
     def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
         """Where the person is at ``now + lead_s`` if they keep their velocity (from
@@ -188,16 +209,20 @@ class _Line:
         return self.mean_value + self.slope * (t - self.mean_t)
 
 
-def _line(ts: list[float], values: list[float]) -> _Line:
-    """The least-squares line of ``values`` over ``ts``; the slope's standard error from
-    the residuals (n - 2 degrees of freedom; zero for three points on a line)."""
+def _line(ts: list[float], values: list[float], weights: list[float] | None = None) -> _Line:
+    """The weighted least-squares line of ``values`` over ``ts`` (relative weights, all
+    1 by default); the slope's standard error from the weighted residuals (n - 2
+    degrees of freedom; zero for three points on a line)."""
     n = len(ts)
-    mt = sum(ts) / n
-    mv = sum(values) / n
-    var = sum((t - mt) ** 2 for t in ts)
+    ws = weights or [1.0] * n
+    total = sum(ws)
+    mt = sum(w * t for w, t in zip(ws, ts, strict=True)) / total
+    mv = sum(w * v for w, v in zip(ws, values, strict=True)) / total
+    var = sum(w * (t - mt) ** 2 for w, t in zip(ws, ts, strict=True))
     if var <= 0.0:
         return _Line(mt, mv, 0.0, 0.0)
-    slope = sum((t - mt) * (v - mv) for t, v in zip(ts, values, strict=True)) / var
-    residuals = sum((v - mv - slope * (t - mt)) ** 2 for t, v in zip(ts, values, strict=True))
+    points = list(zip(ws, ts, values, strict=True))
+    slope = sum(w * (t - mt) * (v - mv) for w, t, v in points) / var
+    residuals = sum(w * (v - mv - slope * (t - mt)) ** 2 for w, t, v in points)
     error = math.sqrt(residuals / (n - 2) / var) if n > 2 else 0.0
     return _Line(mt, mv, slope, error)

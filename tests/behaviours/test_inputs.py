@@ -110,6 +110,21 @@ def test_inputs_just_inside_the_budget_are_fresh() -> None:
     assert behaviour.feedback_message == "joints 0.5 s old"
 
 
+@pytest.mark.parametrize("dated_back", [0.15, 0.30])
+@pytest.mark.parametrize(("arrived_ago", "fresh"), [(0.3, True), (0.4, False)])
+def test_a_face_message_is_fresh_as_long_after_its_arrival_whatever_its_latency(
+    dated_back: float, arrived_ago: float, fresh: bool
+) -> None:
+    # the budget (0.5 s from capture) leaves a message of the configured latency
+    # (0.15 s) 0.35 s after its arrival; one dated back by a measured 0.3 s (a slower
+    # detector) has the same 0.35 s, not 0.2 s (less than one missed message at 10 Hz)
+    arrived = 10.0 - arrived_ago
+    faces = FaceFrame((FACE,), arrived - dated_back, HEAD, received=arrived)
+    behaviour, rig = inputs_on(SensorSnapshot(faces=faces), now=10.0)
+    behaviour.tick_once()
+    assert (rig.read("faces") is not None) is fresh, behaviour.feedback_message
+
+
 @pytest.mark.parametrize(("older", "kept"), [(-0.01, True), (0.01, False)])
 def test_joint_angles_older_than_their_timeout_plan_nothing(older: float, kept: bool) -> None:
     age = CONFIG.joint_state_timeout_s + older

@@ -113,3 +113,23 @@ def test_a_walker_who_turns_round_is_led_the_new_way_after_three_sightings() -> 
     velocity = track.velocity()
     assert velocity is not None
     assert math.degrees(velocity.yaw) == pytest.approx(-29.0, abs=3.0)
+
+
+def test_sightings_taken_while_the_head_swung_weigh_less_than_steady_ones() -> None:
+    """A walker at 29 deg/s, seen five times while the head followed smoothly, then
+    twice while it swung at 150 deg/s: those two images were dated 40 ms off, which at
+    that speed placed the face 6 deg behind where it was. Weighed by their dating
+    error (the slack: 60 ms times the head's speed), they barely move the fitted walk;
+    taken as exact, they bring its speed down to 15 deg/s and the head falls behind."""
+    swing = math.radians(150.0 * 0.06)
+    for slack, within in ((swing, 3.0), (0.0, None)):
+        track = sightings(29.0, 0.0, 0)  # t = 0 .. 0.5
+        for t in (0.6, 0.7):
+            track.add(t, WorldAngles(math.radians(10.0 + 29.0 * t - 6.0), 0.0), slack)
+        velocity = track.velocity()
+        assert velocity is not None
+        speed = math.degrees(velocity.yaw)
+        if within is None:
+            assert speed < 29.0 - 2 * 3.0, "exact sightings bend the walk"
+        else:
+            assert speed == pytest.approx(29.0, abs=within)

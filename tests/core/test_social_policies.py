@@ -265,3 +265,22 @@ def test_a_gaze_shift_gives_way_to_a_choice_clearly_more_salient() -> None:
     moment = Moment(config, 0.25, 1, 0.0, True)
     look = choose(state, "faces and voice", [*faces, heard], heard, moment)
     assert aim_deg(look) == about(35.0)
+
+
+def test_a_lone_walker_is_followed_past_the_fixation_time_not_held_by_the_shift() -> None:
+    """Ana walks at 29 deg/s from -30 deg, alone, and the head is on the move all along
+    (following her). Her fixation ends after socialFixationTime (2 s) and she is chosen
+    again: the same person, walked on 58 deg from where the shift to her began. She is
+    followed and led, never "committed to the gaze shift" (on 9793e66 she was: the
+    commitment read her as another target than the shift's)."""
+    config = AttentionConfig()
+    state = SocialState(config)
+    looks = []
+    for k in range(30):
+        t = 0.1 * k
+        moment = Moment(config, t + 0.05, k, 0.0, k > 0)
+        looks.append(choose(state, "faces only", [face(-30 + 29 * t, "ana", t)], None, moment))
+    late = looks[22:]  # after the fixation's 2 s
+    assert not any("committed" in look.why for look in late if isinstance(look, Look))
+    assert all(isinstance(look, Look) and "leading them" in look.why for look in late)
+    assert aim_deg(looks[-1]) == about(-30 + 29 * (2.9 + 0.05 + LEAD_S), within=1.0)
