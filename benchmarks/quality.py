@@ -40,8 +40,9 @@ Runs (seeds 1..N each):
 - the mismatch matrix (seed 1 only; ``--no-mismatch`` leaves it out): social_three,
   social_walker and scan again with the node at its defaults and the world differing
   from its model one way at a time (:data:`MISMATCHES`: true face latency 0 and 0.3 s,
-  field of view -10 % and +10 %, radial distortion k1 = 0.1); the worst time on a face,
-  pursuit lag and scanning revisits over it;
+  field of view -10 % and +10 %, radial distortion k1 = 0.1 and -0.1, frames stamped
+  60 ms late, true sound latency 0 and 0.25 s); the worst time on a face, pursuit lag
+  and scanning revisits over it;
 - ``fault_abort``, ``fault_vanish``, ``fault_reject`` (seed 1 only, with the matrix):
   scenarios/fault_person_moves.yaml, 18 s, social: the head's server aborts every goal,
   vanishes, or rejects every goal for 5 s while the person moves 24 deg; the time until
@@ -111,15 +112,23 @@ LOOK_AT_POINTS: tuple[tuple[str, tuple[float, float, float]], ...] = (
 ENGAGED_FULL = ("_engagementMode:=full",)
 ENGAGED_SEMI = ("_engagementMode:=semi",)
 ORIENT_POLICY = ("_voiceOutsideView:=orient",)
-MISMATCHES: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("latency0", ("face_latency_s=0.0",)),
-    ("latency0.3", ("face_latency_s=0.3",)),
-    ("fov-10", ("fov_scale=0.9",)),
-    ("fov+10", ("fov_scale=1.1",)),
-    ("k1", ("distortion_k1=0.1",)),
+MATRIX_BASES = ("social_three", "social_walker", "scan")
+MISMATCHES: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...] = (
+    ("latency0", ("face_latency_s=0.0",), MATRIX_BASES),
+    ("latency0.3", ("face_latency_s=0.3",), MATRIX_BASES),
+    ("fov-10", ("fov_scale=0.9",), MATRIX_BASES),
+    ("fov+10", ("fov_scale=1.1",), MATRIX_BASES),
+    ("k1", ("distortion_k1=0.1",), MATRIX_BASES),
+    ("k1-", ("distortion_k1=-0.1",), ("social_three", "scan")),
+    ("stamp60", ("frame_stamp_error_s=0.06",), ("social_three", "scan")),
+    ("sound0", ("sound_latency_s=0.0",), ("social_three",)),
+    ("sound0.25", ("sound_latency_s=0.25",), ("social_three",)),
 )
-"""How the world differs from the node's model in the mismatch matrix: one way at a
-time (the matched setting is the main runs), the simulator's ``--realism`` overrides."""
+"""How the world differs from the node's model in the mismatch matrix, and the runs
+each difference is tried on: one way at a time (the matched setting is the main runs),
+the simulator's ``--realism`` overrides. The camera's stamps and lens matter where
+frames or faces are read (not to a walker alone, whose lag the face latency sets);
+the sound latency only where someone speaks (social_three)."""
 FAULTS = ("abort", "vanish", "reject")
 
 
@@ -147,9 +156,9 @@ def mismatch_runs(main: Sequence[Run]) -> list[Run]:
     """The mismatch matrix and the fault runs (seed 1 each)."""
     runs = []
     for base in main:
-        if base.name not in ("social_three", "social_walker", "scan"):
-            continue
-        for label, world in MISMATCHES:
+        for label, world, bases in MISMATCHES:
+            if base.name not in bases:
+                continue
             runs.append(
                 replace(
                     base,

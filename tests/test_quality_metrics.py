@@ -331,6 +331,22 @@ def test_fixations_distinct_directions_and_revisits() -> None:
     assert revisits(fix, window_s=3.0) == []
 
 
+def test_a_return_counts_from_when_the_place_was_chosen_not_from_the_window_start() -> None:
+    # a fixation every 1.12 s (0.92 s held, 0.2 s moves): 20 deg is chosen at 1.1 s, as
+    # the head leaves 0 deg, and chosen again 10.1 s later, after nine other places: no
+    # return inside 10 s. Seen from a window that opens at 1.6 s, inside the fixation
+    # on 20 deg, the same return looked 9.6 s after a choice at the window's start
+    dirs = [(0.0, 0.0), (20.0, 0.0), (-20.0, 0.0), (40.0, 0.0), (-40.0, 0.0), (60.0, 0.0)]
+    dirs += [(-60.0, 0.0), (80.0, 0.0), (-80.0, 0.0), (100.0, 0.0), (20.0, 0.0)]
+    t, yaw, pitch = steps(dirs, hold_s=0.92, move_s=0.2)
+    run = fixations(t, yaw, pitch)
+    window = t >= 1.6
+    late = fixations(t[window], yaw[window], pitch[window])
+    assert len(revisits(late, window_s=10.0)) == 1  # the window's start taken as its choice
+    assert revisits(run, window_s=10.0, since=1.6) == []
+    assert len(revisits(run, window_s=10.5, since=1.6)) == 1  # inside 10.5 s, it is one
+
+
 def test_consecutive_fixations_on_the_same_place_are_not_a_revisit() -> None:
     t, yaw, pitch = steps([(0.0, 0.0), (1.0, 0.0), (20.0, 0.0)], move_s=0.2)
     fix = fixations(t, yaw, pitch)

@@ -89,6 +89,7 @@ def revisits(
     window_s: float,
     radius_deg: float = REVISIT_DEG,
     margin_s: float = REVISIT_MARGIN_S,
+    since: float | None = None,
 ) -> list[tuple[Fixation, Fixation]]:
     """Pairs (earlier, later) of fixations within ``radius_deg`` of each other, not
     consecutive, the later one chosen less than ``window_s - margin_s`` after the
@@ -97,13 +98,21 @@ def revisits(
     A fixation counts as chosen when the head leaves the one before (the tree picks the
     next place and sends the head there in the same tick); the first one when it
     starts. ``margin_s`` (one frame of the memory's 10 Hz clock) absorbs the fixation
-    filter's timing, so a return just as the window closes is not counted."""
+    filter's timing, so a return just as the window closes is not counted.
+
+    With ``since``, only later fixations that start then or after count, the earlier
+    ones still serving as what is returned to: give ``fix`` from the start of the run,
+    so that the first fixation of a measured window has its true choice time (the end
+    of the fixation before it), not the window's start (a return 10.3 s after a choice
+    made before the window counted as one after 9.8 s)."""
 
     def chosen(k: int) -> float:
         return fix[k - 1].end if k > 0 else fix[k].start
 
     out: list[tuple[Fixation, Fixation]] = []
     for i, later in enumerate(fix):
+        if since is not None and later.start < since:
+            continue
         for j, earlier in enumerate(fix[: max(0, i - 1)]):
             soon = chosen(i) - chosen(j) < window_s - margin_s
             if soon and _sep(later, earlier) <= radius_deg:

@@ -411,7 +411,10 @@ def _scanning(runs: _Runs) -> None:
         n_fix += len(fx)
         fix_s.extend(f.seconds for f in fx)
         rates.append(distinct_directions(fx) / max((hi - lo) / 60.0, 1e-9))
-        n_rev += len(revisits(fx, window_s=inhibition_window_s))
+        # returns within the window, to fixations chosen at any time of the run
+        run = (d.t >= tr.start) & (d.t <= hi)
+        fx_run = fixations(d.t[run], d.world_yaw_deg[run], d.world_pitch_deg[run])
+        n_rev += len(revisits(fx_run, window_s=inhibition_window_s, since=lo))
     scan_rate = _median(rates)
     rows.append(
         _at_least(

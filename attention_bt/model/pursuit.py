@@ -52,7 +52,7 @@ third of the time after a fast head turn, and the head "leads" a static face by 
 SCATTER = math.radians(0.5)
 """A sighting's own scatter (the detector's pixel noise) when the head was still; one
 taken while the head turned is off by its dating error times the head's speed as well
-(the ``slack`` of :meth:`Track.add`, three standard deviations of it), and the fit
+(the ``slack`` of :meth:`Track.add`, two standard deviations of it), and the fit
 weighs each sighting by the inverse of its variance: the images of a fast head turn,
 each a few degrees off, no longer pull the walk's line off the steady ones (a walker
 seen while the head swung back after they turned round was placed 5 deg behind where
@@ -102,7 +102,7 @@ class Track:
                     self.sightings.popleft()
                     self.spreads.popleft()
         self.sightings.append((stamp, world.yaw, world.pitch))
-        self.spreads.append(math.hypot(SCATTER, max(0.0, slack) / 3.0))
+        self.spreads.append(math.hypot(SCATTER, max(0.0, slack) / 2.0))
 
     def _turned_round(self, step: tuple[float, float]) -> bool:
         """Whether ``step`` (from the newest sighting to the next) and the one before
@@ -168,10 +168,10 @@ class Track:
 
     def _recent(self) -> tuple[list[tuple[float, float, float]], list[float]]:
         """The sightings of the last :data:`WINDOW_S` and their weights (inverse
-        variances, relative to a still head's sighting)."""
+        variances, 1/rad²)."""
         newest = self.sightings[-1][0]
         pairs = [(s, d) for s, d in zip(self.sightings, self.spreads, strict=True)]
-        recent = [(s, (SCATTER / d) ** 2) for s, d in pairs if s[0] >= newest - WINDOW_S]
+        recent = [(s, 1.0 / (d * d)) for s, d in pairs if s[0] >= newest - WINDOW_S]
         return [s for s, _ in recent], [w for _, w in recent]
 
     def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
@@ -210,9 +210,13 @@ class _Line:
 
 
 def _line(ts: list[float], values: list[float], weights: list[float] | None = None) -> _Line:
-    """The weighted least-squares line of ``values`` over ``ts`` (relative weights, all
-    1 by default); the slope's standard error from the weighted residuals (n - 2
-    degrees of freedom; zero for three points on a line)."""
+    """The weighted least-squares line of ``values`` over ``ts``, weighed by ``weights``
+    (each value's inverse variance; all 1 by default) and the slope's standard error:
+    from the residuals (n - 2 degrees of freedom; zero for three points on a line), and
+    with weights given at least what their variances alone allow (the images of a head
+    swing, each dated a little wrong, can lie on a line as if the person walked; with
+    no residual to speak of, their slope passed as significant and a person standing
+    still was "led" 35 deg past themselves)."""
     n = len(ts)
     ws = weights or [1.0] * n
     total = sum(ws)
@@ -225,4 +229,6 @@ def _line(ts: list[float], values: list[float], weights: list[float] | None = No
     slope = sum(w * (t - mt) * (v - mv) for w, t, v in points) / var
     residuals = sum(w * (v - mv - slope * (t - mt)) ** 2 for w, t, v in points)
     error = math.sqrt(residuals / (n - 2) / var) if n > 2 else 0.0
+    if weights is not None:
+        error = max(error, math.sqrt(1.0 / var))
     return _Line(mt, mv, slope, error)

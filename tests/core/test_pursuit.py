@@ -133,3 +133,22 @@ def test_sightings_taken_while_the_head_swung_weigh_less_than_steady_ones() -> N
             assert speed < 29.0 - 2 * 3.0, "exact sightings bend the walk"
         else:
             assert speed == pytest.approx(29.0, abs=within)
+
+
+def test_a_swing_dated_a_little_wrong_does_not_make_a_still_person_walk() -> None:
+    """Cid stands at -29 deg. The head swung to him at up to 150 deg/s, and the three
+    images taken on the way, each dated 20-50 ms off, place him 8, 5 and 2 deg to
+    his left: on a line, as if he walked at 30 deg/s (their slack: 9 deg). One image
+    with the head at rest puts him where he is. The line has no residual to speak of,
+    but its slope is within what the swing's images allow, and he is not led (he was
+    "led" 35 deg past himself)."""
+    swing = math.radians(150.0 * 0.06)
+    track = Track()
+    for t, off in ((0.1, 8.0), (0.2, 5.0), (0.3, 2.0)):
+        track.add(t, WorldAngles(math.radians(-29.0 + off), 0.0), swing)
+    track.add(0.4, WorldAngles(math.radians(-29.0), 0.0))
+    velocity = track.velocity()
+    assert velocity is not None and velocity.yaw == 0.0
+    predicted = track.predict(0.75)
+    assert predicted is not None
+    assert math.degrees(predicted.yaw) == pytest.approx(-29.0, abs=1.0)
