@@ -10,7 +10,9 @@ the frame's size, the head and base pose of its capture) and
   :data:`~attention_bt.model.movement.PAIR_BASELINE_S` older
   (:class:`~attention_bt.model.movement.FrameHistory`) and compares the two,
   compensated for the head's and the base's own turn
-  (:func:`~attention_bt.model.movement.motion_between`, ``motionThreshold``);
+  (:func:`~attention_bt.model.movement.motion_between`, ``motionThreshold``), unless
+  the head's turn rate changed from the pair before, or did within :data:`SETTLE_S`
+  (saccadic suppression: :data:`TURN_RATE_CHANGE`);
 - gives the strongest moving thing as a stimulus
   (:class:`~attention_bt.model.movement.MotionBlob`: its base-frame direction at the
   capture, to be brought into a later base frame with
@@ -53,6 +55,7 @@ from attention_bt.model.movement import (
     GreyFrame,
     Motion,
     MotionBlob,
+    camera_turn,
     grey_scale,
     motion_between,
     motion_blob,
@@ -65,6 +68,20 @@ from attention_bt.model.saliency import to_small_grey
 MOTION_HOLD_S = MAX_PAIR_GAP_S
 """Seconds a moving place stays after the pair that found it, while no newer pair finds
 any (brought into each later image): 0.3 s, as long as a pair of frames may be apart."""
+
+TURN_RATE_CHANGE = math.radians(10.0)
+"""rad/s: a pair whose camera turn rate differs from the pair before's by more than
+this is taken while the head accelerates (a saccade's start or end), and no motion is
+read from it or from the pairs of :data:`SETTLE_S` after (saccadic suppression). A
+frame's stamp off by ``d`` compensates the turn between two captures with the turn
+between two other moments: off by ``d`` times the change of the turn rate between
+them, nothing while the head turns steadily, but at a saccade's start several degrees
+with frames stamped 60 ms late, and scanning took the residual for motion and sent the
+head back to where it had just been."""
+
+SETTLE_S = 0.1
+"""Seconds after the last accelerating pair in which motion is not read either: the
+pair partners of the next frames still straddle the change of rate."""
 
 MOTION_TRACK_GATE = math.radians(10.0)
 """The strongest motion this close to the last sighting is the same moving thing (its
@@ -115,19 +132,38 @@ class MotionWatch:
         self.history = FrameHistory()
         self.recent: tuple[MotionBlob, ...] = ()  # moving places of the last moments
         self.track = Track()  # where the strongest motion was seen: to lead it
+        self._rate: tuple[float, float] | None = None  # the last pair's turn rate
+        self._unsettled_until = -math.inf  # capture stamp: suppressed until then
 
     def forget(self) -> None:
         """Drop every frame, moving place and sighting."""
         self.history = FrameHistory()
         self.recent = ()
         self.track = Track()
+        self._rate = None
+        self._unsettled_until = -math.inf
+
+    def _settled(self, previous: GreyFrame, current: GreyFrame) -> bool:
+        """Whether the camera turned between the two captures at about the rate of the
+        pair before (:data:`TURN_RATE_CHANGE`), and did for :data:`SETTLE_S`."""
+        gap = current.stamp - previous.stamp
+        if gap <= 0.0:
+            return True
+        turn = camera_turn(previous, current)
+        rate = (turn[0] / gap, turn[1] / gap)
+        last, self._rate = self._rate, rate
+        if last is not None and math.hypot(rate[0] - last[0], rate[1] - last[1]) > (
+            TURN_RATE_CHANGE
+        ):
+            self._unsettled_until = current.stamp + SETTLE_S
+        return current.stamp >= self._unsettled_until
 
     def see(self, current: GreyFrame, config: AttentionConfig) -> Sighting:
         """Compare ``current`` (the newest frame) with its partner and keep it."""
         previous = self.history.partner(current)
         self.history.add(current)
         motion = None
-        if previous is not None:
+        if previous is not None and self._settled(previous, current):
             motion = motion_between(previous, current, config.motion_threshold)
         offsets = (config.x_offset_to_head_yaw, config.y_offset_to_head_pitch)
         moving = self._moving(motion, current, offsets)

@@ -288,14 +288,14 @@ def view_shift(
     the head pitching down moves it up (dy < 0).
     """
     h, w = small_shape or current.shape
-    turn, tilt = _camera_turn(previous, current)
+    turn, tilt = camera_turn(previous, current)
     cam = current.camera
     dx = (cam.column_of(-turn) - cam.column_of(0.0)) * (w / cam.width)
     dy = (cam.row_of(-tilt) - cam.row_of(0.0)) * (h / cam.height)
     return float(dx), float(dy)
 
 
-def _camera_turn(previous: GreyFrame, current: GreyFrame) -> tuple[float, float]:
+def camera_turn(previous: GreyFrame, current: GreyFrame) -> tuple[float, float]:
     """(yaw, pitch) the camera turned in the world between the captures (rad): the
     head's turn, and the base's when both headings are known."""
     turn = current.head.yaw - previous.head.yaw
@@ -330,7 +330,7 @@ def motion_between(
         return None
     if previous.shape != current.shape or previous.camera != current.camera:
         return None
-    turn = _camera_turn(previous, current)
+    turn = camera_turn(previous, current)
     if math.hypot(*turn) > MAX_TURN_RATE * gap:
         return None
     h, w = current.shape

@@ -157,6 +157,7 @@ class World:
         self.panorama: sim_camera.Panorama | None = None
         self.objects: list[sim_world.MovingObject] = []  # drawn over the panorama
         self.lens: Lens | None = None  # the camera as it really is (None: as configured)
+        self.frame_stamp_error_s = 0.0  # frames stamped this much after their capture
         self.frames = 0
         self._in_flight: list[tuple[float, int, Callable[[float], object]]] = []
         self._sent = 0
@@ -307,7 +308,8 @@ class World:
         pixels = self.frame_seen(head)
         if pixels is not None:
             self.frames += 1
-            frame, taken = pixels, now - (1.0 - late) * delays.image
+            frame = pixels
+            taken = now - (1.0 - late) * delays.image + self.frame_stamp_error_s
             self._send(now + late * delays.image, lambda t: sensors.put_image(frame, taken, t))
 
     def _send(self, arrival: float, deliver: Callable[[float], object]) -> None:

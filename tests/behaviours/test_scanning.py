@@ -222,18 +222,22 @@ def test_the_heads_own_scanning_moves_over_a_still_room_draw_no_motion_fixation(
 
 
 @pytest.mark.parametrize(
-    ("fov_scale", "k1"),
-    [(0.9, 0.0), (1.1, 0.0), (1.0, 0.1), (1.0, -0.1)],
-    ids=["fov-10", "fov+10", "k1+0.1", "k1-0.1"],
+    ("fov_scale", "k1", "stamp_error_s"),
+    [(0.9, 0.0, 0.0), (1.1, 0.0, 0.0), (1.0, 0.1, 0.0), (1.0, -0.1, 0.0), (1.0, 0.0, 0.06)],
+    ids=["fov-10", "fov+10", "k1+0.1", "k1-0.1", "stamped-60ms-late"],
 )
 def test_a_camera_that_is_not_the_model_still_draws_no_motion_fixation(
-    fov_scale: float, k1: float
+    fov_scale: float, k1: float, stamp_error_s: float
 ) -> None:
     """The world's camera sees 10 % wider or narrower than the node's model, or with
-    radial distortion: the compensation of the head's own turn leaves residual image
-    motion, which must not be taken for something moving."""
+    radial distortion, or stamps its frames 60 ms after their capture (the head's pose
+    of a later moment compensates each): the compensation of the head's own turn
+    leaves residual image motion, which must not be taken for something moving (with
+    the late stamps, scanning took the start of its own saccade for motion and turned
+    back to where it had just been)."""
     rig = Rig.attention(CONFIG)
     rig.world.lens = Lens.of(CONFIG.camera_spec(), fov_scale, k1)
+    rig.world.frame_stamp_error_s = stamp_error_s
     rig.world.show(PhotoPanorama())
     rig.request("scanning")
     chosen, on_motion = 0, list[str]()

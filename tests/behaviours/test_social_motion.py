@@ -172,7 +172,9 @@ def test_the_heads_own_turn_over_a_still_room_draws_no_motion(yaw: float) -> Non
         turning = apart(before, rig.head()) > rad(1.0)
         if turning and motion.feedback_message.endswith("nothing moves in view"):
             compared_mid_turn += 1
-    assert compared_mid_turn >= 2, "frames taken while the head turned were compared"
+    # the turn's start and end, the head accelerating, are not compared at all
+    # (saccadic suppression); its steady middle is, compensated
+    assert compared_mid_turn >= 1, "frames taken while the head turned were compared"
     assert abs(deg(rig.head().yaw) - yaw) < 3.0  # the turn was made
 
 
