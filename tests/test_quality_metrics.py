@@ -32,6 +32,7 @@ from attention_bt.metrics.social import (
     dwells,
     gaze_shifts,
     orient_events,
+    realignment_start,
     settled_aims,
     sign_changes,
     social_shares,
@@ -671,6 +672,73 @@ def test_gaze_shifts_count_the_changes_of_choice_in_each_when_goals_are_recorded
     tr.goals = [(g.start - 0.05, d(30.0), 0.0) for g in shifts]
     tr.goals.insert(2, (shifts[2].start - 0.06, d(0.0), 0.0))
     assert [g.choice_changes for g in gaze_shifts(tr)] == [0, 0, 1]
+
+
+def realigning_trace() -> Trace:
+    """Faces A straight ahead and B 40 deg to the left, 1.5 m away. The head rests on
+    A, turns to B at 100 deg/s; 2 deg short of B (the node's arrival tolerance) the
+    node realigns: the base turns left at 40 deg/s for 1 s and the head turns back as
+    fast, while the camera still creeps on to B at 10 deg/s for 0.2 s, then rests on B.
+    A goal for B as the head leaves A, and the realignment's goal (the head to 0) as
+    the base starts."""
+    pose = Pose2D(0.0, 0.0, 0.0)
+    bx, by = 1.5 * math.cos(math.radians(40)), 1.5 * math.sin(math.radians(40))
+    aim_b = aim_at_point(bx, by, 1.6, pose)
+    yb, pb = math.degrees(aim_b.yaw), aim_b.pitch
+    joints: list[tuple[float, ...]] = []
+    thetas: list[tuple[float, float]] = []
+    t, q, theta = T0, 0.0, 0.0
+
+    def sample(velocity: float) -> None:
+        nonlocal t
+        joints.append((t, math.radians(q), pb, math.radians(velocity), 0.0))
+        thetas.append((t, theta))
+        t += 0.02
+
+    for _ in range(50):  # rest on A
+        sample(0.0)
+    leave = t
+    while q < yb - 2.0:  # to 2 deg short of B
+        q = min(q + 2.0, yb - 2.0)
+        sample(100.0)
+    realign = t
+    for k in range(50):  # the base turns 40 deg in 1 s; the camera creeps on for 0.2 s
+        camera = 10.0 if k < 10 else 0.0
+        theta += 0.8
+        q += (camera - 40.0) * 0.02
+        sample(camera - 40.0)
+    for _ in range(50):  # rest on B
+        sample(0.0)
+
+    def at(time: float) -> float:
+        return next((th for tt, th in reversed(thetas) if tt <= time), 0.0)
+
+    truth = [
+        record(
+            T0 + k / 10.0,
+            [person("A", 1.5, 0.0), person("B", bx, by, yaw=0.0)],
+            theta=at(T0 + k / 10.0),
+        )
+        for k in range(int((t - T0) * 10) + 1)
+    ]
+    goals = [(leave - 0.05, math.radians(yb), pb), (realign, 0.0, pb)]
+    return trace(joints=joints, truth=truth, goals=goals, start=T0 - WARM, end=t)
+
+
+def test_a_shift_ends_where_the_node_realigns_head_and_base() -> None:
+    """The head's turn back as the base turns, and the realignment's goal, are not a
+    reversal or a change of choice in the shift onto B: the camera stays on B."""
+    tr = realigning_trace()
+    shifts = gaze_shifts(tr)
+    shift = shifts[0]  # (the 10 Hz base pose, interpolated, breaks the rest on B in two)
+    assert shift.person == "B"
+    assert [(g.reversals, g.choice_changes) for g in shifts] == [(0, 0)] * len(shifts)
+    start = realignment_start(tr, shift.start, shift.end)
+    assert start == pytest.approx(tr.goals[1][0])
+    # without the base turning, the same head motion would be a reversal
+    for r in tr.truth:
+        r["base"]["theta_deg"] = 0.0
+    assert realignment_start(tr, shift.start, shift.end) is None
 
 
 def test_settled_aim_is_the_angle_from_the_face_at_the_end_of_each_fixation() -> None:

@@ -374,6 +374,43 @@ def choice_changes(goals: Sequence[tuple[float, float, float]], start: float, en
     )
 
 
+REALIGN_TURN_DEG = 1.0
+"""The base's heading this far from where it was when a gaze shift began: the node is
+realigning head and base (in social mode the base turns for nothing else)."""
+
+REALIGN_GOAL_LEAD_S = 0.5
+"""The realignment's head goal (the counter-rotation) goes out with the base's turn,
+at most this long before the 10 Hz ground truth shows the heading moved."""
+
+
+def realignment_start(trace: Trace, start: float, end: float) -> float | None:
+    """When the node began to realign head and base between ``start`` and ``end`` (and
+    up to :data:`REALIGN_GOAL_LEAD_S` after, the truth's period): the last head goal
+    sent before the base's heading first moved :data:`REALIGN_TURN_DEG` from where it
+    was at ``start`` (that goal is the counter-rotation), or the ground truth sample
+    before that move when no goal was; None when the base stayed. The camera stays on
+    the person meanwhile: the head's turn back and that goal are not part of the shift
+    (they counted as a reversal and a change of choice once the head arrived within the
+    node's arrival tolerance, before the camera was still)."""
+    records = [r for r in trace.truth if start - 0.2 <= r["wall"] <= end + REALIGN_GOAL_LEAD_S]
+    if len(records) < 2:
+        return None
+    before = [r for r in records if r["wall"] <= start] or records[:1]
+    theta0 = float(before[-1]["base"]["theta_deg"])
+    previous = before[-1]["wall"]
+    for r in records:
+        if r["wall"] <= start:
+            continue
+        turned = (float(r["base"]["theta_deg"]) - theta0 + 180.0) % 360.0 - 180.0
+        if abs(turned) > REALIGN_TURN_DEG:
+            sent = [
+                g[0] for g in trace.goals if r["wall"] - REALIGN_GOAL_LEAD_S <= g[0] <= r["wall"]
+            ]
+            return max(start, sent[-1] if sent else float(previous))
+        previous = r["wall"]
+    return None
+
+
 def gaze_shifts(
     trace: Trace,
     dense: Dense | None = None,
@@ -395,7 +432,9 @@ def gaze_shifts(
     world yaw from the first fixation to the second; ``overshoot_deg`` how far it went
     beyond the second on the way, in the direction of the shift (0 when it never
     passed it): a reversal with an overshoot came back to the face, one without
-    turned back short of it."""
+    turned back short of it. A shift ends early where the node began to realign head
+    and base (:func:`realignment_start`): the camera stays on the person from then
+    on, the head turning back as the base turns."""
     dense = dense or dense_view(trace)
     out: list[GazeShift] = []
     if len(dense.t) == 0:
@@ -408,13 +447,16 @@ def gaze_shifts(
         near = _nearest_face(dense, _last_index(dense, b.end))
         if near is None or near[1] > within_deg:
             continue
-        sel = (t >= a.end) & (t <= b.start)
+        realigned = realignment_start(trace, a.end, b.start)
+        end = b.start if realigned is None else min(b.start, realigned)
+        sel = (t >= a.end) & (t < end)
         reversals = sign_changes(v[sel], dead_band=dead_band_deg_s)
         amplitude = (b.yaw_deg - a.yaw_deg + 180.0) % 360.0 - 180.0
         on_way = (dense.t >= a.end) & (dense.t <= b.start)
         past = (dense.world_yaw_deg[on_way] - b.yaw_deg + 180.0) % 360.0 - 180.0
         overshoot = float(np.max(np.sign(amplitude) * past, initial=0.0)) if amplitude else 0.0
-        changes = choice_changes(trace.goals, a.end, b.start) if trace.goals else None
+        goals_end = end if realigned is None else end - 1e-6  # not the realignment's goal
+        changes = choice_changes(trace.goals, a.end, goals_end) if trace.goals else None
         out.append(
             GazeShift(a.end, b.start, near[0], reversals, amplitude, max(0.0, overshoot), changes)
         )

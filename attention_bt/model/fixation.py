@@ -41,8 +41,9 @@ the head to a neighbour and back. Two in a row: 1.8 %; one beyond 30° (3 sigma)
 (0.2 s) later otherwise; 60° away, at once."""
 
 DATING_ERROR_S = 0.06
-"""How far off a face message's capture time can be: three times the 30 ms (1 sigma)
-of a detector's delivery jitter (the simulator's; 0.3 % of messages are further off).
+"""How far off a face message's capture time can be: twice the 30 ms (1 sigma) of a
+detector's delivery jitter (the simulator's; about one message in 20 is further off:
+three times, 0.09 s, held the head back while it caught up with a walker).
 A face message is dated by its arrival less ``faceDetectionLatency``, so an image
 taken while the head turned at ``w`` places the face up to ``w`` times this off:
 100°/s, 9°. A re-aim of the fixation by less than that is within the error of the
