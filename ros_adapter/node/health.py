@@ -41,6 +41,9 @@ HARDWARE_ID = "pepper-attention"
 DIAGNOSTIC_PERIOD_S = 1.0
 """s, ``~diagnostic_period`` when the launch does not set it (diagnostic_updater's own
 default, set on the parameter server so that the updater reads it from rospy's cache)."""
+PERIOD_CHECK_S = 0.25
+"""s, how often diagnostic_updater reads ``~diagnostic_period`` again (its own 4 Hz): the
+node calls the updater only once that or the period is over."""
 RATE_WINDOW_S = 5.0
 """The window (s) that input rates and the tick's rate and jitter are measured over."""
 TICK_RATE_WARN = 0.9
@@ -233,6 +236,7 @@ class NodeHealth:
             rospy.set_param("~diagnostic_period", DIAGNOSTIC_PERIOD_S)
         self._updater = diagnostic_updater.Updater()
         self._updater.setHardwareID(HARDWARE_ID)
+        self._due = -math.inf  # before this clock time the updater would do nothing
         for name, key in INPUTS:
             budget = "joint_state_timeout_s" if name == "joints" else "staleness_s"
             self._add(name, self._input_status(sensors.topic_of[key], budget, camera=False))
@@ -252,9 +256,19 @@ class NodeHealth:
         """Note this tick; publish if the updater's period is over."""
         import rospy
 
-        self._ticks.append(self._clock())
+        now = self._clock()
+        self._ticks.append(now)
+        if now < self._due:
+            # neither its period nor its 0.25 s parameter check is over: the updater
+            # would only build four genpy Time and Duration objects to find that out
+            return
         with contextlib.suppress(rospy.ROSException):  # shutting down: publisher closed
             self._updater.update()
+        u = self._updater
+        self._due = min(
+            u.last_time.to_sec() + float(u.period),
+            u.last_time_period_checked.to_sec() + PERIOD_CHECK_S,
+        )
 
     def restart(self) -> None:
         """The clock jumped back (the node's one reset point calls this): forget the old
@@ -263,6 +277,7 @@ class NodeHealth:
         import rospy
 
         self._ticks.clear()
+        self._due = -math.inf
         self._updater.last_time = rospy.Time(0)
         self._updater.last_time_period_checked = rospy.Time(0)
 

@@ -45,11 +45,18 @@ EVENTS_TOPIC = "/overtAttention/events"
 
 
 class RosClock:
-    """The node's clock: ``rospy.get_time`` (simulated time if /use_sim_time is set)."""
+    """The node's clock: ``rospy.get_time`` (simulated time if /use_sim_time is set).
+
+    On wall-clock ROS time that is ``time.time()``, read here directly: rospy builds a
+    genpy ``Time`` to hand back its float, a few microseconds each of the ~150 reads a
+    second (every callback's arrival, every tick), 15 % of the idle node's Python time
+    by py-spy."""
 
     def now(self) -> float:
         import rospy
 
+        if rospy.rostime.is_wallclock():
+            return time.time()
         return float(rospy.get_time())
 
 
