@@ -7,6 +7,7 @@ age, because localisation may publish only when the robot moves.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from py_trees.common import Status
@@ -26,10 +27,11 @@ class Inputs2BB(AttentionBehaviour):
     time since capture the configured latency leaves, and a detector 0.3 s late where
     0.15 s was configured would otherwise leave its faces 0.2 s of freshness, less than
     one missed message at 10 Hz (the fixated walker dropped out and was chosen afresh,
-    its track lost, every few seconds). and so are faces or voices switched off (``faceStimulus``,
-    ``voiceStimulus``); so are joint angles older than ``jointStateTimeout`` (nothing plans a head
-    move from where the head was). A reading stamped in the future came from before a
-    clock jump backwards: not fresh either. The pose is kept whatever its age
+    its track lost, every few seconds). Faces or voices switched off (``faceStimulus``,
+    ``voiceStimulus``) are None too; so are joint angles older than
+    ``jointStateTimeout`` (nothing plans a head move from where the head was). A
+    reading stamped in the future came from before a clock jump backwards: not fresh
+    either. The pose is kept whatever its age
     (localisation may publish only when the robot moves). Always SUCCESS; the
     feedback lists what is missing or stale.
     """
@@ -119,7 +121,7 @@ def _later_than(reading: object, configured: float | None) -> float:
     if configured is None or received is None or stamp is None:
         return 0.0
     later = float(received) - float(stamp) - configured
-    return later if later > 0.0 and later == later else 0.0
+    return later if math.isfinite(later) and later > 0.0 else 0.0
 
 
 def _stamp(reading: object) -> float | None:
