@@ -79,7 +79,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import fcntl
 import functools
 import json
 import math
@@ -93,16 +92,16 @@ import sys
 import threading
 import time
 from collections import Counter
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ros_adapter.tools.bench_lock import bench_lock
 from ros_adapter.tools.launcher import Launcher, Stopped, wait_for
 
 REPO = Path(__file__).resolve().parent.parent
 VENV_BIN = REPO / ".venv" / "bin"
-LOCK_PATH = "/tmp/attention-bench.lock"
 HEAD_ACTION = "/pepper_dcm/Head_controller/follow_joint_trajectory"
 FACE_TOPIC = "/faceDetection/data"
 SOUND_TOPIC = "/soundDetection/direction"
@@ -313,18 +312,6 @@ def all_processes_cpu() -> float:
             with contextlib.suppress(OSError, IndexError, ValueError):
                 total += cpu_seconds(int(entry))
     return total
-
-
-@contextlib.contextmanager
-def bench_lock() -> Iterator[float]:
-    """Hold the machine-wide benchmark lock; yields the seconds waited for it."""
-    with open(LOCK_PATH, "a+") as f:
-        t0 = time.monotonic()
-        fcntl.flock(f, fcntl.LOCK_EX)
-        try:
-            yield time.monotonic() - t0
-        finally:
-            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def percentile(values: list[float], q: float) -> float:

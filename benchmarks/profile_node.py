@@ -30,21 +30,18 @@ writing ``$NODE_PROFILE`` (default ``build/node.prof``) when the node stops.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import cProfile
-import fcntl
 import os
 import sys
 import time
 from collections import Counter
-from collections.abc import Iterator
 from pathlib import Path
 
+from ros_adapter.tools.bench_lock import bench_lock
 from ros_adapter.tools.stacks import RATE_HZ, py_spy, record, shares, table
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = REPO / ".venv" / "bin"
-LOCK_PATH = "/tmp/attention-bench.lock"
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 
 SCENARIOS = {
@@ -77,19 +74,6 @@ def profiled_node() -> int:
 # ====================================================================================
 # With --mode: the live node under py-spy
 # ====================================================================================
-
-
-@contextlib.contextmanager
-def bench_lock(enabled: bool) -> Iterator[None]:
-    if not enabled:
-        yield
-        return
-    with open(LOCK_PATH, "a+") as f:
-        fcntl.flock(f, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def cpu_seconds(pid: int) -> float:

@@ -61,7 +61,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import fcntl
 import gzip
 import json
 import math
@@ -71,7 +70,7 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -85,12 +84,12 @@ from attention_bt.metrics import (
 )
 from attention_bt.metrics.faults import FaultRecovery, fault_recovery
 from attention_bt.metrics.summary import Row
+from ros_adapter.tools.bench_lock import LOCK_PATH, bench_lock
 from ros_adapter.tools.launcher import Launcher, Stopped, wait_for
 
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 SCENARIOS = REPO / "scenarios"
-LOCK = "/tmp/attention-bench.lock"
 LOOK_AT_TOPIC = "/overtAttention/look_at"
 HEAD_GOAL_TOPIC = "/pepper_dcm/Head_controller/follow_joint_trajectory/goal"
 
@@ -311,20 +310,6 @@ def _quick() -> list[Run]:
 # ----------------------------------------------------------------------------------
 # Processes
 # ----------------------------------------------------------------------------------
-
-
-@contextlib.contextmanager
-def bench_lock(enabled: bool) -> Iterator[None]:
-    """The machine-wide benchmark lock (``flock``), held only while measuring."""
-    if not enabled:
-        yield
-        return
-    with open(LOCK, "a+") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 # ----------------------------------------------------------------------------------
@@ -1099,7 +1084,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--no-lock",
         action="store_true",
-        help=f"do not take {LOCK} (tests; the figures are then not clean)",
+        help=f"do not take {LOCK_PATH} (tests; the figures are then not clean)",
     )
     parser.add_argument("--save-traces", type=Path, default=None, help="write traces (.json.gz)")
     parser.add_argument(
