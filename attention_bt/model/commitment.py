@@ -39,9 +39,10 @@ def held_by_shift(
         return None
     if fixation.calling and c.voice_outside_view != "orient":
         return None  # a turn to a voice outside the view, which the policy tuned in ignores
-    if same_place(m.world(chosen.angles), shift.world, c.gaze_shift_hysteresis):
+    world = m.world(chosen.angles)
+    if same_place(world, shift.world, c.gaze_shift_hysteresis):
         return None  # the same target, re-aimed
-    if same_person(state, chosen, m.world(chosen.angles), m):
+    if same_person(state, chosen, world, m):
         return None  # the person the shift goes to, who walked on: followed, not held
     if salience >= shift.salience * (1.0 + c.gaze_shift_salience_margin):
         return None  # clearly better: the shift gives way

@@ -273,7 +273,7 @@ def commit(
         if not same_person(state, target, world, m):
             state.track = Track()
         weight = target.weight if salience is None else salience
-        state.shift = Shift(world, weight, m.now)
+        state.shift = Shift(world, weight)
         state.memory.remember(world, state.selections)
         state.selections += 1
         state.fixation = Fixation(target, m.now + c.social_fixation_s, world)

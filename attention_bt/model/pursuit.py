@@ -169,9 +169,9 @@ class Track:
     def _recent(self) -> tuple[list[tuple[float, float, float]], list[float]]:
         """The sightings of the last :data:`WINDOW_S` and their weights (inverse
         variances, 1/rad²)."""
-        newest = self.sightings[-1][0]
-        pairs = [(s, d) for s, d in zip(self.sightings, self.spreads, strict=True)]
-        recent = [(s, 1.0 / (d * d)) for s, d in pairs if s[0] >= newest - WINDOW_S]
+        since = self.sightings[-1][0] - WINDOW_S
+        pairs = zip(self.sightings, self.spreads, strict=True)
+        recent = [(s, 1.0 / (d * d)) for s, d in pairs if s[0] >= since]
         return [s for s, _ in recent], [w for _, w in recent]
 
     def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
@@ -209,26 +209,23 @@ class _Line:
         return self.mean_value + self.slope * (t - self.mean_t)
 
 
-def _line(ts: list[float], values: list[float], weights: list[float] | None = None) -> _Line:
+def _line(ts: list[float], values: list[float], weights: list[float]) -> _Line:
     """The weighted least-squares line of ``values`` over ``ts``, weighed by ``weights``
-    (each value's inverse variance; all 1 by default) and the slope's standard error:
-    from the residuals (n - 2 degrees of freedom; zero for three points on a line), and
-    with weights given at least what their variances alone allow (the images of a head
+    (each value's inverse variance, 1/rad²) and the slope's standard error: from the
+    residuals (n - 2 degrees of freedom; zero for three points on a line), and at least
+    what the values' variances alone allow (the images of a head
     swing, each dated a little wrong, can lie on a line as if the person walked; with
     no residual to speak of, their slope passed as significant and a person standing
     still was "led" 35 deg past themselves)."""
     n = len(ts)
-    ws = weights or [1.0] * n
-    total = sum(ws)
-    mt = sum(w * t for w, t in zip(ws, ts, strict=True)) / total
-    mv = sum(w * v for w, v in zip(ws, values, strict=True)) / total
-    var = sum(w * (t - mt) ** 2 for w, t in zip(ws, ts, strict=True))
+    points = list(zip(weights, ts, values, strict=True))
+    total = sum(weights)
+    mt = sum(w * t for w, t, _ in points) / total
+    mv = sum(w * v for w, _, v in points) / total
+    var = sum(w * (t - mt) ** 2 for w, t, _ in points)
     if var <= 0.0:
         return _Line(mt, mv, 0.0, 0.0)
-    points = list(zip(ws, ts, values, strict=True))
     slope = sum(w * (t - mt) * (v - mv) for w, t, v in points) / var
     residuals = sum(w * (v - mv - slope * (t - mt)) ** 2 for w, t, v in points)
-    error = math.sqrt(residuals / (n - 2) / var) if n > 2 else 0.0
-    if weights is not None:
-        error = max(error, math.sqrt(1.0 / var))
-    return _Line(mt, mv, slope, error)
+    scattered = math.sqrt(residuals / (n - 2) / var) if n > 2 else 0.0
+    return _Line(mt, mv, slope, max(scattered, math.sqrt(1.0 / var)))

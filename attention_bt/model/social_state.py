@@ -78,13 +78,12 @@ class Fixation:
 
 @dataclass(frozen=True)
 class Shift:
-    """The last new choice, the gaze shift it began: where to (room frame), how
+    """The last new choice, the gaze shift it began: where to (room frame) and how
     salient the choice was (its weight before habituation; a speaker's face, its
-    voice's), and when."""
+    voice's)."""
 
     world: WorldAngles
     salience: float
-    began: float
 
 
 @dataclass(frozen=True)
