@@ -99,6 +99,7 @@ from typing import Any
 
 from ros_adapter.tools.bench_lock import bench_lock
 from ros_adapter.tools.launcher import Launcher, Stopped, wait_for
+from ros_adapter.tools.proc import cpu_seconds, status_kb
 
 REPO = Path(__file__).resolve().parent.parent
 VENV_BIN = REPO / ".venv" / "bin"
@@ -118,7 +119,6 @@ PEPPER_JOINTS = [
 ]  # fmt: skip
 OTHER_POSITIONS = [0.0, -0.04, 0.0, 1.55, 0.12, -1.2, -0.52, 0.0, 0.6]
 OTHER_POSITIONS += [1.55, -0.12, 1.2, 0.52, 0.0, 0.6, 0.0, 0.0, 0.0]
-CLK_TCK = os.sysconf("SC_CLK_TCK")
 
 DETECTOR_PERIOD_S = 0.1
 """The latency trials report their stimulus at 10 Hz, as a face detector does."""
@@ -285,21 +285,6 @@ def helper_camera(rate_hz: float) -> None:
 # ====================================================================================
 # Measuring: /proc, the lock
 # ====================================================================================
-
-
-def cpu_seconds(pid: int) -> float:
-    """utime + stime of a process (all its threads), seconds."""
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / CLK_TCK
-
-
-def status_kb(pid: int, key: str) -> int:
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith(key + ":"):
-                return int(line.split()[1])
-    raise KeyError(key)
 
 
 def all_processes_cpu() -> float:

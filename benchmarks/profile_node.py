@@ -38,11 +38,11 @@ from collections import Counter
 from pathlib import Path
 
 from ros_adapter.tools.bench_lock import bench_lock
+from ros_adapter.tools.proc import cpu_seconds
 from ros_adapter.tools.stacks import RATE_HZ, py_spy, record, shares, table
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = REPO / ".venv" / "bin"
-CLK_TCK = os.sysconf("SC_CLK_TCK")
 
 SCENARIOS = {
     "social": "three_talking.yaml",
@@ -76,12 +76,6 @@ def profiled_node() -> int:
 # ====================================================================================
 
 
-def cpu_seconds(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / CLK_TCK
-
-
 def report(counts: Counter[str], seconds: float, node_cpu: float, mode: str) -> None:
     total = sum(counts.values())
     print(f"\nattention node, {mode} mode, {seconds:.0f} s, py-spy --gil at {RATE_HZ} Hz")
@@ -109,9 +103,7 @@ def live(args: argparse.Namespace) -> int:
                 [str(BIN / "attention-node"), "_platform:=simulator", "_initialMode:=disabled"],
                 log="node",
             )
-            sim = launcher.start(
-                [str(BIN / "attention-sim"), "--scenario", str(scenario)], log="sim"
-            )
+            launcher.start([str(BIN / "attention-sim"), "--scenario", str(scenario)], log="sim")
             import rospy
             from cssr_system.srv import setMode
 
@@ -128,8 +120,7 @@ def live(args: argparse.Namespace) -> int:
                     raise RuntimeError("py-spy failed (ptrace not allowed? run as root)")
                 cpu1, t1 = cpu_seconds(node.pid), time.monotonic()
             wait_for("the node", lambda: node.poll() is None, 1.0)
-            rospy.signal_shutdown("profile done")
-            del sim
+            rospy.signal_shutdown("profile done")  # the launcher stops the node and sim
     except Stopped as stop:
         print(f"stopped by {stop}: every process it started is stopped", file=sys.stderr)
         return stop.exit_code
