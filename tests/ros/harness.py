@@ -18,7 +18,7 @@ from __future__ import annotations
 import subprocess
 import sys
 from collections.abc import Callable, Sequence
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from ros_adapter.tools import launcher
 from ros_adapter.tools.launcher import (
@@ -36,6 +36,7 @@ __all__ = [
     "REPO",
     "WAIT_S",
     "RosMaster",
+    "TrajectoryClient",
     "free_port",
     "master_answers",
     "ros_environment",
@@ -55,6 +56,65 @@ it is measured (stamps, simulated time) and asserted."""
 def wait_for(what: str, probe: Callable[[], T | None], timeout: float = WAIT_S) -> T:
     """:func:`ros_adapter.tools.launcher.wait_for`, with :data:`WAIT_S` as the default."""
     return launcher.wait_for(what, probe, timeout)
+
+
+def _holds(condition: Callable[[], bool], timeout: float) -> bool:
+    """Whether ``condition`` holds within ``timeout`` wall-clock seconds."""
+    try:
+        launcher.wait_for("a condition", condition, timeout)
+    except TimeoutError:
+        return False
+    return True
+
+
+class TrajectoryClient:
+    """A FollowJointTrajectory client for tests, on ``actionlib.ActionClient``.
+
+    Not ``SimpleActionClient``: its ``send_goal`` assigns the goal handle only after
+    the goal is published, so a server that answers at once (a short trajectory)
+    can report the goal done before the client tracks it. The client then logs "Got a
+    transition callback on a goal handle that we're not tracking", drops the result,
+    and ``wait_for_result`` times out (ros/actionlib#206; it failed CI once). The
+    plain client registers the goal before publishing it, and this one polls the
+    handle's state on the wall clock, so it also works while ``/clock`` stands still.
+    The node's own head port (``ros_adapter.node.head``) avoids the simple client for
+    the same reason.
+    """
+
+    def __init__(self, action: str) -> None:
+        import actionlib
+        from control_msgs.msg import FollowJointTrajectoryAction
+
+        self.action_client = actionlib.ActionClient(action, FollowJointTrajectoryAction)
+        self._goal: Any = None
+
+    def wait_for_server(self, timeout: float = WAIT_S) -> bool:
+        """Whether the server connected within ``timeout`` wall-clock seconds."""
+        from ros_adapter.node.head import server_connected
+
+        return _holds(lambda: server_connected(self.action_client), timeout)
+
+    def send_goal(self, goal: Any) -> None:
+        """Send ``goal`` (a ``FollowJointTrajectoryGoal``); it replaces the tracked one."""
+        self._goal = self.action_client.send_goal(goal)
+
+    def wait_for_result(self, timeout: float = WAIT_S) -> bool:
+        """Whether the tracked goal finished within ``timeout`` wall-clock seconds."""
+        from actionlib import CommState
+
+        return _holds(lambda: self._goal.get_comm_state() == CommState.DONE, timeout)
+
+    def cancel_goal(self) -> None:
+        """Ask the server to cancel the tracked goal."""
+        self._goal.cancel()
+
+    def get_state(self) -> int:
+        """The tracked goal's ``actionlib_msgs/GoalStatus`` value."""
+        return int(self._goal.get_goal_status())
+
+    def get_result(self) -> Any:
+        """The tracked goal's ``FollowJointTrajectoryResult``, or None before it."""
+        return self._goal.get_result()
 
 
 class RosMaster(Launcher):

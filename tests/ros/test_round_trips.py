@@ -7,7 +7,7 @@ import subprocess
 import time
 from pathlib import Path
 
-from .harness import REPO, RosMaster
+from .harness import REPO, RosMaster, TrajectoryClient
 
 NODES = Path(__file__).parent / "nodes"
 
@@ -78,26 +78,27 @@ def test_the_documented_shell_line_resolves_the_types(ros_node: RosMaster) -> No
     assert "uint8 mode_set_success" in done.stdout
 
 
-def test_follow_joint_trajectory_goal_through_actionlib(ros_node: RosMaster) -> None:
-    import actionlib
+def test_follow_joint_trajectory_goals_through_actionlib(ros_node: RosMaster) -> None:
+    """A server that answers at once: every goal still gets its result (the simple
+    client's race, ros/actionlib#206, lost one of them in CI)."""
     import rospy
-    from control_msgs.msg import FollowJointTrajectoryAction, FollowJointTrajectoryGoal
+    from control_msgs.msg import FollowJointTrajectoryGoal
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
     server = ros_node.spawn([str(NODES / "trajectory_server.py")])
     _wait_for_line(server, "ready")
-    client = actionlib.SimpleActionClient(
-        "/pepper_dcm/Head_controller/follow_joint_trajectory", FollowJointTrajectoryAction
-    )
-    assert client.wait_for_server(rospy.Duration(15))
-    points = [
-        JointTrajectoryPoint(positions=[0.0, 0.1 * i], time_from_start=rospy.Duration(0.02 * i))
-        for i in range(1, 4)
-    ]
-    goal = FollowJointTrajectoryGoal(
-        trajectory=JointTrajectory(joint_names=["HeadPitch", "HeadYaw"], points=points)
-    )
-    client.send_goal(goal)
-    assert client.wait_for_result(rospy.Duration(15))
-    assert client.get_result().error_code == 0
-    assert "goal joints=HeadPitch,HeadYaw points=3" in _wait_for_line(server, "goal joints")
+    client = TrajectoryClient("/pepper_dcm/Head_controller/follow_joint_trajectory")
+    assert client.wait_for_server(15)
+    for goal_number in range(1, 21):
+        points = [
+            JointTrajectoryPoint(positions=[0.0, 0.1 * i], time_from_start=rospy.Duration(0.02 * i))
+            for i in range(1, goal_number % 3 + 2)
+        ]
+        goal = FollowJointTrajectoryGoal(
+            trajectory=JointTrajectory(joint_names=["HeadPitch", "HeadYaw"], points=points)
+        )
+        client.send_goal(goal)
+        assert client.wait_for_result(15), f"goal {goal_number} got no result"
+        assert client.get_result().error_code == 0
+        line = _wait_for_line(server, "goal joints")
+        assert f"goal joints=HeadPitch,HeadYaw points={len(points)}" in line

@@ -23,7 +23,7 @@ from typing import Any
 
 import pytest
 
-from .harness import REPO, WAIT_S, RosMaster
+from .harness import REPO, WAIT_S, RosMaster, TrajectoryClient
 
 SCENARIO = """
 name: test_talker
@@ -202,13 +202,9 @@ def trajectory_goal(points: list[tuple[float, float, float]]) -> Any:
     )
 
 
-def head_client() -> Any:
-    import actionlib
-    import rospy
-    from control_msgs.msg import FollowJointTrajectoryAction
-
-    client = actionlib.SimpleActionClient(HEAD, FollowJointTrajectoryAction)
-    assert client.wait_for_server(rospy.Duration(WAIT_S))
+def head_client() -> TrajectoryClient:
+    client = TrajectoryClient(HEAD)
+    assert client.wait_for_server(WAIT_S)
     return client
 
 
@@ -247,7 +243,6 @@ def test_joint_states_come_at_50_hz_of_the_simulators_own_clock(
 
 
 def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> None:
-    import rospy
     from actionlib_msgs.msg import GoalStatus
     from sensor_msgs.msg import JointState
 
@@ -256,7 +251,7 @@ def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> N
     try:
         assert poll(lambda: joints.msg is not None, WAIT_S)
         first.send_goal(trajectory_goal([(0.25, 0.0, 0.25), (0.5, 0.0, 0.5)]))
-        assert first.wait_for_result(rospy.Duration(WAIT_S))
+        assert first.wait_for_result(WAIT_S)
         assert first.get_state() == GoalStatus.SUCCEEDED
         assert first.get_result().error_code == 0
         assert poll(lambda: abs(head_yaw(joints.msg) - 0.5) < 1e-3, WAIT_S)
@@ -266,7 +261,7 @@ def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> N
         first.send_goal(trajectory_goal([(8.0, 0.0, -0.5)]))
         assert poll(lambda: head_yaw(joints.msg) < 0.4, WAIT_S)  # it is moving
         second.send_goal(trajectory_goal([(0.3, 0.1, 0.3)]))
-        assert second.wait_for_result(rospy.Duration(WAIT_S))
+        assert second.wait_for_result(WAIT_S)
         assert second.get_state() == GoalStatus.SUCCEEDED
         assert poll(lambda: first.get_state() == GoalStatus.PREEMPTED, WAIT_S)
         assert poll(lambda: abs(head_yaw(joints.msg) - 0.3) < 1e-3, WAIT_S)
@@ -279,7 +274,6 @@ def test_a_trajectory_goal_moves_the_head_and_a_new_goal_preempts(sim: Sim) -> N
 
 
 def test_a_cancelled_goal_stops_the_head_where_it_is(sim: Sim) -> None:
-    import rospy
     from actionlib_msgs.msg import GoalStatus
     from sensor_msgs.msg import JointState
 
@@ -292,7 +286,7 @@ def test_a_cancelled_goal_stops_the_head_where_it_is(sim: Sim) -> None:
         client.send_goal(trajectory_goal([(8.0, 0.0, start - 1.0)]))
         assert poll(lambda: head_yaw(joints.msg) < start - 0.05, WAIT_S)
         client.cancel_goal()
-        assert client.wait_for_result(rospy.Duration(WAIT_S))
+        assert client.wait_for_result(WAIT_S)
         assert client.get_state() == GoalStatus.PREEMPTED
         yaw_over(joints, 0.1)  # the cancel has reached the joints
         here, moved = yaw_over(joints, 0.3)  # and they stay (the goal would move 0.04 rad)
@@ -303,7 +297,6 @@ def test_a_cancelled_goal_stops_the_head_where_it_is(sim: Sim) -> None:
 
 
 def test_an_out_of_limit_goal_is_aborted_as_invalid_and_counted(sim: Sim) -> None:
-    import rospy
     from actionlib_msgs.msg import GoalStatus
     from control_msgs.msg import FollowJointTrajectoryResult
     from std_msgs.msg import String
@@ -312,7 +305,7 @@ def test_an_out_of_limit_goal_is_aborted_as_invalid_and_counted(sim: Sim) -> Non
     client = head_client()
     try:
         client.send_goal(trajectory_goal([(1.0, 0.0, 3.0)]))
-        assert client.wait_for_result(rospy.Duration(WAIT_S))
+        assert client.wait_for_result(WAIT_S)
         assert client.get_state() == GoalStatus.ABORTED
         result = client.get_result()
         assert result.error_code == FollowJointTrajectoryResult.INVALID_GOAL
@@ -326,7 +319,6 @@ def test_an_out_of_limit_goal_is_aborted_as_invalid_and_counted(sim: Sim) -> Non
 
 
 def test_a_too_fast_goal_is_rate_limited_and_counted_as_a_violation(sim: Sim) -> None:
-    import rospy
     from actionlib_msgs.msg import GoalStatus
     from std_msgs.msg import String
 
@@ -337,7 +329,7 @@ def test_a_too_fast_goal_is_rate_limited_and_counted_as_a_violation(sim: Sim) ->
         before = json.loads(truth.msg.data)
         target = -0.8 if before["head"]["yaw_deg"] > 0 else 0.8  # >= 0.8 rad in 0.02 s
         client.send_goal(trajectory_goal([(0.02, 0.0, target)]))
-        assert client.wait_for_result(rospy.Duration(WAIT_S))
+        assert client.wait_for_result(WAIT_S)
         assert client.get_state() == GoalStatus.SUCCEEDED  # late, at 7.34 rad/s
         assert poll(
             lambda: (

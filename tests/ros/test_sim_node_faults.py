@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-from .harness import WAIT_S, RosMaster
+from .harness import WAIT_S, RosMaster, TrajectoryClient
 from .test_sim_node import Latest, Sim, head_yaw, poll, start_sim, trajectory_goal
 
 SCENARIO = """
@@ -50,10 +50,7 @@ def faulty(request: Any, ros_node: RosMaster, scenario_file: Path) -> Iterator[t
 def test_a_goal_in_the_fault_window_meets_the_fault_and_the_head_stays_put(
     faulty: tuple[str, Sim],
 ) -> None:
-    import actionlib
-    import rospy
     from actionlib_msgs.msg import GoalStatus
-    from control_msgs.msg import FollowJointTrajectoryAction
     from sensor_msgs.msg import JointState
     from std_msgs.msg import String
 
@@ -62,13 +59,13 @@ def test_a_goal_in_the_fault_window_meets_the_fault_and_the_head_stays_put(
     head = f"{prefix}/pepper_dcm/Head_controller/follow_joint_trajectory"
     joints = Latest(f"{prefix}/joint_states", JointState)
     truth = Latest(f"{prefix}/ground_truth", String)
-    client = actionlib.SimpleActionClient(head, FollowJointTrajectoryAction)
+    client = TrajectoryClient(head)
     try:
-        assert client.wait_for_server(rospy.Duration(WAIT_S))
+        assert client.wait_for_server(WAIT_S)
         assert poll(lambda: joints.msg is not None, WAIT_S)
         start = head_yaw(joints.msg)
         client.send_goal(trajectory_goal([(0.3, 0.0, start + 0.5)]))
-        assert client.wait_for_result(rospy.Duration(WAIT_S))
+        assert client.wait_for_result(WAIT_S)
         want = {
             "abort": GoalStatus.ABORTED,
             "ignore": GoalStatus.SUCCEEDED,
@@ -96,10 +93,7 @@ def test_a_goal_in_the_fault_window_meets_the_fault_and_the_head_stays_put(
 def test_a_vanishing_server_goes_away_for_its_window_and_comes_back(
     ros_node: RosMaster, scenario_file: Path
 ) -> None:
-    import actionlib
-    import rospy
     from actionlib_msgs.msg import GoalStatus
-    from control_msgs.msg import FollowJointTrajectoryAction
     from std_msgs.msg import String
 
     from ros_adapter.node.head import server_connected
@@ -118,7 +112,7 @@ def test_a_vanishing_server_goes_away_for_its_window_and_comes_back(
     )
     head = f"{prefix}/pepper_dcm/Head_controller/follow_joint_trajectory"
     truth = Latest(f"{prefix}/ground_truth", String)
-    client = actionlib.SimpleActionClient(head, FollowJointTrajectoryAction)
+    client = TrajectoryClient(head)
 
     def fault() -> dict[str, Any]:
         return dict(json.loads(truth.msg.data)["head_fault"]) if truth.msg else {}
@@ -127,9 +121,9 @@ def test_a_vanishing_server_goes_away_for_its_window_and_comes_back(
         assert poll(lambda: fault().get("active") is True, WAIT_S)
         assert poll(lambda: not server_connected(client.action_client), WAIT_S)
         assert poll(lambda: fault().get("ended_at") == 5.0, WAIT_S)
-        assert client.wait_for_server(rospy.Duration(WAIT_S))
+        assert client.wait_for_server(WAIT_S)
         client.send_goal(trajectory_goal([(0.2, 0.0, 0.1)]))
-        assert client.wait_for_result(rospy.Duration(WAIT_S))
+        assert client.wait_for_result(WAIT_S)
         assert client.get_state() == GoalStatus.SUCCEEDED
     finally:
         truth.close()
