@@ -12,7 +12,7 @@ import math
 from dataclasses import replace
 
 from attention_bt.model.geometry import WorldAngles, wrap_angle
-from attention_bt.model.pursuit import STILL_SPEED, Track
+from attention_bt.model.pursuit import DATING_ERROR_S, STILL_SPEED, Track
 from attention_bt.model.saliency import Candidate, select_candidate
 from attention_bt.model.social_state import (
     FACE_FRAMES_TO_CHOOSE,
@@ -39,19 +39,6 @@ fixated speaker's own readings fall beyond 15°, one every 1.5 s at 5 Hz, and ea
 the head to a neighbour and back. Two in a row: 1.8 %; one beyond 30° (3 sigma):
 0.3 %. Someone else speaking 30° away is answered at once half the time, one reading
 (0.2 s) later otherwise; 60° away, at once."""
-
-DATING_ERROR_S = 0.06
-"""How far off a face message's capture time can be: twice the 30 ms (1 sigma) of a
-detector's delivery jitter (the simulator's; about one message in 20 is further off:
-three times, 0.09 s, held the head back while it caught up with a walker).
-A face message is dated by its arrival less ``faceDetectionLatency``, so an image
-taken while the head turned at ``w`` places the face up to ``w`` times this off:
-100°/s, 9°. A re-aim of the fixation by less than that is within the error of the
-image itself and is not made (re-aiming from such images turned the head back and
-forth by as much after every shift; at twice the jitter, one image in 20 still did,
-5° off at the end of a turn, and the head turned back); a larger one, as when
-catching up with someone walking, is. The next image, taken with the head at rest,
-places the face exactly."""
 
 FACE_DROPOUT_S = 0.5
 """A fixation on a face outlives the face's absence from the face messages for this

@@ -26,11 +26,31 @@ WINDOW_S = 0.5
 """Sightings this recent fit the velocity: long enough to average the detector's
 jitter (5 sightings at 10 Hz), short enough to follow a person who turns round."""
 
-MIN_SPAN_S = 0.2
-"""The fit needs sightings spanning at least this long (and three of them)."""
+MIN_SPAN_S = 0.15
+"""The fit needs sightings spanning at least this long (and three of them): three
+sightings at 10 Hz span 0.2 s less the detector's timing jitter (at 0.2 s, the three
+sightings kept after a turn round, taken 0.1 s apart, failed it by a rounding error,
+and the head went on without a velocity for one more message)."""
 
 MAX_SPEED = 1.5
 """rad/s: faster is not a person walking (a track that jumped to someone else)."""
+
+DATING_ERROR_S = 0.06
+"""How far off a face message's capture time can be: twice the 30 ms (1 sigma) of a
+detector's delivery jitter (the simulator's; about one message in 20 is further off:
+three times, 0.09 s, held the head back while it caught up with a walker).
+A face message is dated by its arrival less ``faceDetectionLatency``, so an image
+taken while the head turned at ``w`` places the face up to ``w`` times this off:
+100°/s, 9°. A re-aim of the fixation by less than that is within the error of the
+image itself and is not made (re-aiming from such images turned the head back and
+forth by as much after every shift; at twice the jitter, one image in 20 still did,
+5° off at the end of a turn, and the head turned back); a larger one, as when
+catching up with someone walking, is. The next image, taken with the head at rest,
+places the face exactly.
+
+Two sightings' capture times are each as far off, so the time between them is too:
+two messages that arrived 13 ms apart put a walker's 2.4° step at 185°/s, a jump,
+and the track started afresh; the speed test of :meth:`Track.add` allows for it."""
 
 MAX_JUMP = math.radians(20.0)
 """A sighting this far from the last is someone else (or the same person seen by a
@@ -81,7 +101,8 @@ class Track:
         that only a jump could reach from the last (faster than :data:`MAX_SPEED`, or
         farther than :data:`MAX_JUMP`, beyond ``slack``: how far the sighting itself may
         be off, its dating error times the head's speed when its image was taken)
-        starts the track afresh: it is not walking. Without the slack, a walker seen
+        starts the track afresh: it is not walking (the time between two sightings may
+        be :data:`DATING_ERROR_S` longer than their stamps say). Without the slack, a walker seen
         while the head caught up with them at 150 deg/s read as a jump, the track
         started again with no velocity, and the head stopped behind them."""
         if not (math.isfinite(stamp) and world.is_finite):
@@ -92,7 +113,7 @@ class Track:
                 return
             step = (wrap_angle(world.yaw - yaw), world.pitch - pitch)
             moved = math.hypot(*step) - slack
-            if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last):
+            if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last + DATING_ERROR_S):
                 self.sightings.clear()
                 self.spreads.clear()
             elif self._turned_round(step):

@@ -87,17 +87,48 @@ def test_sightings_a_walker_can_reach_stay_on_the_track() -> None:
 
 
 def test_a_walker_seen_while_the_head_catches_up_stays_on_the_track() -> None:
-    """Walking at 29 deg/s; the next image is taken while the head turns at 150 deg/s
-    to catch up, so its 60 ms of dating error may place the face 9 deg off: 8 deg
-    ahead of the walk here (109 deg/s from the last sighting, beyond a walker's 86).
-    Within that slack it is the same walker, still led; without it, a jump."""
-    for slack, kept in ((math.radians(150.0 * 0.06), True), (0.0, False)):
+    """Walking at 29 deg/s; the next image is taken while the head turns at 200 deg/s
+    to catch up, so its 60 ms of dating error may place the face 12 deg off: 12 deg
+    ahead of the walk here (149 deg/s from the last sighting; a walker's 86 deg/s,
+    over the 0.1 s between the stamps and the 60 ms they may be off, reaches 13.7
+    deg). Within that slack it is the same walker, still led; without it, a jump."""
+    for slack, kept in ((math.radians(200.0 * 0.06), True), (0.0, False)):
         track = sightings(29.0, 0.0, 0)
-        off = math.radians(10.0 + 29.0 * 0.6 + 8.0)
+        off = math.radians(10.0 + 29.0 * 0.6 + 12.0)
         track.add(0.6, WorldAngles(off, 0.0), slack)
         assert (len(track.sightings) == 7) is kept
         velocity = track.velocity()
         assert (velocity is not None and velocity.yaw > 0.0) is kept
+
+
+def test_two_images_dated_close_together_are_not_a_jump() -> None:
+    """A walker at 29 deg/s. The image taken 0.1 s after the last one came out of the
+    detector early and the last one late, so by their stamps they are 13 ms apart:
+    2.9 deg in 13 ms reads as 220 deg/s, but the time between two stamps can be
+    ``DATING_ERROR_S`` longer than they say. It is the same walker, still led (the
+    track started afresh, and the head went on with no velocity)."""
+    track = sightings(29.0, 0.0, 0)  # t = 0 .. 0.5
+    track.add(0.513, WorldAngles(math.radians(10.0 + 29.0 * 0.6), 0.0))
+    assert len(track.sightings) == 7
+    velocity = track.velocity()
+    assert velocity is not None and math.degrees(velocity.yaw) > 20.0
+
+
+def test_a_walker_who_turns_round_after_a_second_is_led_back_after_two_images() -> None:
+    """Left at 29 deg/s for a second, seen exactly at 10 Hz, then back the same way:
+    after the second image of the way back, the turn and those two images (taken 0.1 s
+    apart, spanning 0.2 s less a rounding error) give the new direction (a fit that
+    wanted a full 0.2 s waited one more image, and the head went on without a
+    velocity)."""
+    track = Track()
+    for k in range(11):
+        track.add(0.1 * k, WorldAngles(math.radians(10.0 + 2.9 * k), 0.0))
+    top = 10.0 + 2.9 * 10
+    for k in (1, 2):
+        track.add(1.0 + 0.1 * k, WorldAngles(math.radians(top - 2.9 * k), 0.0))
+    velocity = track.velocity()
+    assert velocity is not None
+    assert math.degrees(velocity.yaw) == pytest.approx(-29.0, abs=3.0)
 
 
 def test_a_walker_who_turns_round_is_led_the_new_way_after_three_sightings() -> None:
