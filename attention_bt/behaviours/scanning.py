@@ -458,7 +458,7 @@ class SelectScanTarget(AttentionBehaviour):
         track = self.state.watch.track
         if not track.sightings:
             return None
-        stamp, yaw, pitch = track.sightings[-1]
+        stamp, yaw, pitch, _ = track.sightings[-1]
         if stamp < scan.stamp:
             return None  # not seen moving in the newest frame: it may have stopped
         now_heading = self.heading()

@@ -179,7 +179,7 @@ class MotionWatch:
         track when it is too far from the last sighting or that one is too old."""
         world = to_world(found.direction, found.heading)
         if self.track.sightings:
-            stamp, yaw, pitch = self.track.sightings[-1]
+            stamp, yaw, pitch, _ = self.track.sightings[-1]
             lost = found.stamp - stamp > MOTION_HOLD_S
             if lost or apart(world, WorldAngles(yaw, pitch)) > MOTION_TRACK_GATE:
                 self.track = Track()

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from attention_bt.model.geometry import HeadAngles, WorldAngles, wrap_angle
 
@@ -82,13 +83,22 @@ LEAD_S = 0.1
 """How far ahead of now the prediction aims: the head's own lag behind its plan."""
 
 
+class Sighting(NamedTuple):
+    """One sighting: its capture time (s), direction (world frame, rad) and standard
+    deviation (rad: the detector's scatter, and its dating error times the head's
+    speed when the image was taken)."""
+
+    stamp: float
+    yaw: float
+    pitch: float
+    spread: float
+
+
 @dataclass
 class Track:
     """The recent sightings of one person and their angular velocity."""
 
-    sightings: deque[tuple[float, float, float]] = field(default_factory=lambda: deque(maxlen=32))
-    # each sighting's standard deviation (rad), in step with ``sightings``
-    spreads: deque[float] = field(default_factory=lambda: deque(maxlen=32), repr=False)
+    sightings: deque[Sighting] = field(default_factory=lambda: deque(maxlen=32))
     # the fit of the sightings as they were (newest stamp, count): refitted only after
     # a sighting is added, not in every tick that asks
     _fitted: tuple[tuple[float, int], tuple[HeadAngles, WorldAngles] | None] | None = field(
@@ -102,28 +112,26 @@ class Track:
         farther than :data:`MAX_JUMP`, beyond ``slack``: how far the sighting itself may
         be off, its dating error times the head's speed when its image was taken)
         starts the track afresh: it is not walking (the time between two sightings may
-        be :data:`DATING_ERROR_S` longer than their stamps say). Without the slack, a walker seen
-        while the head caught up with them at 150 deg/s read as a jump, the track
-        started again with no velocity, and the head stopped behind them."""
+        be :data:`DATING_ERROR_S` longer than their stamps say). Without the slack, a
+        walker seen while the head caught up with them at 150 deg/s read as a jump, the
+        track started again with no velocity, and the head stopped behind them."""
         if not (math.isfinite(stamp) and world.is_finite):
             return
         if self.sightings:
-            last, yaw, pitch = self.sightings[-1]
+            last, yaw, pitch, _ = self.sightings[-1]
             if stamp <= last:
                 return
             step = (wrap_angle(world.yaw - yaw), world.pitch - pitch)
             moved = math.hypot(*step) - slack
             if moved > MAX_JUMP or moved > MAX_SPEED * (stamp - last + DATING_ERROR_S):
                 self.sightings.clear()
-                self.spreads.clear()
             elif self._turned_round(step):
                 # two steps in a row against the fitted walk: they turned round, and
                 # the sightings before the turn would hold the fit at no velocity
                 while len(self.sightings) > 2:
                     self.sightings.popleft()
-                    self.spreads.popleft()
-        self.sightings.append((stamp, world.yaw, world.pitch))
-        self.spreads.append(math.hypot(SCATTER, max(0.0, slack) / 2.0))
+        spread = math.hypot(SCATTER, max(0.0, slack) / 2.0)
+        self.sightings.append(Sighting(stamp, world.yaw, world.pitch, spread))
 
     def _turned_round(self, step: tuple[float, float]) -> bool:
         """Whether ``step`` (from the newest sighting to the next) and the one before
@@ -153,7 +161,7 @@ class Track:
         newest sighting's time (less scattered than that sighting alone)."""
         if not self.sightings:
             return None
-        key = (self.sightings[-1][0], len(self.sightings))
+        key = (self.sightings[-1].stamp, len(self.sightings))
         if self._fitted is not None and self._fitted[0] == key:
             return self._fitted[1]
         fitted = self._fit_now()
@@ -162,12 +170,12 @@ class Track:
 
     def _fit_now(self) -> tuple[HeadAngles, WorldAngles] | None:
         recent, weights = self._recent()
-        if len(recent) < 3 or recent[-1][0] - recent[0][0] < MIN_SPAN_S:
+        if len(recent) < 3 or recent[-1].stamp - recent[0].stamp < MIN_SPAN_S:
             return None
-        t0, y0, _ = recent[0]
-        ts = [s[0] - t0 for s in recent]
-        yaws = [wrap_angle(s[1] - y0) for s in recent]  # unwrapped around the first
-        pitches = [s[2] for s in recent]
+        t0, y0 = recent[0].stamp, recent[0].yaw
+        ts = [s.stamp - t0 for s in recent]
+        yaws = [wrap_angle(s.yaw - y0) for s in recent]  # unwrapped around the first
+        pitches = [s.pitch for s in recent]
         yaw = _line(ts, yaws, weights)
         pitch = _line(ts, pitches, weights)
         if math.hypot(yaw.slope, pitch.slope) > MAX_SPEED:
@@ -182,18 +190,17 @@ class Track:
         and, while the head turns, its timing jitter times the head's speed; the newest
         alone sent the head a few degrees back and forth about a still face)."""
         recent, weights = self._recent()
-        y0, total = recent[-1][1], sum(weights)
+        y0, total = recent[-1].yaw, sum(weights)
         pairs = list(zip(recent, weights, strict=True))
-        off = sum(w * wrap_angle(s[1] - y0) for s, w in pairs) / total
-        return WorldAngles(wrap_angle(y0 + off), sum(w * s[2] for s, w in pairs) / total)
+        off = sum(w * wrap_angle(s.yaw - y0) for s, w in pairs) / total
+        return WorldAngles(wrap_angle(y0 + off), sum(w * s.pitch for s, w in pairs) / total)
 
-    def _recent(self) -> tuple[list[tuple[float, float, float]], list[float]]:
+    def _recent(self) -> tuple[list[Sighting], list[float]]:
         """The sightings of the last :data:`WINDOW_S` and their weights (inverse
         variances, 1/rad²)."""
-        since = self.sightings[-1][0] - WINDOW_S
-        pairs = zip(self.sightings, self.spreads, strict=True)
-        recent = [(s, 1.0 / (d * d)) for s, d in pairs if s[0] >= since]
-        return [s for s, _ in recent], [w for _, w in recent]
+        since = self.sightings[-1].stamp - WINDOW_S
+        recent = [s for s in self.sightings if s.stamp >= since]
+        return recent, [1.0 / (s.spread * s.spread) for s in recent]
 
     def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
         """Where the person is at ``now + lead_s`` if they keep their velocity (from
@@ -201,7 +208,7 @@ class Track:
         newest sighting while too few fit); None before any sighting."""
         if not self.sightings:
             return None
-        stamp, yaw, pitch = self.sightings[-1]
+        stamp, yaw, pitch, _ = self.sightings[-1]
         fitted = self._fit()
         if fitted is None:
             return WorldAngles(yaw, pitch)

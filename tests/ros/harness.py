@@ -38,6 +38,7 @@ __all__ = [
     "RosMaster",
     "TrajectoryClient",
     "free_port",
+    "poll",
     "master_answers",
     "ros_environment",
     "wait_for",
@@ -58,7 +59,7 @@ def wait_for(what: str, probe: Callable[[], T | None], timeout: float = WAIT_S) 
     return launcher.wait_for(what, probe, timeout)
 
 
-def _holds(condition: Callable[[], bool], timeout: float) -> bool:
+def poll(condition: Callable[[], bool], timeout: float) -> bool:
     """Whether ``condition`` holds within ``timeout`` wall-clock seconds."""
     try:
         launcher.wait_for("a condition", condition, timeout)
@@ -92,7 +93,7 @@ class TrajectoryClient:
         """Whether the server connected within ``timeout`` wall-clock seconds."""
         from ros_adapter.node.head import server_connected
 
-        return _holds(lambda: server_connected(self.action_client), timeout)
+        return poll(lambda: server_connected(self.action_client), timeout)
 
     def send_goal(self, goal: Any) -> None:
         """Send ``goal`` (a ``FollowJointTrajectoryGoal``); it replaces the tracked one."""
@@ -102,7 +103,7 @@ class TrajectoryClient:
         """Whether the tracked goal finished within ``timeout`` wall-clock seconds."""
         from actionlib import CommState
 
-        return _holds(lambda: self._goal.get_comm_state() == CommState.DONE, timeout)
+        return poll(lambda: self._goal.get_comm_state() == CommState.DONE, timeout)
 
     def cancel_goal(self) -> None:
         """Ask the server to cancel the tracked goal."""

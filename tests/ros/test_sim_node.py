@@ -17,13 +17,13 @@ import re
 import subprocess
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from .harness import REPO, WAIT_S, RosMaster, TrajectoryClient
+from .harness import REPO, WAIT_S, RosMaster, TrajectoryClient, poll
 
 SCENARIO = """
 name: test_talker
@@ -106,15 +106,6 @@ def sim(ros_node: RosMaster, scenario_file: Path) -> Iterator[Sim]:
     running = start_sim(ros_node, scenario_file, PREFIX, "--camera-rate", "10")
     yield running
     assert running.stop() == 0, "".join(running.lines)[-2000:]
-
-
-def poll(condition: Callable[[], bool], timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(0.02)
-    return condition()
 
 
 class Arrivals:

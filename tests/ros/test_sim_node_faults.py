@@ -12,8 +12,8 @@ from typing import Any
 
 import pytest
 
-from .harness import WAIT_S, RosMaster, TrajectoryClient
-from .test_sim_node import Latest, Sim, head_yaw, poll, start_sim, trajectory_goal
+from .harness import WAIT_S, RosMaster, TrajectoryClient, poll
+from .test_sim_node import Latest, Sim, head_yaw, start_sim, trajectory_goal
 
 SCENARIO = """
 name: faulty_head

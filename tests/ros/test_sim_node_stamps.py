@@ -7,8 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .harness import WAIT_S, RosMaster
-from .test_sim_node import Arrivals, poll, start_sim
+from .harness import WAIT_S, RosMaster, poll
+from .test_sim_node import Arrivals, start_sim
 
 SCENARIO = "name: stamps\nseed: 2\nrealism: ideal\npeople: []\n"
 ERROR_S = 0.1
