@@ -735,10 +735,12 @@ def test_a_shift_ends_where_the_node_realigns_head_and_base() -> None:
     assert [(g.reversals, g.choice_changes) for g in shifts] == [(0, 0)] * len(shifts)
     start = realignment_start(tr, shift.start, shift.end)
     assert start == pytest.approx(tr.goals[1][0])
-    # without the base turning, the same head motion would be a reversal
+    # without the base turning, the same head motion is a reversal and its goal a
+    # change of choice (the camera turns back to A)
     for r in tr.truth:
         r["base"]["theta_deg"] = 0.0
     assert realignment_start(tr, shift.start, shift.end) is None
+    assert [(g.person, g.reversals, g.choice_changes) for g in gaze_shifts(tr)] == [("A", 1, 1)]
 
 
 def test_settled_aim_is_the_angle_from_the_face_at_the_end_of_each_fixation() -> None:
