@@ -34,10 +34,13 @@ DEFAULT_NAMESPACE = "/attention"
 
 @dataclass(frozen=True)
 class GazeGoal:
-    """Where the head should look: absolute (base-frame) head angles, and why."""
+    """Where the head should look: absolute (base-frame) head angles, and why; and,
+    for a person walking, how fast that place moves (``rate``, base-frame rad/s), so
+    the head can move with them (:mod:`~attention_bt.model.smooth_pursuit`)."""
 
     angles: HeadAngles
     reason: str
+    rate: HeadAngles | None = None
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from py_trees.common import Status
@@ -20,6 +21,7 @@ from attention_bt.model.geometry import HeadAngles, Pose2D, wrap_angle
 from attention_bt.model.limits import PEPPER_HEAD, clamp_head
 from attention_bt.model.motion import HeadTrajectory
 from attention_bt.model.realignment import plan_realignment
+from attention_bt.model.smooth_pursuit import pursue
 from attention_bt.ports import MoveStatus
 
 
@@ -32,6 +34,30 @@ def describe(angles: HeadAngles) -> str:
     return f"yaw {_deg(angles.yaw)} pitch {_deg(angles.pitch)} deg"
 
 
+REPLAN_BEFORE_S = 0.2
+"""A pursuit is planned anew this long before its plan ends (the ride along the
+walker's line, then a stop of about 0.1 s), in case no new face message has replanned
+it by then."""
+
+LINE_CHECK_S = 0.5
+"""Two pursuit lines that part by more than ``retargetDeadBand`` within this time are
+different lines: the pursuit is replanned."""
+
+
+@dataclass(frozen=True)
+class _Line:
+    """What a pursuit goal was planned for: at ``stamp``, the aim and its rate (rad/s)."""
+
+    stamp: float
+    aim: HeadAngles
+    rate: HeadAngles
+    smooth: bool = True  # pursued; False: a plain move to the aim (no pursuit fitted)
+
+    def at(self, t: float) -> HeadAngles:
+        dt = t - self.stamp
+        return HeadAngles(self.aim.yaw + self.rate.yaw * dt, self.aim.pitch + self.rate.pitch * dt)
+
+
 def _apart(a: HeadAngles, b: HeadAngles) -> float:
     return max(abs(wrap_angle(a.yaw - b.yaw)), abs(a.pitch - b.pitch))
 
@@ -42,6 +68,10 @@ class LookAt(AttentionBehaviour):
     The target is fixed (``target``) or read from the ``goal`` key each tick; when it
     moves by more than ``retargetDeadBand`` from the one the head is moving to, a new
     trajectory preempts the old one (at most one a tick, none while it is steady).
+    A goal with a ``rate`` (a walker) is pursued instead: the head is planned onto
+    the goal's moving line at its speed (:func:`~attention_bt.model.smooth_pursuit.pursue`),
+    RUNNING all the while, and replanned when the line changes by more than
+    ``retargetDeadBand`` or its ride is about to end.
     RUNNING while the head moves, SUCCESS on arrival (joints within tolerance, or the
     controller reports success), FAILURE if the move fails or times out. With
     ``realign``, an arrival beyond the realignment threshold turns the base while the
@@ -85,11 +115,14 @@ class LookAt(AttentionBehaviour):
         self._deadline = 0.0
         self._realign_until: float | None = None
         self._realign_text = ""
+        self._line: _Line | None = None  # the pursuit under way, if any
+        self._plan_end = 0.0
 
     def initialise(self) -> None:
         self._sent = None
         self._trajectory = None
         self._realign_until = None
+        self._line = None
 
     def _measured(self, joints: HeadAngles) -> Measured:
         """The joint states as the commanded plan is checked against them."""
@@ -146,8 +179,15 @@ class LookAt(AttentionBehaviour):
             target = clamp_head(goal.angles)
         except ValueError:
             return self.says(Status.FAILURE, f"refused a non-finite target from {goal.reason}")
+        if goal.rate is not None:
+            return self._pursue(goal, target, goal.rate, joints)
+        pursued, self._line = self._line is not None, None
         tolerance = self.config.arrival_tolerance
-        if self._sent is None or _apart(target, self._sent) > self.config.retarget_dead_band:
+        if (
+            self._sent is None
+            or pursued
+            or _apart(target, self._sent) > self.config.retarget_dead_band
+        ):
             if self._sent is None and _apart(joints, target) <= tolerance:
                 return self._arrived(joints, f"already at {describe(target)} ({goal.reason})")
             now = self.now()
@@ -180,6 +220,43 @@ class LookAt(AttentionBehaviour):
             self._finish()
             return self.says(Status.FAILURE, f"head did not reach {describe(target)} in time")
         return self.says(Status.RUNNING, f"moving to {describe(target)}: {goal.reason}")
+
+    def _pursue(
+        self, goal: GazeGoal, target: HeadAngles, rate: HeadAngles, joints: HeadAngles
+    ) -> Status:
+        """Move with a walker: onto their line, at their speed (see the class text)."""
+        now = self.now()
+        head = self.ports.command
+        line = _Line(now, target, rate)
+        speed = f"{math.degrees(math.hypot(rate.yaw, rate.pitch)):.0f} deg/s"
+        band = self.config.retarget_dead_band
+        old = self._line
+        if self._sent is not None and old is not None and head.status() is MoveStatus.ACTIVE:
+            if old.smooth and now < self._plan_end - REPLAN_BEFORE_S:
+                parted = max(_apart(old.at(t), line.at(t)) for t in (now, now + LINE_CHECK_S))
+                if parted <= band:
+                    return self.says(Status.RUNNING, f"pursuing at {speed}: {goal.reason}")
+            elif not old.smooth and _apart(target, self._sent) <= band:
+                return self.says(Status.RUNNING, f"moving to them: {goal.reason}")
+        start = head.plan(now, self._measured(joints))
+        smooth = pursue(start, now, target, rate, self.config.peak_head_velocity)
+        # not reachable smoothly (out of range, or too fast to catch): a plain move
+        plan = smooth or start.retarget(now, target, self.config.peak_head_velocity)
+        self._line = replace(line, smooth=smooth is not None)
+        trajectory = plan.trajectory(now)
+        self._move = head.send(plan, trajectory)
+        self._sent = target
+        self._trajectory = trajectory
+        self._sent_at = now
+        self._plan_end = plan.end
+        self._deadline = now + trajectory.duration + self.config.head_move_timeout_s
+        self.set("head_busy", True)
+        fault = f" ({head.why})" if head.rebuilt else ""
+        how = "pursuing" if self._line.smooth else "moving to them"
+        return self.says(
+            Status.RUNNING,
+            f"{how} at {speed} from {describe(target)}{fault}: {goal.reason}",
+        )
 
     def _arrived(self, joints: HeadAngles, message: str) -> Status:
         if self.realign:

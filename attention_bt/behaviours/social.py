@@ -129,7 +129,7 @@ class ChooseSocialTarget(AttentionBehaviour):
         return self._look(look)
 
     def _look(self, look: Look) -> Status:
-        self.set("goal", None if look.aim is None else GazeGoal(look.aim, look.why))
+        self.set("goal", None if look.aim is None else GazeGoal(look.aim, look.why, look.rate))
         return self.says(Status.SUCCESS, look.feedback)
 
 

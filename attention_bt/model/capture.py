@@ -260,7 +260,7 @@ class SensorCache:
         """A face message that arrived at ``now``: taken a face latency earlier
         (:meth:`face_latency`: measured, or ``face_latency_s`` until it is)."""
         with self._lock:
-            latency = self.face_latency_s
+            latency, dated = self.face_latency_s, True
             if self._latency is not None:
                 self._latency.observe(
                     now,
@@ -270,8 +270,9 @@ class SensorCache:
                     self._head.first_range,
                 )
                 latency = self._latency.estimate.value
+                dated = self._latency.estimate.trusted
             c = self._capture(now - latency)
-            frame = FaceFrame(faces, c.stamp, c.head, c.heading, now, c.head_speed)
+            frame = FaceFrame(faces, c.stamp, c.head, c.heading, now, c.head_speed, dated, latency)
             self._faces = frame
         return frame
 

@@ -45,6 +45,8 @@ class FaceFrame:
     heading: float | None = None  # base heading in the world at image time (rad)
     received: float | None = None  # when the message arrived
     head_speed: float | None = None  # rad/s the head turned at image time (None: unknown)
+    dated: bool = True  # stamped by a measured latency (False: the configured guess)
+    latency: float = 0.0  # s: the latency it was dated with (stamp = received - latency)
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,13 @@ WINDOW_S = 0.5
 """Sightings this recent fit the velocity: long enough to average the detector's
 jitter (5 sightings at 10 Hz), short enough to follow a person who turns round."""
 
+GAP_WINDOW_S = 1.0
+"""After a gap in the sightings (the detector missed the face in a few messages in a
+row: the simulator's misses leave 0.4-0.5 s without a sighting now and then) fewer
+than three are left in :data:`WINDOW_S`; the last three still fit a walk if they span
+no more than this. Without it the first sighting after the gap had no velocity, the
+head was sent to where that image saw the walker, and fell 16 deg behind them."""
+
 MIN_SPAN_S = 0.15
 """The fit needs sightings spanning at least this long (and three of them): three
 sightings at 10 Hz span 0.2 s less the detector's timing jitter (at 0.2 s, the three
@@ -79,8 +86,23 @@ each a few degrees off, no longer pull the walk's line off the steady ones (a wa
 seen while the head swung back after they turned round was placed 5 deg behind where
 they were, and the head stopped behind them)."""
 
-LEAD_S = 0.1
+LEAD_S = 0.05
 """How far ahead of now the prediction aims: the head's own lag behind its plan."""
+
+STEADY_SIGHTINGS = 3
+"""A walk is steady enough to move the head with it (:meth:`Track.pursuit_rate`) once
+this many sightings lie on its line..."""
+
+STEADY_SPAN_S = 0.15
+"""... spanning this long (four messages at 10 Hz)..."""
+
+LINEARITY = 3.0
+"""... and scattering about it by no more than this many times what their spreads
+allow (the square root of the fit's reduced chi-square). A face that jumped 10 deg
+between messages (another person the detector's tracker took for the same one) fits
+a line too, as a step: its slope passed as a walk of 30 deg/s, and a head moving with
+it overshot the face by 13 deg; a walker's sightings scatter about their line by
+their spreads."""
 
 
 class Sighting(NamedTuple):
@@ -101,12 +123,15 @@ class Track:
     sightings: deque[Sighting] = field(default_factory=lambda: deque(maxlen=32))
     # the fit of the sightings as they were (newest stamp, count): refitted only after
     # a sighting is added, not in every tick that asks
-    _fitted: tuple[tuple[float, int], tuple[HeadAngles, WorldAngles] | None] | None = field(
+    _fitted: tuple[tuple[float, int], _Fit | None] | None = field(
         default=None, repr=False, compare=False
     )
     _against: bool = field(default=False, repr=False, compare=False)  # the last step: back
+    _latency: float | None = field(default=None, repr=False, compare=False)  # their dating
 
-    def add(self, stamp: float, world: WorldAngles, slack: float = 0.0) -> None:
+    def add(
+        self, stamp: float, world: WorldAngles, slack: float = 0.0, latency: float | None = None
+    ) -> None:
         """A sighting at capture time ``stamp``; an older or equal one is ignored. One
         that only a jump could reach from the last (faster than :data:`MAX_SPEED`, or
         farther than :data:`MAX_JUMP`, beyond ``slack``: how far the sighting itself may
@@ -114,9 +139,20 @@ class Track:
         starts the track afresh: it is not walking (the time between two sightings may
         be :data:`DATING_ERROR_S` longer than their stamps say). Without the slack, a
         walker seen while the head caught up with them at 150 deg/s read as a jump, the
-        track started again with no velocity, and the head stopped behind them."""
+        track started again with no velocity, and the head stopped behind them.
+
+        ``latency``: the detector latency its capture time was dated with (None: not
+        known). A sighting dated with a latency more than half :data:`DATING_ERROR_S`
+        from the one before (a measured latency in place of the configured guess)
+        starts the track afresh: the two are posed with the head of different moments,
+        and together, 0.15 s apart, they fitted a walk of 79 deg/s to someone walking
+        at 28."""
         if not (math.isfinite(stamp) and world.is_finite):
             return
+        if latency is not None:
+            if self._latency is not None and abs(latency - self._latency) > DATING_ERROR_S / 2:
+                self.sightings.clear()
+            self._latency = latency
         if self.sightings:
             last, yaw, pitch, _ = self.sightings[-1]
             if stamp <= last:
@@ -138,7 +174,7 @@ class Track:
         both go against the fitted velocity, which is a walk (at least
         :data:`STILL_SPEED`)."""
         fitted = self._fit()
-        rate = None if fitted is None else fitted[0]
+        rate = None if fitted is None else fitted.rate
         walking = rate is not None and math.hypot(rate.yaw, rate.pitch) >= STILL_SPEED
         against = walking and rate is not None and step[0] * rate.yaw + step[1] * rate.pitch < 0.0
         before, self._against = self._against, bool(against)
@@ -154,11 +190,22 @@ class Track:
         unless :data:`SIGNIFICANCE` standard errors from it; None when there are too
         few sightings, or the fit is no person's speed."""
         fitted = self._fit()
-        return None if fitted is None else fitted[0]
+        return None if fitted is None else fitted.rate
 
-    def _fit(self) -> tuple[HeadAngles, WorldAngles] | None:
-        """The velocity (as :meth:`velocity`) and the fitted line's direction at the
-        newest sighting's time (less scattered than that sighting alone)."""
+    def pursuit_rate(self) -> HeadAngles | None:
+        """The velocity, if it is a walk (at least :data:`STILL_SPEED`) steady enough to
+        move the head with: :data:`STEADY_SIGHTINGS` sightings over
+        :data:`STEADY_SPAN_S` on one line (:data:`LINEARITY`); else None."""
+        fitted = self._fit()
+        if fitted is None or not fitted.steady:
+            return None
+        rate = fitted.rate
+        return rate if math.hypot(rate.yaw, rate.pitch) >= STILL_SPEED else None
+
+    def _fit(self) -> _Fit | None:
+        """The velocity (as :meth:`velocity`), the fitted line's direction at the
+        newest sighting's time (less scattered than that sighting alone), and whether
+        the sightings are a steady walk."""
         if not self.sightings:
             return None
         key = (self.sightings[-1].stamp, len(self.sightings))
@@ -168,7 +215,7 @@ class Track:
         self._fitted = (key, fitted)
         return fitted
 
-    def _fit_now(self) -> tuple[HeadAngles, WorldAngles] | None:
+    def _fit_now(self) -> _Fit | None:
         recent, weights = self._recent()
         if len(recent) < 3 or recent[-1].stamp - recent[0].stamp < MIN_SPAN_S:
             return None
@@ -182,7 +229,13 @@ class Track:
             return None
         rate = HeadAngles(yaw.significant_slope, pitch.significant_slope)
         at = WorldAngles(wrap_angle(y0 + yaw.value_at(ts[-1])), pitch.value_at(ts[-1]))
-        return rate, at
+        steady = (
+            len(recent) >= STEADY_SIGHTINGS
+            and ts[-1] >= STEADY_SPAN_S - 1e-9
+            and yaw.scatter <= LINEARITY
+            and pitch.scatter <= LINEARITY
+        )
+        return _Fit(rate, at, steady)
 
     def _still_at(self) -> WorldAngles:
         """Where someone standing still is: the weighted mean of their sightings over
@@ -196,10 +249,14 @@ class Track:
         return WorldAngles(wrap_angle(y0 + off), sum(w * s.pitch for s, w in pairs) / total)
 
     def _recent(self) -> tuple[list[Sighting], list[float]]:
-        """The sightings of the last :data:`WINDOW_S` and their weights (inverse
-        variances, 1/rad²)."""
+        """The sightings of the last :data:`WINDOW_S`, or the last three if fewer are
+        and those span no more than :data:`GAP_WINDOW_S` (the detector missed the
+        face for a moment), and their weights (inverse variances, 1/rad²)."""
         since = self.sightings[-1].stamp - WINDOW_S
         recent = [s for s in self.sightings if s.stamp >= since]
+        last = list(self.sightings)[-3:]
+        if len(recent) < 3 and last[-1].stamp - last[0].stamp <= GAP_WINDOW_S:
+            recent = last
         return recent, [1.0 / (s.spread * s.spread) for s in recent]
 
     def predict(self, now: float, lead_s: float = LEAD_S) -> WorldAngles | None:
@@ -212,21 +269,33 @@ class Track:
         fitted = self._fit()
         if fitted is None:
             return WorldAngles(yaw, pitch)
-        if math.hypot(fitted[0].yaw, fitted[0].pitch) < STILL_SPEED:
+        if math.hypot(fitted.rate.yaw, fitted.rate.pitch) < STILL_SPEED:
             return self._still_at()
-        rate, at = fitted
+        rate, at = fitted.rate, fitted.at
         ahead = max(0.0, now - stamp) + lead_s
         return WorldAngles(wrap_angle(at.yaw + rate.yaw * ahead), at.pitch + rate.pitch * ahead)
 
 
+class _Fit(NamedTuple):
+    """A track's fit: the velocity, the line's direction at the newest sighting, and
+    whether the sightings are a steady walk (:meth:`Track.pursuit_rate`)."""
+
+    rate: HeadAngles
+    at: WorldAngles
+    steady: bool
+
+
 @dataclass(frozen=True)
 class _Line:
-    """A least-squares line through (t, value) points and its slope's standard error."""
+    """A least-squares line through (t, value) points, its slope's standard error, and
+    how far the points scatter about it in units of their spreads (the square root of
+    the reduced chi-square; 0 for three or fewer points)."""
 
     mean_t: float
     mean_value: float
     slope: float
     error: float
+    scatter: float = 0.0
 
     @property
     def significant_slope(self) -> float:
@@ -255,5 +324,6 @@ def _line(ts: list[float], values: list[float], weights: list[float]) -> _Line:
         return _Line(mt, mv, 0.0, 0.0)
     slope = sum(w * (t - mt) * (v - mv) for w, t, v in points) / var
     residuals = sum(w * (v - mv - slope * (t - mt)) ** 2 for w, t, v in points)
-    scattered = math.sqrt(residuals / (n - 2) / var) if n > 2 else 0.0
-    return _Line(mt, mv, slope, max(scattered, math.sqrt(1.0 / var)))
+    chi = math.sqrt(residuals / (n - 2)) if n > 2 else 0.0
+    scattered = chi / math.sqrt(var)
+    return _Line(mt, mv, slope, max(scattered, math.sqrt(1.0 / var)), chi)

@@ -45,6 +45,8 @@ class Target:
     stamp: float = 0.0  # when its percept was captured
     distance: float = math.inf  # metres to a face (unknown depth: the assumed one)
     head_speed: float = 0.0  # rad/s the head turned when its image was taken
+    dated: bool = True  # its image's time from a measured latency, not the configured one
+    latency: float = 0.0  # s: the latency its image was dated with
 
 
 @dataclass

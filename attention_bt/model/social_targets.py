@@ -58,11 +58,13 @@ class Moment:
 @dataclass(frozen=True)
 class Look:
     """A decision: where the head goes (base frame of now; None: it stays where it is),
-    the goal's reason, and what the live tree's feedback adds to it."""
+    the goal's reason, what the live tree's feedback adds to it, and how fast the aim
+    moves when it follows someone walking."""
 
     aim: HeadAngles | None
     why: str
     note: str = ""
+    rate: HeadAngles | None = None  # rad/s: the aim moves so (a walker pursued), or None
 
     @property
     def feedback(self) -> str:
@@ -160,6 +162,8 @@ def find_targets(
                     frame.stamp,
                     distance,
                     frame.head_speed or 0.0,
+                    frame.dated,
+                    frame.latency,
                 )
             )
     voice_target = None

@@ -85,3 +85,29 @@ def test_a_walker_is_followed_as_well_as_with_the_latency_known(true_face_latenc
     assert median <= matched + 1.0, (
         f"median lag {median:.1f} deg (max {max(lags):.1f}); {matched:.1f} with the latency known"
     )
+
+
+def test_a_walker_met_before_the_latency_is_measured_is_not_run_away_from() -> None:
+    """No warm-up: the first person is a walker crossing at 1 m/s, 2 m away, and back,
+    while the faces arrive 0.3 s after their images and the node still dates them
+    0.15 s (its estimate is not yet trusted). Each face is then posed with the head of
+    the wrong moment, off by 0.15 s times the head's speed, and while the head speeds
+    up that error grows with it: a head that caught up onto the walk within 0.1 s fed
+    back 1.5 times what it corrected and ran away to the joint limit within 2 s."""
+    py_trees.blackboard.Blackboard.clear()
+    rig = Rig.attention(AttentionConfig(), delays=Delays(0.3, 0.10, 0.03))
+    start = rig.robot.clock.now()
+    path = [(start + 2.4 * k, 2.0, -1.2 if k % 2 == 0 else 1.2) for k in range(4)]
+    rig.world.add_walker(path, label="walker")
+    rig.request("social")
+    errors = []
+    for k in range(int(7.0 / 0.05)):
+        rig.tick()
+        t = (k + 1) * 0.05
+        leg = t % 4.8
+        y = -1.2 + leg if leg < 2.4 else 3.6 - leg
+        truth = math.degrees(math.atan2(y, 2.0))  # where the walker is now
+        if t >= 1.5:
+            errors.append(abs(deg(rig.head().yaw) - truth))
+    assert max(errors) <= 30.0, f"the head strayed {max(errors):.0f} deg from the walker"
+    assert statistics.median(errors) <= 5.0, f"median {statistics.median(errors):.1f} deg"

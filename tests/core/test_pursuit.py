@@ -183,3 +183,39 @@ def test_a_swing_dated_a_little_wrong_does_not_make_a_still_person_walk() -> Non
     predicted = track.predict(0.75)
     assert predicted is not None
     assert math.degrees(predicted.yaw) == pytest.approx(-29.0, abs=1.0)
+
+
+def test_a_steady_walker_is_pursued_at_their_speed() -> None:
+    """29 deg/s seen at 10 Hz, each sighting up to 1 deg off: the head may move with
+    them, at their speed."""
+    for seed in range(20):
+        rate = sightings(29.0, 1.0, seed).pursuit_rate()
+        assert rate is not None, f"seed {seed}: a steady walk not pursued"
+        assert math.degrees(rate.yaw) == pytest.approx(29.0, abs=4.0)
+
+
+def test_a_face_that_jumped_between_messages_is_not_pursued() -> None:
+    """Someone at 15 deg for half a second, then (another person the detector's tracker
+    took for them) at 5 deg: a step, within a walker's reach of the last sighting, but
+    on no line: the head is not moved with it, though it leads the step."""
+    track = Track()
+    for k in range(6):
+        track.add(0.1 * k, WorldAngles(math.radians(15.0), 0.0))
+    for k in range(6, 8):
+        track.add(0.1 * k, WorldAngles(math.radians(5.0), 0.0))
+    velocity = track.velocity()
+    assert velocity is not None and velocity.yaw < 0.0  # read as moving
+    assert track.pursuit_rate() is None
+
+
+def test_a_walker_seen_again_after_a_gap_keeps_their_speed() -> None:
+    """A walker at 29 deg/s seen at 10 Hz, then missed for 0.45 s (four messages in a
+    row): the first sighting after the gap still fits their walk, and the head keeps
+    moving with them instead of being sent to where that image saw them."""
+    track = Track()
+    times = [0.1 * k for k in range(6)] + [0.95]
+    for t in times:
+        track.add(t, WorldAngles(math.radians(10.0 + 29.0 * t), 0.0))
+    rate = track.pursuit_rate()
+    assert rate is not None
+    assert math.degrees(rate.yaw) == pytest.approx(29.0, abs=1.0)

@@ -204,7 +204,7 @@ def test_a_walker_relabelled_by_the_tracker_is_still_followed_and_led() -> None:
             choose(state, "faces only", [face(-20 + 29 * t, label, t)], None, at(config, t + 0.05))
         )
     assert state.fixation is not None and state.fixation.target.label == "107"
-    assert all(isinstance(look, Look) and "leading them" in look.why for look in looks[-4:])
+    assert all(isinstance(look, Look) and "pursuing them" in look.why for look in looks[-4:])
     # led to where they are 0.05 s after the image plus the lead, not where they were
     assert aim_deg(looks[-1]) == about(-20 + 29 * (1.1 + 0.05 + LEAD_S), within=1.0)
 
@@ -282,5 +282,5 @@ def test_a_lone_walker_is_followed_past_the_fixation_time_not_held_by_the_shift(
         looks.append(choose(state, "faces only", [face(-30 + 29 * t, "ana", t)], None, moment))
     late = looks[22:]  # after the fixation's 2 s
     assert not any("committed" in look.why for look in late if isinstance(look, Look))
-    assert all(isinstance(look, Look) and "leading them" in look.why for look in late)
+    assert all(isinstance(look, Look) and "pursuing them" in look.why for look in late)
     assert aim_deg(looks[-1]) == about(-30 + 29 * (2.9 + 0.05 + LEAD_S), within=1.0)
