@@ -66,7 +66,7 @@ def create_social(
                 ChooseSocialTarget(config, "voice only", namespace=ns),
             ),
             ChooseMotionTarget(config, namespace=ns),
-            NothingToAttend(namespace=ns),
+            NothingToAttend(config, namespace=ns),
         ],
     )
     attend = py_trees.composites.Sequence(

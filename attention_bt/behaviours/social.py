@@ -33,7 +33,7 @@ from attention_bt.behaviours.base import AttentionBehaviour
 from attention_bt.behaviours.begin import BeginMode
 from attention_bt.blackboard import DEFAULT_NAMESPACE, AttentionStatus, GazeGoal
 from attention_bt.model.config import AttentionConfig
-from attention_bt.model.fixation import face_lost_for_a_moment
+from attention_bt.model.fixation import coasting, face_lost_for_a_moment
 from attention_bt.model.memory import AttentionMemory
 from attention_bt.model.motion_gaze import motion_look
 from attention_bt.model.percepts import engaged_face
@@ -180,21 +180,30 @@ class ChooseMotionTarget(AttentionBehaviour):
 
 class NothingToAttend(AttentionBehaviour):
     """Case 4: no face, no voice, and nothing moving that draws the gaze (or motion
-    switched off). The head stays where it is (the goal is None)."""
+    switched off). The head stays where it is (the goal is None); but a walker being
+    pursued who is missing for a moment is pursued on where their walk puts them
+    (:func:`~attention_bt.model.fixation.coasting`)."""
 
-    READS = ("social_state",)
+    READS = ("social_state", "pose", "tick")
     WRITES = ("goal", "social_state")
 
     def __init__(
         self,
+        config: AttentionConfig | None = None,
         name: str = "Nothing: stay still",
         namespace: str = DEFAULT_NAMESPACE,
     ) -> None:
         super().__init__(name, namespace)
+        self.config = config if config is not None else AttentionConfig()
 
     def update(self) -> Status:
         state = _social_state(self)
         self.set("goal", None)
+        look = None if state is None else coasting(state, _moment(self, self.config))
+        if look is not None:
+            aim = look.aim
+            self.set("goal", None if aim is None else GazeGoal(aim, look.why, look.rate))
+            return self.says(Status.SUCCESS, look.feedback)
         if state is not None and face_lost_for_a_moment(state, self.now()):
             assert state.fixation is not None
             who = state.fixation.target.label or "the face fixated"

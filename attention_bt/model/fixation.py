@@ -61,6 +61,25 @@ def face_lost_for_a_moment(state: SocialState, now: float) -> bool:
     )
 
 
+def coasting(state: SocialState, m: Moment) -> Look | None:
+    """While the pursued walker is missing from the face messages for a moment
+    (:func:`face_lost_for_a_moment`), where their walk puts them now, and its rate:
+    the head keeps moving with them, as people's pursuit outlasts a target's brief
+    disappearance. None when the fixation is not a walker's being pursued. Without it
+    the head stopped at the end of its plan's ride when the detector missed four or five
+    messages in a row (the simulator's bursts), and fell behind the walker."""
+    fixation = state.fixation
+    if fixation is None or not face_lost_for_a_moment(state, m.now):
+        return None
+    rate = state.track.pursuit_rate() if fixation.target.dated else None
+    predicted = state.track.predict(m.now)
+    if rate is None or predicted is None:
+        return None
+    who = fixation.target.label or "the face fixated"
+    why = f"pursuing {who}, not in the face messages for a moment: where their walk puts them"
+    return Look(m.base(predicted), why, rate=rate)
+
+
 def face_dropped(state: SocialState, m: Moment) -> Target | None:
     """The fixated face, where it was, if the face messages have lost it for no longer
     than :data:`FACE_DROPOUT_S` since its last image; else None."""
@@ -140,6 +159,16 @@ def relabelled(state: SocialState, targets: list[Target], m: Moment) -> Target |
     return found[0] if len(found) == 1 else None
 
 
+def tracked_a_moment_ago(state: SocialState, face: Target, m: Moment) -> bool:
+    """The face is where the pursuit track puts its person, whose last sighting is no
+    more than :data:`FACE_DROPOUT_S` older than the face's image: the person the track
+    followed, though their fixation ended while the detector missed them."""
+    sightings = state.track.sightings
+    if not sightings or face.stamp - sightings[-1].stamp > FACE_DROPOUT_S:
+        return False
+    return where_tracked(state, face, m)
+
+
 def where_tracked(state: SocialState, face: Target, m: Moment) -> bool:
     """The face is where the pursuit track puts its person at the face's capture time."""
     expected = state.track.at(face.stamp)
@@ -153,7 +182,8 @@ def confirmed(
     """The targets and faces without the faces not yet seen in
     :data:`FACE_FRAMES_TO_CHOOSE` consecutive messages (the fixated person always
     counts as seen: where they were, or under their track's label wherever they
-    moved), and how many were left out. Records this face message's faces."""
+    moved; with nothing fixated, where the track puts its person a moment after its
+    last sighting), and how many were left out. Records this face message's faces."""
     match = m.config.habituation_radius * 2.0
     worlds = {id(f): m.world(f.angles) for f in faces}
     stamp = faces[0].stamp
@@ -168,6 +198,8 @@ def confirmed(
         if fixed is not None and same_place(here, fixed, match):
             return True
         if followed and face.label == followed:
+            return True
+        if fixation is None and tracked_a_moment_ago(state, face, m):
             return True
         if len(state.frames) < FACE_FRAMES_TO_CHOOSE:
             return False
@@ -231,8 +263,12 @@ def pursuing(state: SocialState) -> bool:
 
 
 def same_person(state: SocialState, target: Target, world: WorldAngles, m: Moment) -> bool:
-    """The new choice is the person already followed (same label, or where they were)."""
+    """The new choice is the person already followed (same label, or where they were;
+    with no face fixated, where their track puts them a moment after its last
+    sighting)."""
     old = state.fixation
+    if target.kind == "face" and (old is None or old.target.kind != "face"):
+        return tracked_a_moment_ago(state, target, m)  # its fixation ended unseen
     if old is None or old.target.kind != "face" or target.kind != "face":
         return False
     if old.target.label and target.label and old.target.label == target.label:

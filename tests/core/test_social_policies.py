@@ -284,3 +284,25 @@ def test_a_lone_walker_is_followed_past_the_fixation_time_not_held_by_the_shift(
     assert not any("committed" in look.why for look in late if isinstance(look, Look))
     assert all(isinstance(look, Look) and "pursuing them" in look.why for look in late)
     assert aim_deg(looks[-1]) == about(-30 + 29 * (2.9 + 0.05 + LEAD_S), within=1.0)
+
+
+def test_a_walker_whose_fixation_ended_unseen_keeps_their_track() -> None:
+    # 29 deg/s from -20 deg, seen at 10 Hz; the fixation ends while the detector misses
+    # them (nothing fixated), and they are seen again 0.3 s later where their walk has
+    # taken them: the same person, whose track still knows their speed
+    config = AttentionConfig()
+    state = SocialState(config)
+    for k in range(8):
+        t = 0.1 * k
+        choose(state, "faces only", [face(-20 + 29 * t, "ana", t)], None, at(config, t + 0.05))
+    assert state.track.pursuit_rate() is not None
+    state.fixation = None  # as NothingToAttend leaves it when a fixation is over
+    t = 1.0
+    look = choose(state, "faces only", [face(-20 + 29 * t, "ana", t)], None, at(config, t + 0.05))
+    assert isinstance(look, Look) and look.rate is not None, look
+    assert math.degrees(look.rate.yaw) == about(29.0, within=2.0)
+    # someone else, far from where the track puts the walker, is not them: a newcomer,
+    # whose first message waits for a second to confirm them
+    state.fixation = None
+    look = choose(state, "faces only", [face(40.0, "ben", 1.1)], None, at(config, 1.15))
+    assert isinstance(look, Wait), look
