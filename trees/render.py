@@ -3,8 +3,9 @@
 :func:`snapshot` walks the tree after a tick and collects each behaviour's status and
 feedback message plus the key blackboard values; it is JSON-serialisable, so the node
 can publish it and ``attention-watch`` can render it on another machine.
-:func:`render` turns a snapshot into a unicode tree, coloured for a terminal if asked;
-subtrees that did not run this tick are folded into one line.
+:func:`render` turns a snapshot into a header (mode, what the mode aims at, its state,
+input ages) and a unicode tree, coloured for a terminal if asked, folded as
+:mod:`trees.outline` says and fitted to a terminal's size by :mod:`trees.screen`.
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ import math
 from typing import Any
 
 import py_trees
-from py_trees.common import Status
 
 from attention_bt.behaviours.actions import describe
 from attention_bt.blackboard import (
@@ -23,9 +23,14 @@ from attention_bt.blackboard import (
     GazeGoal,
     key,
 )
+from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.modes import ModeRequest
 
-SYMBOLS = {"SUCCESS": "✓", "FAILURE": "✕", "RUNNING": "*", "INVALID": "-"}
+from .outline import MANY_STEPS, SYMBOLS, Outline
+from .screen import fit
+
+__all__ = ["COLOURS", "RESET", "SYMBOLS", "render", "snapshot"]
+
 COLOURS = {
     "SUCCESS": "\033[32m",
     "FAILURE": "\033[31m",
@@ -105,30 +110,44 @@ def _mode_state(mode: ModeRequest | None, now: float | None, namespace: str) -> 
     return str(summary(now or 0.0)) if callable(summary) else None
 
 
-def render(snap: dict[str, Any], colour: bool = False) -> str:
-    """A snapshot as text: header lines, then the tree with statuses and feedback."""
+def render(
+    snap: dict[str, Any],
+    colour: bool = False,
+    full: bool = False,
+    width: int | None = None,
+    height: int | None = None,
+) -> str:
+    """A snapshot as text: header lines, then the tree with statuses and feedback.
+
+    Long sequences are folded around their current step unless ``full``. With a
+    ``height``, finished subtrees fold too until the tree fits below the header, and
+    what still does not fit is cut with a last line saying how many more there were;
+    lines are cut to ``width`` visible columns (None: no limit).
+    """
 
     def paint(text: str, status: str) -> str:
         return f"{COLOURS[status]}{text}{RESET}" if colour else text
 
-    lines = []
+    outline = Outline(snap.get("tree", []))
+    header = _header(snap, outline)
+    budget = None if height is None else height - len(header)
+    tree = [
+        paint(text, st if st in COLOURS else "INVALID") for text, st in outline.lines(full, budget)
+    ]
+    return "\n".join(fit(header + tree, width, height))
+
+
+def _header(snap: dict[str, Any], outline: Outline) -> list[str]:
+    """The lines above the tree: mode, status and tick; target; the mode's state;
+    input ages; a blank line."""
     mode = snap.get("mode")
     status = snap.get("status")
-    goal = snap.get("goal")
     head = "mode: " + (f"{mode['state']} (request #{mode['seq']})" if mode else "none")
     if mode and mode.get("location"):
         x, y, z = mode["location"]
         head += f" at ({x:.2f}, {y:.2f}, {z:.2f}) m"
     head += "   status: " + (f"{status['state']}/{status['value']}" if status else "none")
-    lines.append(head + f"   tick: {snap.get('tick')}")
-    if goal:
-        from attention_bt.model.geometry import HeadAngles
-
-        lines.append(
-            f"target: {describe(HeadAngles(goal['yaw'], goal['pitch']))} ({goal['reason']})"
-        )
-    else:
-        lines.append("target: none")
+    lines = [head + f"   tick: {snap.get('tick')}", f"target: {_target(snap, outline)}"]
     if snap.get("mode_state"):
         lines.append(f"state: {snap['mode_state']}")
     ages = snap.get("input_ages") or {}
@@ -137,17 +156,30 @@ def render(snap: dict[str, Any], colour: bool = False) -> str:
         + ", ".join(f"{k} {'never' if v is None else f'{v:.1f} s ago'}" for k, v in ages.items())
     )
     lines.append("")
-    hide_below: int | None = None
-    for node in snap.get("tree", []):
-        depth = node["depth"]
-        if hide_below is not None and depth > hide_below:
-            continue
-        hide_below = None
-        st = node["status"]
-        text = f"{'    ' * depth}{node['kind']} {node['name']} [{SYMBOLS.get(st, '?')}]"
-        if node["feedback"] and st != "INVALID":
-            text += f" -- {node['feedback']}"
-        lines.append(paint(text, st if st in COLOURS else "INVALID"))
-        if st == Status.INVALID.name:
-            hide_below = depth
-    return "\n".join(lines)
+    return lines
+
+
+def _target(snap: dict[str, Any], outline: Outline) -> str:
+    """What the requested mode aims at, whatever else the goal key holds: disabled
+    nothing; seeking the search's step under way (a sweep's look or dwell), with the
+    goal once it meets someone's eyes; location the goal, which describes the point,
+    or the point asked for while the aim is planned; social (the person, their
+    direction) and scanning the goal."""
+    mode = snap.get("mode")
+    state = mode["state"] if mode else None
+    goal = snap.get("goal")
+    aim = None
+    if goal:
+        aim = f"{describe(HeadAngles(goal['yaw'], goal['pitch']))} ({goal['reason']})"
+    if state in (None, "disabled"):
+        return "none"
+    if state == "seeking":
+        step = outline.running_step()
+        if step is None:
+            return aim or "none"
+        where = step.name + (f" (step {step.index} of {step.of})" if step.of > MANY_STEPS else "")
+        return f"{where}; {aim}" if aim else where
+    if state == "location" and aim is None and mode and mode.get("location"):
+        x, y, z = mode["location"]
+        return f"point ({x:.2f}, {y:.2f}, {z:.2f}) m, aim not planned yet"
+    return aim or "none"
