@@ -11,10 +11,11 @@ against the simulator's ground truth:
 4. location: a point on the left, at table height;
 5. disabled: the head centres and stays still.
 
-Live, the terminal shows the node's tree (as ``attention-watch`` does) under the
-narration. ``--headless`` prints only the narration and a summary; ``--duration S``
-fits all phases into about S seconds. Ctrl-C (or SIGTERM, or SIGHUP when the terminal
-closes) stops everything the demo started, and the demo exits with 130.
+Live, the terminal shows the node's tree (as ``attention-watch`` does, fitted to the
+terminal the same way) under the narration. ``--headless`` prints only the narration
+and a summary; ``--duration S`` fits all phases into about S seconds. Ctrl-C (or
+SIGTERM, or SIGHUP when the terminal closes) stops everything the demo started, and
+the demo exits with 130.
 """
 
 from __future__ import annotations
@@ -31,10 +32,12 @@ from pathlib import Path
 from typing import Any
 
 from .launcher import Launcher
+from .terminal import view_size
 
 REPO = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
 SCENARIOS = REPO / "scenarios"
+CLEAR = "\033[H\033[2J"
 
 
 @dataclass(frozen=True)
@@ -116,16 +119,21 @@ class Demo:
             print(line, flush=True)
 
     def draw(self) -> None:
+        """The narration's last lines, then the live tree, fitted to the terminal."""
         if self.args.headless:
             return
         from trees.render import render
+        from trees.screen import fit
 
         with self.obs.lock:
             snap = self.obs.snapshot
-        screen = ["\033[H\033[2J" + "attention-demo (Ctrl-C to stop)", *self.lines[-8:], ""]
+        width, height = view_size(None, None, sys.stdout.isatty())
+        screen = fit(["attention-demo (Ctrl-C to stop)", *self.lines[-8:], ""], width, height)
         if snap is not None:
-            screen.append(render(snap, colour=True))
-        print("\n".join(screen), flush=True)
+            below = None if height is None else max(height - len(screen), 0)
+            screen.extend(render(snap, colour=True, width=width, height=below).splitlines())
+        # no newline after the last line: one would scroll the top off a full screen
+        print(CLEAR + "\n".join(screen), end="", flush=True)
 
     # -- ROS -----------------------------------------------------------------------
 
@@ -373,7 +381,7 @@ def main(argv: list[str] | None = None) -> int:
             except Exception:
                 pass
     if not args.headless:
-        print("\n".join(demo.lines[-20:]))
+        print("\n" + "\n".join(demo.lines[-20:]))  # below the last screen's last line
     return code
 
 
