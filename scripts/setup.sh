@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install everything the attention controller needs, idempotently:
-#   1. Debian 12's ROS1 packages (only those missing; apt runs only when one is), then
-#      a check that each is there, naming any that is not and the command to install it;
+#   1. Debian 12's ROS1 packages, and tmux (only those missing; apt runs only when one
+#      is), then a check that each is there, naming any that is not and the command to
+#      install it;
 #   2. a venv in .venv made from /usr/bin/python3 with system site packages (where
 #      Debian's rospy lives), holding exactly the locked PyPI packages of
 #      requirements.txt (pip --require-hashes) and this project (editable, built with
@@ -22,7 +23,8 @@ ros_packages=(python3-venv python3-rospy python3-roslaunch python3-rosmaster pyt
   python3-diagnostic-updater python3-diagnostic-msgs python3-rosbag python3-rosgraph-msgs
   python3-tf2-ros python3-tf2-geometry-msgs python3-tf2-msgs
   python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev
-  ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-trajectory-msgs ros-sensor-msgs ros-tf2-msgs)
+  ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-trajectory-msgs ros-sensor-msgs ros-tf2-msgs
+  tmux)  # not ROS: the terminal the watcher's real-terminal test runs it in
 
 missing_packages() {
   local pkg
