@@ -1,7 +1,8 @@
 # A ~30 s scripted demo. The robot starts alone with one visitor in front; a second
-# visitor joins on the left, a third speaks from far right (beyond the head's comfortable
-# range: the base realigns), a fourth walks in from behind-right, then the first speaks
-# again. The script repeats every 30 s.
+# visitor joins on the left, in view, and speaks a few seconds in (so a short demo's
+# social phase shows the head turning to a speaker); a third speaks from far right, out
+# of view (D5.3: not turned to while a face is in view); a fourth walks in from
+# behind-right, then the first speaks again. The script repeats every 30 s.
 name: demo
 description: 30 s demo - four visitors arrive, speak in turn, one walks in
 seed: 7
@@ -13,12 +14,12 @@ people:
     face_height: 1.65
     looking: true
     speaks: [[1, 4], [26, 29]]
-  - id: "2"                      # joins at 6 s, 1.8 m at +40 deg (left)
-    position: [1.379, 1.157]
+  - id: "2"                      # joins at 4 s, 1.8 m at +30 deg (left, in view)
+    position: [1.559, 0.900]
     face_height: 1.55
     looking: true
-    speaks: [[7, 11]]
-    appear: 6
+    speaks: [[5, 9]]
+    appear: 4
   - id: "3"                      # at 12 s, 2.0 m at -70 deg (far right), looks away at first
     position: [0.684, -1.879]
     face_height: 1.7

@@ -7,15 +7,19 @@ against the simulator's ground truth:
 
 1. social: visitors arrive and talk in turn (scenarios/demo.yaml);
 2. scanning: an empty room (scenarios/nobody.yaml);
-3. seeking: someone silent behind the robot (scenarios/behind.yaml);
+3. seeking: someone silent on the left, a little behind (scenarios/seek_left.yaml);
 4. location: a point on the left, at table height;
 5. disabled: the head centres and stays still.
 
+Each phase begins by saying what happens and what to watch for (``demo_phases``), and
+ends with its outcome; the summary at the end repeats each phase's outcome.
+
 Live, the terminal shows the node's tree (as ``attention-watch`` does, fitted to the
-terminal the same way) under the narration. ``--headless`` prints only the narration
-and a summary; ``--duration S`` fits all phases into about S seconds. Ctrl-C (or
-SIGTERM, or SIGHUP when the terminal closes) stops everything the demo started, and
-the demo exits with 130.
+terminal the same way) under the phase's narration, which stays on screen for the
+whole phase. ``--headless`` prints only the narration and a summary; ``--duration S``
+fits the phases into about S seconds, each given at least the time it needs to show
+its outcome (``demo_phases.phase_seconds``). Ctrl-C (or SIGTERM, or SIGHUP when the
+terminal closes) stops everything the demo started, and the demo exits with 130.
 """
 
 from __future__ import annotations
@@ -25,12 +29,14 @@ import json
 import math
 import os
 import sys
+import textwrap
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from .demo_phases import PHASES, Phase, phase_seconds
 from .launcher import Launcher
 from .terminal import view_size
 
@@ -38,48 +44,6 @@ REPO = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
 SCENARIOS = REPO / "scenarios"
 CLEAR = "\033[H\033[2J"
-
-
-@dataclass(frozen=True)
-class Phase:
-    mode: str
-    scenario: str
-    seconds: float
-    story: str
-    location: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-
-PHASES = (
-    Phase(
-        "social",
-        "demo.yaml",
-        30.0,
-        "Visitors arrive and talk in turn: the robot looks at whoever speaks, and at the "
-        "others now and then.",
-    ),
-    Phase(
-        "scanning",
-        "nobody.yaml",
-        15.0,
-        "Nobody is there: the robot scans the room's salient spots, never straight back "
-        "to where it just looked.",
-    ),
-    Phase(
-        "seeking",
-        "behind.yaml",
-        40.0,
-        "Someone stands silently behind the robot: seeking sweeps the head and turns the "
-        "base until it meets their eyes.",
-    ),
-    Phase(
-        "location",
-        "nobody.yaml",
-        8.0,
-        "Look at a point 1.5 m ahead and 1 m to the left, at table height (0.8 m).",
-        (1.5, 1.0, 0.8),
-    ),
-    Phase("disabled", "nobody.yaml", 5.0, "Disabled: the head centres and stays still."),
-)
 
 
 @dataclass
@@ -107,14 +71,19 @@ class Demo:
         self.args = args
         self.started = time.monotonic()
         self.lines: list[str] = []
+        self.pinned: list[str] = []  # the phase under way: what happens, what to watch for
+        self.since = 0  # the index in ``lines`` of the phase's first line
         self.obs = Observations()
         self.summary: list[str] = []
 
     # -- output --------------------------------------------------------------------
 
-    def say(self, text: str) -> None:
+    def say(self, text: str, pin: bool = False) -> None:
+        """Narrate ``text``; ``pin``: keep it on the live screen for the whole phase."""
         line = f"[{time.monotonic() - self.started:6.1f} s] {text}"
         self.lines.append(line)
+        if pin:
+            self.pinned.append(line)
         if self.args.headless:
             print(line, flush=True)
 
@@ -128,7 +97,9 @@ class Demo:
         with self.obs.lock:
             snap = self.obs.snapshot
         width, height = view_size(None, None, sys.stdout.isatty())
-        screen = fit(["attention-demo (Ctrl-C to stop)", *self.lines[-8:], ""], width, height)
+        events = [line for line in self.lines[self.since :] if line not in self.pinned][-5:]
+        narration = [*wrapped(self.pinned, width), *events]
+        screen = fit(["attention-demo (Ctrl-C to stop)", *narration, ""], width, height)
         if snap is not None:
             below = None if height is None else max(height - len(screen), 0)
             screen.extend(render(snap, colour=True, width=width, height=below).splitlines())
@@ -184,9 +155,12 @@ class Demo:
         )
         self._wait_truth(phase.scenario)
         self._wait_node_hears_it()
-        self.say(f"--- {phase.mode}: {phase.story}")
+        self.pinned, self.since = [], len(self.lines)
+        self.say(f"--- {phase.mode}: {phase.story}", pin=True)
+        self.say(f"    watch for {phase.watch}", pin=True)
         if not self.set_mode(phase):
             self.say(f"the node refused {phase.mode}")
+            self.summary.append(f"{phase.mode}: refused")
             procs.stop(sim)
             return
         stats = PhaseStats(phase)
@@ -203,8 +177,8 @@ class Demo:
                 self.draw()
                 next_draw = time.monotonic() + 0.2
             time.sleep(0.05)
-        self.summary.append(stats.summary())
-        self.say(f"{phase.mode}: {stats.summary()}")
+        self.summary.append(f"{phase.mode}: {stats.summary()}")
+        self.say(self.summary[-1])
         procs.stop(sim)
 
     def _wait_node_hears_it(self, timeout: float = 20.0) -> None:
@@ -240,6 +214,17 @@ class Demo:
         raise RuntimeError(f"the simulator did not start with {scenario} (see its log)")
 
 
+def wrapped(lines: list[str], width: int | None) -> list[str]:
+    """``lines`` wrapped to ``width`` (None: as they are), each continuation indented
+    under the text after the time stamp."""
+    if width is None:
+        return list(lines)
+    out = []
+    for line in lines:
+        out.extend(textwrap.wrap(line, max(width, 20), subsequent_indent=" " * 15) or [""])
+    return out
+
+
 class PhaseStats:
     """Turns status and ground truth into narration and a one-line summary."""
 
@@ -254,6 +239,7 @@ class PhaseStats:
         self.errors: list[float] = []
         self.goals_at_start: int | None = None
         self.goals = 0
+        self.turn_from: float | None = None  # the base's heading when its turn began
         self.finished = False
         self.outcome = ""
 
@@ -278,6 +264,9 @@ class PhaseStats:
                 f"looking at {'person ' + who if who else 'nobody'} (speaking: {speaking})"
             )
         self.looking = who
+        turned = self._base_turn(truth)
+        if turned is not None:
+            events.append(turned)
         yaw = float(truth["camera"]["world_yaw_deg"])
         if not self.directions or min(abs(yaw - d) for d in self.directions) > 10.0:
             self.directions.append(yaw)
@@ -292,6 +281,21 @@ class PhaseStats:
         if self.phase.mode == "location":
             self.errors.append(self._aim_error(truth))
         return events
+
+    def _base_turn(self, truth: dict[str, Any]) -> str | None:
+        """How far the base turned, once a turn has ended (None: no turn ended now)."""
+        heading = float(truth["base"]["theta_deg"])
+        turning = abs(float(truth.get("base_angular_velocity_deg", 0.0))) > 1.0
+        if turning and self.turn_from is None:
+            self.turn_from = heading
+        if turning or self.turn_from is None:
+            return None
+        turn = (heading - self.turn_from + 180.0) % 360.0 - 180.0
+        self.turn_from = None
+        if abs(turn) < 5.0:
+            return None
+        side = "left" if turn > 0 else "right"
+        return f"the base turned {abs(turn):.0f} deg to the {side} (heading {heading:+.0f} deg)"
 
     def _aim_error(self, truth: dict[str, Any]) -> float:
         import numpy as np
@@ -323,7 +327,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="attention-demo", description=__doc__.splitlines()[0])
     parser.add_argument("--headless", action="store_true", help="narration only, no live tree")
     parser.add_argument(
-        "--duration", type=float, default=None, help="fit all phases into about this many seconds"
+        "--duration",
+        type=float,
+        default=None,
+        help="fit all phases into about this many seconds, each given at least the time "
+        "it needs to show its outcome",
     )
     parser.add_argument(
         "--mode",
@@ -338,12 +346,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args(argv)
-    phases = [p for p in PHASES if not args.mode or p.mode in args.mode]
+    phases: list[Phase] = [p for p in PHASES if not args.mode or p.mode in args.mode]
     if args.scenario:
         scenario = str(Path(args.scenario).resolve())
-        phases = [Phase(p.mode, scenario, p.seconds, p.story, p.location) for p in phases]
-    total = sum(p.seconds for p in phases)
-    scale = (args.duration / total) if args.duration else 1.0
+        phases = [replace(p, scenario=scenario) for p in phases]
+    seconds = phase_seconds(phases, args.duration)
 
     os.environ.setdefault("ROS_MASTER_URI", "http://127.0.0.1:11311/")
     os.environ.setdefault("ROS_IP", "127.0.0.1")
@@ -364,8 +371,8 @@ def main(argv: list[str] | None = None) -> int:
             )
             demo.connect()
             demo.say(f"logs in {log_dir}")
-            for phase in phases:
-                demo.run_phase(phase, max(3.0, phase.seconds * scale), procs)
+            for phase, length in zip(phases, seconds, strict=True):
+                demo.run_phase(phase, length, procs)
             demo.say("summary: " + "; ".join(demo.summary))
         except KeyboardInterrupt:
             demo.say("interrupted: stopping everything the demo started")

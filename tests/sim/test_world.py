@@ -48,7 +48,7 @@ def aimed_head(x: float, y: float, z: float, pose: Pose2D = HOME) -> HeadAngles:
 
 
 @pytest.mark.parametrize(
-    "name", ["one_person", "three_talking", "nobody", "behind", "crowd", "demo"]
+    "name", ["one_person", "three_talking", "nobody", "behind", "seek_left", "crowd", "demo"]
 )
 def test_every_shipped_scenario_loads(name: str) -> None:
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
