@@ -119,6 +119,23 @@ def stop_process(
     return out
 
 
+def processes_using(master_uri: str, but: Sequence[int] = ()) -> list[int]:
+    """PIDs of processes whose environment points at ``master_uri`` (this one and those
+    in ``but`` left out): a run's own processes, when its master's port is its own."""
+    skip = {os.getpid(), *but}
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) in skip:
+            continue
+        try:
+            env = (entry / "environ").read_bytes()
+        except OSError:
+            continue
+        if f"ROS_MASTER_URI={master_uri}".encode() in env.split(b"\0"):
+            found.append(int(entry.name))
+    return found
+
+
 class Stopped(KeyboardInterrupt):
     """SIGTERM, SIGINT or SIGHUP arrived while a :class:`Launcher` was active.
 

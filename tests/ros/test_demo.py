@@ -16,6 +16,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from ros_adapter.tools.launcher import processes_using
+
 from .harness import REPO, free_port, master_answers, ros_environment
 
 DURATION = "30"
@@ -34,21 +36,6 @@ WATCH_FOR = {
 """What the narration of each phase must tell a newcomer to watch for."""
 
 SEEK_OUTCOME = re.compile(r"seeking: (found mutual gaze|nobody found) after [\d.]+ s")
-
-
-def processes_using(master_uri: str) -> list[int]:
-    """PIDs of processes whose environment points at ``master_uri``."""
-    found = []
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit() or int(entry.name) == os.getpid():
-            continue
-        try:
-            env = (entry / "environ").read_bytes()
-        except OSError:
-            continue
-        if f"ROS_MASTER_URI={master_uri}".encode() in env.split(b"\0"):
-            found.append(int(entry.name))
-    return found
 
 
 def phase_text(out: str, mode: str) -> str:
