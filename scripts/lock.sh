@@ -11,7 +11,8 @@
 #                                  # in pyproject.toml (a new or narrowed dependency)
 #
 # Then run ./scripts/test.sh (set-up sees the new lock and remakes .venv), update the
-# README's table of tested versions, and commit requirements.txt with the change.
+# tables of tested versions (docs/dependencies.md, the README's "tested" column), and
+# commit requirements.txt with the change.
 # uv itself comes from scripts/lock-tool.txt (locked the same way, refreshed here too)
 # into a throw-away venv: it is never part of the project's venv. So does py-spy, for
 # benchmarks/profile_node.py (scripts/profile-tools.txt, into build/tools-venv).
