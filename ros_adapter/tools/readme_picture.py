@@ -2,7 +2,7 @@
 
 It starts a ROS master of its own (a free port, a temporary ROS home), runs this
 checkout's demo in its social phase inside a detached tmux session of a fixed size
-(110 × 34 by default), waits until the phase is under way (the narration on screen, the
+(110 × 48 by default), waits until the phase is under way (the narration on screen, the
 head turned to the visitor who speaks, the whole tree drawn), captures the pane with
 its colours (``tmux capture-pane -p -e``) and draws it into ``docs/img/live-tree.png``
 (:mod:`ros_adapter.tools.ansi_image`). Then, and also on a failure, Ctrl-C, SIGTERM or
@@ -104,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="readme-picture", description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=OUT, help=f"the picture (default {OUT})")
     parser.add_argument("--width", type=int, default=110, help="the pane's columns")
-    parser.add_argument("--height", type=int, default=34, help="the pane's lines")
+    parser.add_argument("--height", type=int, default=48, help="the pane's lines")
     parser.add_argument("--font-size", type=int, default=14, help="pixels")
     parser.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for it")
     args = parser.parse_args(argv)
