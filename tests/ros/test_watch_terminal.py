@@ -16,16 +16,14 @@ from __future__ import annotations
 
 import os
 import re
-import shlex
 import shutil
-import signal
-import subprocess
 import sys
-import time
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+
+from ros_adapter.tools.tmux_pane import Pane
 
 from .harness import REPO, WAIT_S, RosMaster, wait_for
 
@@ -65,63 +63,6 @@ def ros() -> Iterator[RosMaster]:
         yield ros
 
 
-class Pane:
-    """A detached tmux session of one size, on a tmux server of its own."""
-
-    def __init__(self, env: dict[str, str], folder: Path, width: int, height: int) -> None:
-        assert TMUX is not None
-        conf = folder / "tmux.conf"
-        # no status line: the pane is the whole terminal; a watcher that dies stays readable
-        conf.write_text("set -g status off\nset -g remain-on-exit on\n", encoding="utf-8")
-        self.socket = folder / "tmux.socket"
-        self.base = [TMUX, "-S", str(self.socket), "-f", str(conf)]
-        self.env = env
-        self.width, self.height = width, height
-        self.pid: int | None = None
-
-    def start(self, cmd: list[str]) -> None:
-        """The session, running ``cmd`` in this checkout; its process id kept for kill."""
-        size = ["-x", str(self.width), "-y", str(self.height)]
-        self.tmux("new-session", "-d", "-s", "watch", *size, "-c", str(REPO), shlex.join(cmd))
-        self.pid = int(self.tmux("display-message", "-p", "-t", "watch", "#{pane_pid}"))
-
-    def tmux(self, *args: str) -> str:
-        done = subprocess.run(
-            [*self.base, *args], env=self.env, capture_output=True, text=True, timeout=10
-        )
-        assert done.returncode == 0, f"tmux {' '.join(args)}: {done.stderr}"
-        return done.stdout
-
-    def screen(self) -> list[str]:
-        """The pane's lines as shown now (trailing blanks dropped)."""
-        return self.tmux("capture-pane", "-p", "-t", "watch").rstrip("\n").split("\n")
-
-    def size(self) -> tuple[int, int]:
-        shown = self.tmux("display-message", "-p", "-t", "watch", "#{pane_width} #{pane_height}")
-        width, height = shown.split()
-        return int(width), int(height)
-
-    def kill(self) -> None:
-        """The tmux server and its socket, and the watcher if the hang-up did not end it."""
-        subprocess.run([*self.base, "kill-server"], env=self.env, capture_output=True, timeout=10)
-        self.socket.unlink(missing_ok=True)
-        if self.pid is None:
-            return
-        deadline = time.monotonic() + 5.0
-        while time.monotonic() < deadline and alive(self.pid):
-            time.sleep(0.05)
-        if alive(self.pid):
-            os.kill(self.pid, signal.SIGKILL)
-
-
-def alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
 def searching(screen: list[str]) -> bool:
     """The header on the first line, the step under way with the steps done before it
     and those to come folded, and the header's target naming that step."""
@@ -146,12 +87,11 @@ def test_the_watcher_fits_a_terminal_during_a_search(
     seen: list[str] = []
 
     def shown() -> list[str] | None:
-        seen[:] = pane.screen()
+        seen[:] = pane.capture().rstrip("\n").split("\n")  # trailing blank lines dropped
         return seen if searching(seen) else None
 
     try:
-        pane.start(WATCH)
-        assert pane.size() == (width, height)
+        pane.start(WATCH, REPO)  # raises unless tmux made the pane exactly that size
         try:
             screen = wait_for("the watcher showing the search", shown, 2 * WAIT_S)
         except TimeoutError as err:
@@ -160,7 +100,7 @@ def test_the_watcher_fits_a_terminal_during_a_search(
         assert "status: seeking/1" in screen[0]
         assert screen[2] == "state: searching"
     finally:
-        pane.kill()
+        pane.stop()
 
 
 def test_once_into_a_pipe_prints_everything_unless_given_a_size(ros: RosMaster) -> None:
