@@ -244,20 +244,27 @@ def sample_times(duration: float, rate_hz: float) -> FloatArray:
 
 
 def quintic_coefficients(
-    p0: FloatArray, v0: FloatArray, a0: FloatArray, p1: FloatArray, duration: float
+    p0: FloatArray,
+    v0: FloatArray,
+    a0: FloatArray,
+    p1: FloatArray,
+    duration: float,
+    v1: FloatArray | None = None,
 ) -> FloatArray:
-    """(6, J) coefficients c0..c5 of the quintics from (p0, v0, a0) to (p1, 0, 0) in
-    ``duration`` seconds, one column a joint: the minimum-jerk curve for those ends."""
+    """(6, J) coefficients c0..c5 of the quintics from (p0, v0, a0) to (p1, v1, 0) in
+    ``duration`` seconds, one column a joint: the minimum-jerk curve for those ends
+    (``v1`` None: at rest)."""
     d = p1 - p0
     t = duration
+    w = np.zeros_like(d) if v1 is None else v1
     return np.array(
         [
             p0,
             v0,
             a0 / 2.0,
-            (20.0 * d - 12.0 * v0 * t - 3.0 * a0 * t * t) / (2.0 * t**3),
-            (-30.0 * d + 16.0 * v0 * t + 3.0 * a0 * t * t) / (2.0 * t**4),
-            (12.0 * d - 6.0 * v0 * t - a0 * t * t) / (2.0 * t**5),
+            (20.0 * d - (8.0 * w + 12.0 * v0) * t - 3.0 * a0 * t * t) / (2.0 * t**3),
+            (-30.0 * d + (14.0 * w + 16.0 * v0) * t + 3.0 * a0 * t * t) / (2.0 * t**4),
+            (12.0 * d - 6.0 * (w + v0) * t - a0 * t * t) / (2.0 * t**5),
         ]
     )
 

@@ -28,6 +28,7 @@ times are seconds of the injected clock.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -37,8 +38,9 @@ from attention_bt.model.motion import (
     CONTROL_PERIOD_S,
     HUMAN_HEAD_PEAK_ACCELERATION,
     HUMAN_HEAD_PEAK_JERK,
+    quintic_coefficients,
 )
-from attention_bt.model.superposition import Ceilings, GazePlan, Segment
+from attention_bt.model.superposition import Ceilings, GazePlan, Segment, stop_segment
 
 HORIZON_S = 0.3
 """How long a pursuit plan rides the target's line after reaching it: three face
@@ -62,38 +64,6 @@ LONGEST_CATCH_UP_S = 1.0
 is not pursued: :func:`pursue` returns None."""
 
 _AFTER_S = 1e-6  # each piece starts this long after the one before ends (no double count)
-_PROBE = 24  # check points per candidate catch-up
-
-
-def quintic_to_state(
-    velocity0: FloatArray,
-    acceleration0: FloatArray,
-    distance: FloatArray,
-    velocity1: FloatArray,
-    duration: float,
-) -> FloatArray:
-    """(6, J) coefficients, in powers of time, of the quintics from (0, ``velocity0``,
-    ``acceleration0``) to (``distance``, ``velocity1``, 0) in ``duration`` s: the
-    minimum-jerk curve between those two states."""
-    d, v0, a0, v1, t = distance, velocity0, acceleration0, velocity1, duration
-    return np.array(
-        [
-            np.zeros_like(d),
-            v0,
-            a0 / 2.0,
-            (20.0 * d - (8.0 * v1 + 12.0 * v0) * t - 3.0 * a0 * t * t) / (2.0 * t**3),
-            (-30.0 * d + (14.0 * v1 + 16.0 * v0) * t + 3.0 * a0 * t * t) / (2.0 * t**4),
-            (12.0 * d - 6.0 * (v1 + v0) * t - a0 * t * t) / (2.0 * t**5),
-        ]
-    )
-
-
-def stop_duration(speed: float, max_acceleration: float, max_jerk: float) -> float:
-    """The shortest whole-cycle time in which a minimum-jerk stop from ``speed``
-    (rad/s) keeps its peak acceleration (``1.5 v / T``) and jerk (``6 v / T^2``)
-    within the ceilings."""
-    need = max(1.5 * speed / max_acceleration, math.sqrt(6.0 * speed / max_jerk))
-    return max(1, math.ceil(need / CONTROL_PERIOD_S - 1e-9)) * CONTROL_PERIOD_S
 
 
 def pursue(
@@ -124,16 +94,18 @@ def pursue(
         return None
     state = plan.state(now)
     p0, v0, a0 = state.positions, state.velocities, state.accelerations
-    brake = stop_duration(float(np.max(np.abs(r))), max_acceleration, max_jerk)
+    stop = stop_segment(0.0, r, max_acceleration, max_jerk)
+    zero = np.zeros(2)  # a segment starts at zero: the plan's rest is p0
     shortest = round(SHORTEST_CATCH_UP_S / CONTROL_PERIOD_S)
     for cycles in range(shortest, round(LONGEST_CATCH_UP_S / CONTROL_PERIOD_S) + 1):
         catch_up = cycles * CONTROL_PERIOD_S
-        ride = _ride(q0 + r * catch_up, r, brake, horizon_s, ceilings)
+        ride = _ride(q0 + r * catch_up, r, stop.duration, horizon_s, ceilings)
         if ride is None:
             return None  # the line leaves the ranges before the head could reach it
-        coeffs = quintic_to_state(v0, a0, q0 + r * catch_up - p0, r, catch_up)
-        if _fits(coeffs, p0, catch_up, ceilings):
-            return _plan(now, p0, coeffs, catch_up, r, ride, brake, limits)
+        coeffs = quintic_coefficients(zero, v0, a0, q0 + r * catch_up - p0, catch_up, r)
+        onto = GazePlan(p0, (Segment(now, catch_up, coeffs),))
+        if onto.fits(now, ceilings, ceilings.jerk):
+            return _plan(onto, r, ride, stop, limits)
     return None
 
 
@@ -153,42 +125,18 @@ def _ride(
     return ride if ride >= 0.0 else None
 
 
-def _fits(coeffs: FloatArray, p0: FloatArray, duration: float, ceilings: Ceilings) -> bool:
-    t = np.linspace(0.0, duration, _PROBE)[:, None]
-    c = coeffs
-    p = p0 + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
-    v = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
-    a = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
-    j = 6 * c[3] + t * (24 * c[4] + t * 60 * c[5])
-    slack = 1.0 + 1e-6
-    return bool(
-        np.all(p >= ceilings.low - 1e-9)
-        and np.all(p <= ceilings.high + 1e-9)
-        and np.all(np.abs(v) <= ceilings.velocity * slack)
-        and np.all(np.abs(a) <= ceilings.acceleration * slack)
-        and np.all(np.abs(j) <= ceilings.jerk * slack)
-    )
-
-
 def _plan(
-    now: float,
-    p0: FloatArray,
-    coeffs: FloatArray,
-    catch_up: float,
-    r: FloatArray,
-    ride: float,
-    brake: float,
-    limits: JointLimits,
+    onto: GazePlan, r: FloatArray, ride: float, stop: Segment, limits: JointLimits
 ) -> GazePlan:
-    """The catch-up, the ride and the stop as one :class:`GazePlan` from ``p0``."""
-    zero = np.zeros(2)
-    pieces = [Segment(now, catch_up, coeffs)]
-    t = now + catch_up + _AFTER_S
+    """The catch-up ``onto`` the line, the ride along it at ``r`` and the ``stop``."""
+    catch_up = onto.segments[0]
+    pieces = [catch_up]
+    t = catch_up.end + _AFTER_S
     if ride > 0.0:
-        ramp = np.array([zero, r, zero, zero, zero, zero])
-        pieces.append(Segment(t, ride, ramp))
+        zero = np.zeros(2)
+        pieces.append(Segment(t, ride, np.array([zero, r, zero, zero, zero, zero])))
         t += ride + _AFTER_S
-    pieces.append(Segment(t, brake, quintic_to_state(r, zero, r * brake / 2.0, zero, brake)))
-    rest = p0 + sum((s.offset for s in pieces), np.zeros(2))
+    pieces.append(replace(stop, start=t))
+    rest = onto.rest + sum((s.offset for s in pieces), np.zeros(2))
     goal = clamp_head(HeadAngles(yaw=float(rest[1]), pitch=float(rest[0])), limits)
-    return GazePlan(np.array(p0, dtype=np.float64), tuple(pieces), goal)
+    return GazePlan(onto.rest, tuple(pieces), goal)

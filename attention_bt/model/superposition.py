@@ -127,6 +127,20 @@ def minimum_jerk_segment(start: float, amplitude: FloatArray, duration: float) -
     return Segment(start, duration, quintic_coefficients(zero, zero, zero, amplitude, duration))
 
 
+def stop_segment(
+    start: float, velocity: FloatArray, max_acceleration: float, max_jerk: float
+) -> Segment:
+    """A minimum-jerk stop from ``velocity`` (rad/s, per joint) at ``start``: from
+    ``(0, v, 0)`` to rest half as far as it would coast in that time, in the shortest
+    whole cycles ``T`` for which its peak acceleration (``1.5 v / T``) and jerk
+    (``6 v / T^2``) are within the ceilings (0.27 s from 170 deg/s)."""
+    speed = float(np.max(np.abs(velocity)))
+    duration = _cycles(max(1.5 * speed / max_acceleration, math.sqrt(6.0 * speed / max_jerk)))
+    zero = np.zeros(2)
+    coeffs = quintic_coefficients(zero, velocity, zero, velocity * duration / 2.0, duration)
+    return Segment(start, duration, coeffs)
+
+
 @dataclass(frozen=True)
 class Ceilings:
     """What every commanded point must stay within ((2,) arrays, JOINT_NAMES order)."""
@@ -180,22 +194,15 @@ class GazePlan:
         """The head as its joint states show it at ``now``, for a plan to start from
         when the commanded one no longer describes it (a goal that did not succeed, a
         head that lags): at rest at ``angles``, or, turning at ``velocity`` (rad/s),
-        coming smoothly to rest from that speed (one minimum-jerk segment from
-        ``(0, v, 0)`` to rest, half as far as it would coast in that time), so a move
-        added to it starts at the speed the head has instead of stepping it to zero.
-        That stop peaks at ``1.5 v / T`` of acceleration and ``6 v / T^2`` of jerk
-        (``T`` its duration), so ``T`` is the shortest for which both are within their
-        ceilings: 0.27 s from 170 deg/s."""
+        coming smoothly to rest from that speed (:func:`stop_segment`), so a move added
+        to it starts at the speed the head has instead of stepping it to zero."""
         plan = cls.at(angles)
         if velocity is None:
             return plan
         v0 = np.array([velocity.pitch, velocity.yaw], dtype=np.float64)
         if not np.all(np.isfinite(v0)) or float(np.max(np.abs(v0))) < MEASURED_REST:
             return plan
-        speed = float(np.max(np.abs(v0)))
-        duration = _cycles(max(1.5 * speed / max_acceleration, math.sqrt(6.0 * speed / max_jerk)))
-        coeffs = quintic_coefficients(np.zeros(2), v0, np.zeros(2), v0 * duration / 2.0, duration)
-        return cls(plan.rest, (Segment(now, duration, coeffs),))
+        return cls(plan.rest, (stop_segment(now, v0, max_acceleration, max_jerk),))
 
     @property
     def end(self) -> float:
