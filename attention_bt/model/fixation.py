@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from attention_bt.model.geometry import WorldAngles, wrap_angle
+from attention_bt.model.geometry import HeadAngles, WorldAngles, wrap_angle
 from attention_bt.model.pursuit import DATING_ERROR_S, STILL_SPEED, Track
 from attention_bt.model.saliency import Candidate, select_candidate
 from attention_bt.model.social_state import (
@@ -71,7 +71,7 @@ def coasting(state: SocialState, m: Moment) -> Look | None:
     fixation = state.fixation
     if fixation is None or not face_lost_for_a_moment(state, m.now):
         return None
-    rate = state.track.pursuit_rate() if fixation.target.dated else None
+    rate = pursuit_rate(state, fixation.target)
     predicted = state.track.predict(m.now)
     if rate is None or predicted is None:
         return None
@@ -262,6 +262,14 @@ def pursuing(state: SocialState) -> bool:
     return rate is not None and math.hypot(rate.yaw, rate.pitch) >= STILL_SPEED
 
 
+def pursuit_rate(state: SocialState, face: Target) -> HeadAngles | None:
+    """How fast the head moves with the person the track follows (rad/s; the room's
+    rates are the base's, which stands), or None: their walk is not steady, or
+    ``face``'s image is dated by the configured latency, not a measured one (see
+    :func:`commit`)."""
+    return state.track.pursuit_rate() if face.dated else None
+
+
 def same_person(state: SocialState, target: Target, world: WorldAngles, m: Moment) -> bool:
     """The new choice is the person already followed (same label, or where they were;
     with no face fixated, where their track puts them a moment after its last
@@ -348,9 +356,7 @@ def commit(
         predicted = state.track.predict(m.now)
         if predicted is not None and predicted != world:
             aim = m.base(predicted)  # ahead of a walker; a still face's recent mean
-            if pursuing(state) and target.dated:  # images dated by a measured latency
-                why = f"{why}, moving: pursuing them"
-                rate = state.track.pursuit_rate()  # the room's = the base's: it stands
-            elif pursuing(state):
-                why = f"{why}, moving: leading them"
+            if pursuing(state):
+                rate = pursuit_rate(state, target)
+                why = f"{why}, moving: {'leading' if rate is None else 'pursuing'} them"
     return Look(aim, why, rate=rate)
