@@ -27,7 +27,7 @@ from attention_bt.model.geometry import HeadAngles
 from attention_bt.model.modes import ModeRequest
 
 from .outline import MANY_STEPS, SYMBOLS, Outline
-from .screen import fit
+from .screen import RESET, fit
 
 __all__ = ["COLOURS", "RESET", "SYMBOLS", "render", "snapshot"]
 
@@ -37,7 +37,6 @@ COLOURS = {
     "RUNNING": "\033[33m",
     "INVALID": "\033[90m",
 }
-RESET = "\033[0m"
 KINDS = {
     py_trees.composites.Sequence: "[-]",
     py_trees.composites.Selector: "[o]",

@@ -119,6 +119,37 @@ def stop_process(
     return out
 
 
+def alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists (not necessarily a child of ours)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def wait_gone(pid: int, timeout: float) -> bool:
+    """Whether ``pid`` has exited within ``timeout`` seconds."""
+    deadline = time.monotonic() + timeout
+    while alive(pid):
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+def stop_pid(pid: int) -> None:
+    """SIGINT to ``pid`` (a node's clean shutdown), SIGKILL if it is still there: for a
+    process that is not our child (:func:`processes_using`; a child: :func:`stop_process`)."""
+    for sig, wait in ((signal.SIGINT, 8.0), (signal.SIGKILL, 2.0)):
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            return
+        if wait_gone(pid, wait):
+            return
+
+
 def processes_using(master_uri: str, but: Sequence[int] = ()) -> list[int]:
     """PIDs of processes whose environment points at ``master_uri`` (this one and those
     in ``but`` left out): a run's own processes, when its master's port is its own."""

@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import os
 import shutil
-import signal
 import sys
 import tempfile
 import time
@@ -24,8 +23,8 @@ from pathlib import Path
 from trees.screen import visible
 
 from .ansi_image import render
-from .launcher import REPO, Launcher, Stopped, processes_using
-from .tmux_pane import Pane, wait_gone
+from .launcher import REPO, Launcher, Stopped, processes_using, stop_pid
+from .tmux_pane import Pane
 
 OUT = REPO / "docs" / "img" / "live-tree.png"
 DEMO = [sys.executable, "-m", "ros_adapter.tools.demo", "--mode", "social"]
@@ -63,17 +62,6 @@ class PictureRun(Launcher):
                 stop_pid(pid)
         finally:
             super().stop_all()
-
-
-def stop_pid(pid: int) -> None:
-    """SIGINT to ``pid`` (a node's clean shutdown), SIGKILL if it is still there."""
-    for sig, wait in ((signal.SIGINT, 8.0), (signal.SIGKILL, 2.0)):
-        try:
-            os.kill(pid, sig)
-        except ProcessLookupError:
-            return
-        if wait_gone(pid, wait):
-            return
 
 
 def photograph(run: PictureRun, width: int, height: int, timeout: float) -> str:

@@ -18,23 +18,7 @@ import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-
-def alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
-def wait_gone(pid: int, timeout: float) -> bool:
-    """Whether ``pid`` has exited within ``timeout`` seconds."""
-    deadline = time.monotonic() + timeout
-    while alive(pid):
-        if time.monotonic() >= deadline:
-            return False
-        time.sleep(0.05)
-    return True
+from .launcher import wait_gone
 
 
 class Pane:
